@@ -1,0 +1,407 @@
+"""Periodic steady states by shooting, and their Floquet stability.
+
+Under static P and Φ = Φdc + Φac sin Ωt (eq 24) the membrane is forced with the period of
+Φ², the *excitation period* T_e = 2π/Ω (π/Ω when Φdc = 0, eq 25).  A periodic response of
+period k·T_e (k = 1: harmonic; k = 2: the subharmonic route) is a fixed point of the
+discrete period map y = (x, v) ↦ Φ(y) of velocity Verlet (`membrane.variational`), found by
+Newton on Φ(y) − y = 0 with the monodromy matrix ∂Φ/∂y from the compiled variational
+equations.  The eigenvalues of the monodromy are the Floquet multipliers: the orbit is
+stable when all lie inside the unit circle; it loses stability through +1 (a fold of the
+response curve: jumps and hysteresis), −1 (period doubling: a subharmonic response grows) or
+a complex pair (Neimark–Sacker: a quasi-periodic response).
+
+Without damping the system is conservative: the period map is symplectic, the multipliers
+come in pairs μ, 1/μ, and the best a periodic orbit can be is *neutrally* stable — all
+multipliers on the unit circle, nothing decays.  Results say so (``conservative``).
+
+The time step is the stable step of the dynamics (`response.stable_time_step`), fitted so
+that a whole number of steps spans the period; the orbit is therefore the exact periodic
+orbit of the same discrete dynamics `integrate` steps.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import eigh
+
+from ..errors import InputError, NumericalError, check_finite
+from ..membrane import Membrane
+from ..membrane.variational import period_map
+from ..solvers import banded
+from .display import SummaryHTML
+from .equilibrium import solve_equilibrium
+from .response import _kernel_material, stable_time_step
+
+#: |μ| − 1 above which a multiplier counts as outside the unit circle.  The period map is
+#: symplectic without damping, so there the multipliers of an elliptic orbit sit on the
+#: circle to rounding (≈1e-12, tests/verification/test_periodic.py); 1e-6 leaves room for
+#: the conditioning of the 2n×2n eigenproblem.
+UNIT_TOL = 1e-6
+
+
+def excitation_period(omega: float, dc: float) -> float:
+    """T_e = 2π/Ω, or π/Ω when Φdc = 0 (Φ² then has twice the frequency, eq 25)."""
+    return (np.pi if dc == 0.0 else 2 * np.pi) / omega
+
+
+class PeriodMap:
+    """The period map of the membrane under P and Φdc + Φac sin Ωt, with its derivative.
+
+    Parameters
+    ----------
+    membrane : the discretised membrane (use `response.dynamic_membrane`).
+    pressure, dc : static P and Φdc (normalised).
+    damping : optional `Damping` (C = αM + βK₀ from the static state at (P, Φdc)).
+    periods : k, the orbit period in excitation periods.
+    omega_min : the lowest Ω this map will be used at; it fixes the number of steps per
+        orbit so that dt ≤ cfl·2/ω_max there.  (The step count is then held fixed, so the
+        map is smooth in Ω.)
+    steps : the number of steps per orbit, overriding the above.
+    """
+
+    def __init__(
+        self,
+        membrane: Membrane,
+        pressure: float,
+        dc: float,
+        *,
+        damping=None,
+        periods: int = 1,
+        omega_min: float = 1.0,
+        steps: int | None = None,
+        cfl: float = 0.5,
+    ):
+        m = membrane
+        if m.material.name not in ("neo-hookean", "gent", "arruda-boyce", "mooney-rivlin"):
+            raise InputError(
+                f"periodic orbits support the built-in materials; {m.material.name!r} is not one"
+            )
+        if not (isinstance(periods, (int, np.integer)) and periods >= 1):
+            raise InputError(f"periods must be an integer ≥ 1, got {periods!r}")
+        omega_min = check_finite("omega", omega_min)
+        if omega_min <= 0:
+            raise InputError(f"omega must be > 0, got {omega_min:g}")
+        self.membrane = m
+        self.pressure = float(pressure)
+        self.dc = float(dc)
+        self.periods = int(periods)
+        self.static = solve_equilibrium(m, pressure, dc)
+        xs = self.static.x
+        dt_stable, self.omega_max = stable_time_step(m, xs, pressure, dc, cfl)
+        T = self.periods * excitation_period(omega_min, self.dc)
+        self.steps = int(steps) if steps else int(np.ceil(T / dt_stable))
+        if self.steps < 1:
+            raise InputError(f"steps must be ≥ 1, got {steps!r}")
+        self.n = m.n_dof
+        self._params, self._model = _kernel_material(m)
+        ub = m.bandwidth
+        self._u = ub
+        self._M = banded.to_dense(m.mass(), ub)
+        self._Minv = np.ascontiguousarray(np.linalg.inv(self._M))
+        self.damping = damping if damping is not None and damping.ratio > 0 else None
+        K0 = m.residual_and_tangent(xs, pressure, dc)[1]
+        K0 = banded.to_dense(K0, ub)
+        w2 = eigh(K0, self._M, eigvals_only=True)
+        self.natural = np.sqrt(np.abs(w2))
+        if self.damping is not None:
+            alpha, beta = self.damping.coefficients(self.natural)
+            self._C = np.ascontiguousarray(alpha * self._M + beta * K0)
+        else:
+            self._C = np.zeros_like(self._M)
+        self._kicks = {}  # dt -> (B1, B2)
+
+    @property
+    def conservative(self) -> bool:
+        """True without damping: the map is symplectic and nothing decays."""
+        return self.damping is None
+
+    def period(self, omega: float) -> float:
+        return self.periods * excitation_period(omega, self.dc)
+
+    def _kick(self, dt):
+        """(B1, B2) of the end-of-step kick v' = B1 v½ − B2 f' (see `period_map`)."""
+        B = self._kicks.get(dt)
+        if B is None:
+            if self.damping is None:
+                B = (np.eye(self.n), np.ascontiguousarray(0.5 * dt * self._Minv))
+            else:
+                A = self._M + 0.5 * dt * self._C
+                if np.linalg.eigvalsh(A)[0] <= 0:
+                    raise NumericalError("M + ½dt C is not positive definite")
+                Ainv = np.linalg.inv(A)
+                B = (np.ascontiguousarray(Ainv @ self._M), np.ascontiguousarray(0.5 * dt * Ainv))
+            if len(self._kicks) > 64:
+                self._kicks.clear()
+            self._kicks[dt] = B
+        return B
+
+    def static_state(self) -> np.ndarray:
+        """y = (x_s, 0): the static equilibrium at (P, Φdc), at rest."""
+        return np.concatenate([self.static.x, np.zeros(self.n)])
+
+    def __call__(self, y, omega, ac, tangent=True, t0=0.0, record=False):
+        """Φ(y) after one orbit period, and the monodromy ∂Φ/∂y (None unless `tangent`).
+
+        With `record`, also z(0) at every step (returns a third item).
+        """
+        n = self.n
+        x = np.array(y[:n], float)
+        v = np.array(y[n:], float)
+        m = 2 * n if tangent else 0
+        dX = np.zeros((m, n))
+        dV = np.zeros((m, n))
+        for j in range(min(m, n)):
+            dX[j, j] = 1.0
+            dV[n + j, j] = 1.0
+        N = self.steps
+        dt = self.period(omega) / N
+        apex = np.empty(N + 1)
+        mesh = self.membrane.mesh
+        done = period_map(
+            x,
+            v,
+            dX,
+            dV,
+            float(t0),
+            dt,
+            N,
+            self.pressure,
+            self.dc,
+            float(ac),
+            float(omega),
+            self.membrane.prestretch,
+            self._model,
+            self._params,
+            mesh.Rq,
+            mesh.wq,
+            mesh.Nq,
+            mesh.dNq,
+            self.membrane.order,
+            self.membrane.dof_r,
+            self.membrane.dof_z,
+            self._u,
+            self._Minv,
+            self._C,
+            *self._kick(dt),
+            self.damping is not None,
+            apex,
+        )
+        if done < N:
+            raise NumericalError(
+                f"the motion became inadmissible (a stretch reached 0) at Ω={omega:g}, "
+                f"φac={ac:g}: the membrane may snap dynamically; try smaller loads"
+            )
+        out = np.concatenate([x, v])
+        mon = None
+        if tangent:
+            # row j of (dX, dV) is the image of unit vector j: the columns of ∂Φ/∂y
+            mon = np.concatenate([dX, dV], axis=1).T
+        return (out, mon, apex) if record else (out, mon)
+
+
+def classify_multipliers(mu: np.ndarray, tol: float = UNIT_TOL) -> tuple[bool, str]:
+    """(stable, how it is lost): '' if stable, else 'fold' (a real multiplier beyond +1),
+    'period doubling' (beyond −1) or 'Neimark-Sacker' (a complex pair outside the circle)."""
+    mod = np.abs(mu)
+    k = int(np.argmax(mod))
+    if mod[k] <= 1 + tol:
+        return True, ""
+    mk = mu[k]
+    if abs(mk.imag) > 1e-9 * mod[k]:
+        return False, "Neimark-Sacker"
+    return False, ("period doubling" if mk.real < 0 else "fold")
+
+
+@dataclass(frozen=True, eq=False)
+class PeriodicOrbit(SummaryHTML):
+    """A periodic response and its Floquet multipliers.
+
+    omega : AC frequency Ω; ac : Φac; periods : the orbit period in excitation periods.
+    y : the state (x, v) at t = 0 on the orbit (x as `Membrane` state vectors).
+    multipliers : all Floquet multipliers (complex, 2n, largest modulus first).
+    amplitude : max − min of the apex height over the orbit (units A), as the paper's.
+    mean_apex : mean apex height over the orbit.
+    stable : all |μ| ≤ 1 + UNIT_TOL; loss : how stability is lost ('' if stable).
+    conservative : no damping — stability is then at best neutral.
+    """
+
+    omega: float
+    ac: float
+    periods: int
+    y: np.ndarray = field(repr=False)
+    multipliers: np.ndarray = field(repr=False)
+    amplitude: float
+    mean_apex: float
+    stable: bool
+    loss: str
+    conservative: bool
+    iterations: int = 0
+    residual: float = 0.0
+    t: np.ndarray = field(default=None, repr=False)
+    apex: np.ndarray = field(default=None, repr=False)
+    eigenvectors: np.ndarray = field(default=None, repr=False)
+    elapsed_s: float = 0.0
+
+    @property
+    def max_modulus(self) -> float:
+        return float(np.abs(self.multipliers).max())
+
+    @property
+    def stability(self) -> str:
+        if not self.stable:
+            return f"unstable ({self.loss})"
+        return "neutrally stable (conservative)" if self.conservative else "stable"
+
+    def _summary_fields(self) -> dict:
+        d = self.to_dict(multipliers=4)
+        d.pop("multipliers")
+        return d
+
+    def to_dict(self, multipliers: int | None = 8) -> dict:
+        mu = self.multipliers if multipliers is None else self.multipliers[:multipliers]
+        return {
+            "omega": self.omega,
+            "ac": self.ac,
+            "periods": self.periods,
+            "amplitude": self.amplitude,
+            "mean_apex": self.mean_apex,
+            "stable": bool(self.stable),
+            "stability": self.stability,
+            "loss": self.loss,
+            "conservative": bool(self.conservative),
+            "max_modulus": self.max_modulus,
+            "multipliers": [[float(c.real), float(c.imag)] for c in mu],
+            "iterations": self.iterations,
+            "residual": self.residual,
+        }
+
+    def to_xarray(self):
+        import xarray as xr
+
+        k = np.arange(self.multipliers.size)
+        return xr.Dataset(
+            {
+                "apex_height": ("t", self.apex, {"units": "A"}),
+                "multiplier_real": ("k", self.multipliers.real),
+                "multiplier_imag": ("k", self.multipliers.imag),
+            },
+            coords={"t": ("t", self.t, {"units": "A*sqrt(rho/mu)"}), "k": k},
+            attrs={
+                key: (str(v) if isinstance(v, bool) else v)
+                for key, v in self.to_dict().items()
+                if key != "multipliers"
+            },
+        )
+
+    def plot(self, axes=None):
+        """Apex height over the orbit and the multipliers against the unit circle."""
+        from ..plotting import plot_orbit
+
+        return plot_orbit(self, axes=axes)
+
+
+def _orbit_from(pm, y, omega, ac, mon, iterations, residual, elapsed):
+    mu, vec = np.linalg.eig(mon)
+    order = np.argsort(-np.abs(mu))
+    mu, vec = mu[order], vec[:, order]
+    stable, loss = classify_multipliers(mu)
+    _, _, apex = pm(y, omega, ac, tangent=False, record=True)
+    t = np.linspace(0.0, pm.period(omega), apex.size)
+    return PeriodicOrbit(
+        float(omega),
+        float(ac),
+        pm.periods,
+        y.copy(),
+        mu,
+        float(apex.max() - apex.min()),
+        float(apex[:-1].mean()),
+        stable,
+        loss,
+        pm.conservative,
+        iterations,
+        residual,
+        t,
+        apex,
+        vec,
+        elapsed,
+    )
+
+
+def shoot(pm: PeriodMap, omega: float, ac: float, guess=None, tol: float = 1e-10, maxiter=25):
+    """Newton on Φ(y) − y = 0 from `guess` (default: the static state).
+
+    `tol` bounds ‖Φ(y) − y‖ relative to 1 + ‖y‖.  Returns (y, monodromy at y, iterations,
+    residual); raises NumericalError if Newton does not converge.
+    """
+    y = pm.static_state() if guess is None else np.array(guess, float)
+    I = np.eye(y.size)
+    res = np.inf
+    for it in range(maxiter + 1):
+        yT, mon = pm(y, omega, ac)
+        G = yT - y
+        res = float(np.linalg.norm(G)) / (1.0 + float(np.linalg.norm(y)))
+        if not np.isfinite(res):
+            break
+        if res <= tol:
+            return y, mon, it, res
+        dy = np.linalg.solve(mon - I, -G)
+        # a damped step if the full one grows the residual (far from the orbit)
+        s = 1.0
+        for _ in range(6):
+            try:
+                y1T = pm(y + s * dy, omega, ac, tangent=False)[0]
+            except NumericalError:
+                s *= 0.5
+                continue
+            r1 = np.linalg.norm(y1T - y - s * dy) / (1.0 + np.linalg.norm(y + s * dy))
+            if r1 < res or s < 0.1:
+                break
+            s *= 0.5
+        y = y + s * dy
+    raise NumericalError(
+        f"shooting did not converge at Ω={omega:g}, φac={ac:g} (residual {res:.2e} after "
+        f"{maxiter} Newton steps); start from a nearer orbit or continue from a smaller φac"
+    )
+
+
+def periodic_orbit(
+    membrane: Membrane,
+    pressure: float,
+    dc: float,
+    ac: float,
+    omega: float,
+    *,
+    periods: int = 1,
+    damping=None,
+    guess=None,
+    steps: int | None = None,
+    tol: float = 1e-10,
+) -> PeriodicOrbit:
+    """The periodic response of period `periods`·T_e to P and Φdc + Φac sin Ωt, by shooting.
+
+    From the static state (or `guess`, a state (x, v)), Newton on the period map; if that
+    fails, the orbit is continued in Φac from 0.  Raises NumericalError if no orbit is found.
+    """
+    ac = check_finite("ac", ac)
+    omega = check_finite("omega", omega)
+    if ac < 0:
+        raise InputError(f"ac must be ≥ 0, got {ac:g}")
+    if omega <= 0:
+        raise InputError(f"omega must be > 0, got {omega:g}")
+    t0 = time.perf_counter()
+    pm = PeriodMap(
+        membrane, pressure, dc, damping=damping, periods=periods, omega_min=omega, steps=steps
+    )
+    try:
+        y, mon, it, res = shoot(pm, omega, ac, guess, tol)
+    except NumericalError:
+        if guess is not None:
+            raise
+        y, it = pm.static_state(), 0
+        for a in np.linspace(0, ac, 9)[1:]:  # continue in φac from the static state
+            y, mon, k, res = shoot(pm, omega, a, y, tol)
+            it += k
+    return _orbit_from(pm, y, omega, ac, mon, it, res, time.perf_counter() - t0)
