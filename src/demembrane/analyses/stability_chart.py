@@ -1,0 +1,494 @@
+"""Maps of parametric resonance: the Arnold tongues of the (Ω, φac) plane.
+
+Φ² = Φdc² + 2ΦdcΦac sin Ωt + … modulates the stiffness of the membrane, so the harmonic
+response (period T_e, `periodic`) loses stability in tongues that grow from the tips
+Ω_e ≈ 2ω_n/k (Ω_e the excitation frequency: Ω, or 2Ω when Φdc = 0): through a multiplier
+−1 (period doubling, a response at kΩ_e/2 grows) for odd k, through +1 for even k.  The
+principal tongue k = 1 is the subharmonic resonance of the paper's Fig. 11d.
+
+Each tongue is traced by continuation of its boundary (`solvers.curve.trace_curve`), not by
+sampling a grid.  On the boundary g(Ω, φac) = (μ1 ∓ 1)(μ2 ∓ 1) = 0, where μ1, μ2 are the two
+Floquet multipliers of the harmonic orbit whose eigenvectors carry most of mode n (a
+complex pair on the unit circle outside, or damped inside it: g > 0; a real pair straddling
+∓1 inside the tongue: g < 0).  The harmonic orbit is carried along the boundary by
+shooting from the previous point.  A trace starts inside the tongue: at a level of φac the
+minimum of g over Ω near the tip is found, the boundary points on either side of it are
+bracketed, and each is continued up to φac_max and down to the tip (no damping: the tongue
+reaches φac = 0) or round the bottom of the tongue (damping: a threshold φac).
+
+Even-k tongues of the static state coincide, for a forced membrane, with its harmonic and
+superharmonic resonances, where the harmonic orbit itself folds; they are shown by the
+frequency-response curves (`frequency_response`), and traced here only for the Mathieu
+equation.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, minimize_scalar
+
+from ..errors import InputError, NumericalError, check_finite
+from ..membrane import Membrane
+from ..solvers.curve import trace_curve
+from .display import SummaryHTML
+from .periodic import PeriodMap, excitation_period, shoot
+
+#: Half-width, relative to the tip, of the Ω interval searched for a tongue's interior.
+SEARCH_WIDTH = 0.1
+
+
+def pair_test(mu, weight, target):
+    """(μ1 − target)(μ2 − target) for the two multipliers of largest `weight`."""
+    k = np.argsort(-weight)[:2]
+    return float(((mu[k[0]] - target) * (mu[k[1]] - target)).real)
+
+
+class MembraneFloquetTest:
+    """g(Ω, φac) for tongue (n, k) of the membrane's harmonic response (see module doc)."""
+
+    def __init__(self, membrane, pressure, dc, mode, k, omega_min, damping=None):
+        self.pm = PeriodMap(membrane, pressure, dc, damping=damping, omega_min=omega_min)
+        pm = self.pm
+        w2, psi = _modes(pm)
+        self.omega_n = np.sqrt(np.abs(w2))
+        self.psiM = psi.T @ pm._M  # modal coordinates q = Ψᵀ M x
+        self.mode = mode
+        self.target = -1.0 if k % 2 else 1.0
+        self.y = pm.static_state()
+        self.a = 0.0
+        self.evaluations = 0
+
+    def orbit(self, omega, a):
+        try:
+            y, mon, _, _ = shoot(self.pm, omega, a, self.y)
+        except NumericalError:
+            y = self.pm.static_state()  # continue in φac from the static state
+            for s in np.linspace(0.0, a, 6)[1:]:
+                y, mon, _, _ = shoot(self.pm, omega, s, y)
+        self.y, self.a = y, a
+        return y, mon
+
+    def __call__(self, omega, a):
+        if a < 0 or omega <= 0:
+            raise NumericalError("outside the chart")
+        self.evaluations += 1
+        _, mon = self.orbit(omega, a)
+        mu, vec = np.linalg.eig(mon)
+        n = self.pm.n
+        q = self.psiM @ vec[:n]
+        qd = self.psiM @ vec[n:]
+        energy = (self.omega_n[:, None] ** 2) * np.abs(q) ** 2 + np.abs(qd) ** 2
+        share = energy[self.mode - 1] / energy.sum(axis=0)
+        return pair_test(mu, share, self.target)
+
+
+def _modes(pm):
+    from scipy.linalg import eigh
+
+    from ..solvers import banded
+
+    K0 = banded.to_dense(
+        pm.membrane.residual_and_tangent(pm.static.x, pm.pressure, pm.dc)[1], pm.membrane.bandwidth
+    )
+    return eigh(K0, pm._M)
+
+
+class MathieuTest:
+    """g(Ω, a) for q̈ + 2ζq̇ + (1 + a cos Ωt) q = 0 (the single-mode reduction, ω_n = 1).
+
+    In Mathieu's form x'' + (δ + ε cos τ) x = 0 (τ = Ωt): δ = 1/Ω², ε = a/Ω².  The
+    monodromy is integrated to 1e-12 (DOP853); g = 2 ± tr M for the ∓1 tongues (det M = 1
+    without damping).
+    """
+
+    def __init__(self, k, zeta=0.0):
+        self.target = -1.0 if k % 2 else 1.0
+        self.zeta = zeta
+
+    def monodromy(self, omega, a):
+        z = self.zeta
+
+        def rhs(t, y):
+            q, qd, p, pd = y
+            c = 1.0 + a * np.cos(omega * t)
+            return [qd, -2 * z * qd - c * q, pd, -2 * z * pd - c * p]
+
+        s = solve_ivp(rhs, (0, 2 * np.pi / omega), [1, 0, 0, 1], "DOP853", rtol=1e-12, atol=1e-14)
+        y = s.y[:, -1]
+        return np.array([[y[0], y[2]], [y[1], y[3]]])
+
+    def __call__(self, omega, a):
+        mu = np.linalg.eigvals(self.monodromy(omega, a))
+        return pair_test(mu, np.ones(2), self.target)
+
+
+@dataclass(frozen=True, eq=False)
+class Tongue:
+    """One Arnold tongue: mode n, order k, the tip Ω (AC frequency) and its boundary.
+
+    boundary : (m, 2) points (Ω, φac) around the region, in order, closed at the top by
+    φac = φac_max (and at the tip by (tip, 0) when the tongue reaches φac = 0).
+    kind : 'period doubling' (odd k) or 'fold' (+1, even k).  threshold : the lowest φac
+    on the boundary (0 without damping).  notes : how the traces ended.
+    """
+
+    mode: int
+    k: int
+    tip: float
+    kind: str
+    boundary: np.ndarray = field(repr=False)
+    threshold: float | None = None
+    notes: list = field(default_factory=list)
+    evaluations: int = 0
+    elapsed_s: float = 0.0
+
+    @property
+    def found(self) -> bool:
+        return self.boundary.shape[0] >= 3
+
+    def contains(self, omega: float, ac: float) -> bool:
+        if not self.found:
+            return False
+        from matplotlib.path import Path
+
+        return bool(Path(self.boundary).contains_point((omega, ac)))
+
+    def width_at(self, ac: float) -> tuple[float, float] | None:
+        """(Ω_left, Ω_right) where the level φac cuts the boundary (None if it does not)."""
+        if not self.found:
+            return None
+        b = self.boundary
+        cuts = []
+        for i in range(len(b) - 1):
+            (u0, v0), (u1, v1) = b[i], b[i + 1]
+            if (v0 - ac) * (v1 - ac) <= 0 and v0 != v1:
+                cuts.append(u0 + (ac - v0) / (v1 - v0) * (u1 - u0))
+        if len(cuts) < 2:
+            return None
+        return float(min(cuts)), float(max(cuts))
+
+    def to_dict(self) -> dict:
+        return {
+            "mode": self.mode,
+            "k": self.k,
+            "tip": self.tip,
+            "kind": self.kind,
+            "threshold": self.threshold,
+            "boundary": self.boundary.tolist(),
+            "notes": self.notes,
+            "evaluations": self.evaluations,
+            "elapsed_s": self.elapsed_s,
+        }
+
+
+#: Tongues narrower than this fraction of their tip at φac_max are reported, not traced
+#: (the k = 3 tongues of a weakly modulated membrane: their width grows as φac³).
+MIN_WIDTH = 1e-3
+
+
+def trace_tongue(
+    g, tip, lo, hi, ac_max, *, mode=0, k=1, width=SEARCH_WIDTH, max_points=40, min_width=MIN_WIDTH
+):
+    """Trace the tongue of test function g (negative inside) growing from `tip`.
+
+    At φac_max: the minimum of g over Ω within ±`width` of the tip (the tongue's interior),
+    then the boundary on either side of it; each is continued down to the tip (no
+    damping: the tongue reaches φac = 0) or round the bottom of the tongue and up the other
+    side (damping: a threshold).  A tongue narrower than `min_width`·tip at φac_max is
+    returned as the triangle of its top points and tip, untraced.  Returns a `Tongue`.
+    """
+    t0 = time.perf_counter()
+    kind = "period doubling" if k % 2 else "fold"
+    bounds = (max(lo, tip * (1 - width)), min(hi, tip * (1 + width)))
+    top = ac_max
+    evaluations = lambda: getattr(g, "evaluations", 0)  # noqa: E731
+
+    def result(boundary, threshold, notes):
+        return Tongue(
+            mode,
+            k,
+            tip,
+            kind,
+            boundary,
+            threshold,
+            notes,
+            evaluations(),
+            time.perf_counter() - t0,
+        )
+
+    try:
+        r = minimize_scalar(
+            lambda om: g(om, top), bounds=bounds, method="bounded", options={"xatol": 1e-7 * tip}
+        )
+    except NumericalError as e:
+        return result(np.zeros((0, 2)), None, [f"no harmonic orbit at φac = {top:g}: {e}"])
+    if r.fun >= 0:
+        return result(
+            np.zeros((0, 2)),
+            None,
+            [f"no instability up to φac = {top:g} within ±{width:.0%} of the tip"],
+        )
+    center = r.x
+
+    def root(side, c=center, lv=top):
+        """The boundary at φac = lv on `side` of the interior point Ω = c."""
+        d = 1e-5 * tip
+        while True:
+            om = c + side * d
+            if not (bounds[0] <= om <= bounds[1]):
+                return None
+            if g(om, lv) > 0:
+                a, b = sorted((c, om))
+                return brentq(lambda u: g(u, lv), a, b, xtol=1e-10 * tip)
+            d *= 2
+
+    left, right = root(-1), root(+1)
+    if left is None or right is None:
+        return result(np.zeros((0, 2)), None, ["the tongue is wider than the search interval"])
+    if right - left < min_width * tip:
+        return result(
+            np.array([[tip, 0.0], [left, top], [right, top]]),
+            0.0,
+            [
+                f"narrower than {min_width:g}·tip (width {right - left:.3g} at φac = {top:g}): "
+                "shown as a wedge to its tip, not traced"
+            ],
+        )
+    # Ω scaled by the tongue's width at the top, so that both directions count alike
+    scale = (right - left, top)
+    floor = 1e-3 * top
+
+    def stop(u, v):
+        if v > top:
+            return "top"
+        if v < floor:
+            return "tip"
+        if not (lo <= u <= hi):
+            return "range"
+        return ""
+
+    def down(om, side, lv=top):
+        """Trace down from (Ω, lv); past a stall (another instability crossing the boundary
+        mixes the multipliers) start again lower, at the interior's edge there."""
+        pts, why = trace_curve(
+            g,
+            (om, lv),
+            (0.0, -1.0),
+            scale,
+            stop,
+            max_points=max_points,
+            failures=(NumericalError, ArithmeticError),
+        )
+        if why == "the trace stalled" and pts[-1, 1] > 0.2 * top:
+            lv2 = 0.8 * pts[-1, 1]
+            try:
+                r2 = minimize_scalar(
+                    lambda u: g(u, lv2),
+                    bounds=bounds,
+                    method="bounded",
+                    options={"xatol": 1e-7 * tip},
+                )
+                om2 = root(side, r2.x, lv2) if r2.fun < 0 else None
+            except (NumericalError, ArithmeticError, ValueError):
+                om2 = None
+            if om2 is not None:
+                rest, why = down(om2, side, lv2)
+                notes.append(f"a stall at φac = {pts[-1, 1]:.4g}; resumed at {lv2:.4g}")
+                pts = np.vstack([pts, rest])
+        return pts, why
+
+    notes = []
+    down_l, why_l = down(left, -1)
+    notes.append(f"left boundary: {why_l}")
+    if why_l == "top":  # round the bottom and up the other side: one closed curve
+        boundary = down_l
+    else:
+        down_r, why_r = down(right, +1)
+        notes.append(f"right boundary: {why_r}")
+        # a trace that stalls low down is where the two boundaries close in on the tip
+        closes = all(
+            w == "tip" or d[-1, 1] < 0.25 * top for w, d in ((why_l, down_l), (why_r, down_r))
+        )
+        if not closes:
+            notes.append("the boundaries were not followed to the bottom of the tongue")
+        parts = ([[[tip, 0.0]]] if closes else []) + [down_l[::-1], down_r]
+        boundary = np.vstack(parts)
+    boundary = _clip_top(boundary, top)
+    thr = float(boundary[:, 1].min())
+    return result(boundary, 0.0 if thr <= floor else thr, notes)
+
+
+def _clip_top(b, top):
+    """Replace points above `top` by the crossing of the segment with φac = top."""
+    out = []
+    for i, p in enumerate(b):
+        if p[1] <= top:
+            out.append(p)
+            continue
+        for j in (i - 1, i + 1):
+            if 0 <= j < len(b) and b[j][1] <= top:
+                q = b[j]
+                s = (top - q[1]) / (p[1] - q[1])
+                out.append(q + s * (p - q))
+    return np.array(out) if out else np.zeros((0, 2))
+
+
+@dataclass(frozen=True, eq=False)
+class StabilityChart(SummaryHTML):
+    """The Arnold tongues of the membrane's harmonic response in the (Ω, φac) plane.
+
+    Ω is the AC frequency (normalised); φac the AC amplitude (normalised like φdc).
+    """
+
+    tongues: list
+    omega_range: tuple
+    ac_max: float
+    natural_frequencies: np.ndarray = field(repr=False)
+    pressure: float = 0.0
+    dc: float = 0.0
+    conservative: bool = True
+    stats: dict = field(default_factory=dict, repr=False)
+
+    def regions_at(self, omega: float, ac: float) -> list:
+        """The tongues (mode, k) that contain (Ω, φac)."""
+        return [(t.mode, t.k) for t in self.tongues if t.contains(omega, ac)]
+
+    def tongue(self, mode: int, k: int = 1) -> Tongue:
+        for t in self.tongues:
+            if t.mode == mode and t.k == k:
+                return t
+        raise KeyError(f"no tongue for mode {mode}, k = {k} in the chart")
+
+    def _summary_fields(self) -> dict:
+        return {
+            "tongues": len(self.tongues),
+            "found": sum(t.found for t in self.tongues),
+            "omega range": self.omega_range,
+            "ac max": self.ac_max,
+            "conservative": self.conservative,
+        }
+
+    def to_dict(self) -> dict:
+        return {
+            "omega_range": list(self.omega_range),
+            "ac_max": self.ac_max,
+            "pressure": self.pressure,
+            "dc": self.dc,
+            "conservative": self.conservative,
+            "natural_frequencies": self.natural_frequencies.tolist(),
+            "tongues": [t.to_dict() for t in self.tongues],
+            "stats": self.stats,
+        }
+
+    def to_xarray(self):
+        import xarray as xr
+
+        rows = [(i, *p) for i, t in enumerate(self.tongues) for p in t.boundary]
+        arr = np.array(rows) if rows else np.zeros((0, 3))
+        return xr.Dataset(
+            {
+                "omega": ("point", arr[:, 1]),
+                "ac": ("point", arr[:, 2]),
+                "tongue": ("point", arr[:, 0].astype(int)),
+                "tongue_mode": ("tongue_index", [t.mode for t in self.tongues]),
+                "tongue_k": ("tongue_index", [t.k for t in self.tongues]),
+                "tongue_tip": ("tongue_index", [t.tip for t in self.tongues]),
+            },
+            attrs={
+                "pressure": self.pressure,
+                "dc": self.dc,
+                "ac_max": self.ac_max,
+                "conservative": int(self.conservative),
+            },
+        )
+
+    def plot(self, ax=None, marks=None, omega_scale=1.0, ac_scale=1.0, units=("Ω", "φac")):
+        from ..plotting import plot_stability_chart
+
+        return plot_stability_chart(
+            self, ax=ax, marks=marks, omega_scale=omega_scale, ac_scale=ac_scale, units=units
+        )
+
+
+def _recipe(m: Membrane) -> tuple:
+    """A picklable description of a membrane with a built-in material."""
+    spec = m.material.name + "".join(
+        (":" if i == 0 else ",") + f"{k}={v!r}"
+        for i, (k, v) in enumerate(m.material.params.items())
+    )
+    return (m.prestretch, spec, m.electrode_mass, m.elements, m.order, m.quadrature)
+
+
+def _tongue_job(job):
+    from ..materials import material_by_name
+
+    recipe, pressure, dc, damping, n, k, tip, lo, hi, ac_max = job
+    lam, spec, me, ne, p, nq = recipe
+    membrane = Membrane(lam, material_by_name(spec), me, ne, p, nq)
+    g = MembraneFloquetTest(
+        membrane, pressure, dc, n, k, max(lo, tip * (1 - 2 * SEARCH_WIDTH)), damping
+    )
+    return trace_tongue(g, tip, lo, hi, ac_max, mode=n, k=k)
+
+
+def tongue_tips(natural, dc, lo, hi, modes=7, orders=(1, 3)):
+    """[(n, k, Ω_tip)]: AC frequencies where 2ω_n/k = Ω_e lies in [lo, hi]."""
+    f = 1.0 if dc != 0.0 else 0.5  # Ω = Ω_e, or Ω_e/2 when Φdc = 0
+    out = []
+    for n in range(1, min(modes, len(natural)) + 1):
+        for k in orders:
+            tip = 2 * natural[n - 1] / k * f
+            if lo < tip < hi:
+                out.append((n, k, float(tip)))
+    return sorted(out, key=lambda r: r[2])
+
+
+def stability_chart(
+    membrane: Membrane,
+    pressure: float,
+    dc: float,
+    omega_range: tuple,
+    ac_max: float,
+    *,
+    damping=None,
+    modes: int = 7,
+    orders=(1, 3),
+    workers: int | None = None,
+    progress: bool = False,
+) -> StabilityChart:
+    """The period-doubling tongues of modes 1…`modes`, orders k in `orders` (odd), whose
+    tips fall in `omega_range`, up to φac = `ac_max`.  Tongues run in parallel."""
+    from ..parallel import map_points
+
+    lo, hi = (check_finite("omega", w) for w in omega_range)
+    ac_max = check_finite("ac", ac_max)
+    if not 0 < lo < hi:
+        raise InputError(f"omega range must satisfy 0 < start < stop, got {lo:g}:{hi:g}")
+    if not ac_max > 0:
+        raise InputError(f"the ac range must end above 0, got {ac_max:g}")
+    if any(k % 2 == 0 or k < 1 for k in orders):
+        raise InputError(f"orders must be odd integers ≥ 1 (period doubling), got {orders!r}")
+    t0 = time.perf_counter()
+    pm = PeriodMap(membrane, pressure, dc, damping=damping, omega_min=lo)
+    tips = tongue_tips(pm.natural, dc, lo, hi, modes, orders)
+    recipe = _recipe(membrane)
+    jobs = [(recipe, pressure, dc, damping, n, k, tip, lo, hi, ac_max) for n, k, tip in tips]
+    tongues = map_points(_tongue_job, jobs, workers=workers, progress=progress, desc="tongues")
+    return StabilityChart(
+        tongues,
+        (lo, hi),
+        ac_max,
+        pm.natural,
+        float(pressure),
+        float(dc),
+        pm.conservative,
+        {
+            "elapsed_s": time.perf_counter() - t0,
+            "tongues": len(tongues),
+            "excitation_period_at_tip": [excitation_period(t[2], dc) for t in tips],
+        },
+    )
