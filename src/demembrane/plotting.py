@@ -247,3 +247,125 @@ def plot_fit(fit, ax=None, points: int = 60):
     ax.set_title(f"{names}; average error {100 * fit.average_error:.1f}%", fontsize="small")
     ax.legend(fontsize="x-small")
     return ax
+
+
+def plot_orbit(orbit, axes=None):
+    """A periodic orbit: apex height over one period (a), Floquet multipliers (b)."""
+    axes = _axes(axes, 2, figsize=(9, 3.6))
+    axes[0].plot(orbit.t, orbit.apex, lw=1.0)
+    axes[0].set_xlabel(r"$t\sqrt{\mu/\rho}/A$")
+    axes[0].set_ylabel(r"$z(0)/A$")
+    axes[0].set_title(
+        rf"$\Omega$ = {orbit.omega:.4g}, $\phi_{{ac}}$ = {orbit.ac:.3g}: {orbit.stability}",
+        loc="left",
+        fontsize="small",
+    )
+    th = np.linspace(0, 2 * np.pi, 400)
+    axes[1].plot(np.cos(th), np.sin(th), color="0.6", lw=0.8)
+    mu = orbit.multipliers
+    axes[1].plot(mu.real, mu.imag, "o", ms=3.5, mfc="none")
+    axes[1].set_aspect("equal")
+    axes[1].set_xlabel(r"Re $\mu$")
+    axes[1].set_ylabel(r"Im $\mu$")
+    axes[1].set_title(f"max |μ| = {orbit.max_modulus:.6f}", loc="left", fontsize="small")
+    return axes
+
+
+def plot_frequency_response(fr, ax=None, omega_scale=1.0, amplitude_scale=1.0, units=None):
+    """Amplitude against Ω along the continued curve: stable solid, unstable dashed;
+    folds and period doublings marked."""
+    ax = _axes(ax)
+    om, amp, st, br = fr.omega, fr.amplitude, fr.stable, fr.branch
+    for b in np.unique(br):
+        sel = np.flatnonzero(br == b)
+        for i0, i1 in zip(sel[:-1], sel[1:]):
+            ax.plot(
+                om[[i0, i1]] * omega_scale,
+                amp[[i0, i1]] * amplitude_scale,
+                color="tab:blue",
+                ls="-" if (st[i0] and st[i1]) else "--",
+                lw=1.2,
+            )
+    marks = {"fold": ("s", "tab:red"), "period doubling": ("^", "tab:green")}
+    for typ, (mk, c) in marks.items():
+        ev = [e for e in fr.events if e["type"] == typ]
+        if ev:
+            ax.plot(
+                [e["omega"] * omega_scale for e in ev],
+                [e["amplitude"] * amplitude_scale for e in ev],
+                mk,
+                color=c,
+                ms=5,
+                label=typ,
+                ls="none",
+            )
+    xl, yl = units or (r"$\Omega A\sqrt{\rho/\mu}$", "amplitude of $z(0)$ / A")
+    ax.set_xlabel(xl)
+    ax.set_ylabel(yl)
+    ax.plot([], [], color="tab:blue", ls="-", label="stable")
+    ax.plot([], [], color="tab:blue", ls="--", label="unstable")
+    ax.legend(fontsize="x-small")
+    if fr.conservative:
+        ax.set_title("no damping: stable = neutrally stable", loc="left", fontsize="small")
+    return ax
+
+
+def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1.0, units=None):
+    """Arnold tongues in the (Ω, φac) plane, each filled and labelled (n, k); `marks` is a
+    list of (Ω, φac, label) excitations to mark (normalised)."""
+    ax = _axes(ax, figsize=(8, 4))
+    colors = [
+        "tab:blue",
+        "tab:orange",
+        "tab:green",
+        "tab:red",
+        "tab:purple",
+        "tab:brown",
+        "tab:pink",
+    ]
+    for t in chart.tongues:
+        if not t.found:
+            continue
+        b = t.boundary
+        c = colors[(t.mode - 1) % len(colors)]
+        ax.fill(
+            b[:, 0] * omega_scale,
+            b[:, 1] * ac_scale,
+            color=c,
+            alpha=0.35 if t.k == 1 else 0.6,
+            lw=0.8,
+            ec=c,
+        )
+        ax.annotate(
+            f"{t.mode},{t.k}",
+            (t.tip * omega_scale, chart.ac_max * ac_scale),
+            ha="center",
+            va="bottom",
+            fontsize="x-small",
+            color=c,
+        )
+    for w in chart.natural_frequencies[:8]:
+        f = w * (1.0 if chart.dc != 0.0 else 0.5)
+        if chart.omega_range[0] <= f <= chart.omega_range[1]:
+            ax.axvline(f * omega_scale, color="0.7", lw=0.6, ls=":")
+    for om, a, label in marks or []:
+        ax.plot(om * omega_scale, a * ac_scale, "kx", ms=6)
+        ax.annotate(
+            label,
+            (om * omega_scale, a * ac_scale),
+            textcoords="offset points",
+            xytext=(3, 4),
+            fontsize="x-small",
+        )
+    ax.set_xlim(chart.omega_range[0] * omega_scale, chart.omega_range[1] * omega_scale)
+    ax.set_ylim(0, chart.ac_max * ac_scale * 1.08)
+    xl, yl = units or (r"$\Omega A\sqrt{\rho/\mu}$", r"$\phi_{ac}$")
+    ax.set_xlabel(xl)
+    ax.set_ylabel(yl)
+    ax.set_title(
+        "period-doubling tongues (mode n, order k) of the harmonic response"
+        + (" — no damping" if chart.conservative else ""),
+        loc="left",
+        fontsize="small",
+    )
+    return ax

@@ -406,7 +406,7 @@ class StabilityChart(SummaryHTML):
             },
         )
 
-    def plot(self, ax=None, marks=None, omega_scale=1.0, ac_scale=1.0, units=("Ω", "φac")):
+    def plot(self, ax=None, marks=None, omega_scale=1.0, ac_scale=1.0, units=None):
         from ..plotting import plot_stability_chart
 
         return plot_stability_chart(

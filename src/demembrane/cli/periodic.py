@@ -1,0 +1,424 @@
+"""Commands for periodic steady states: periodic (frequency response by continuation of
+periodic orbits, Floquet stability) and stability-chart (Arnold tongues)."""
+
+from __future__ import annotations
+
+import click
+
+from .app import _apply, check_out, echo_json, json_flag, main, out_option, with_case
+from .dynamics import _dissipation, _dissipation_objects
+
+KEYS = ("prestretch", "pressure", "voltage", "ac", "material", "electrode_mass")
+
+
+def orbit_options(f):
+    return _apply(
+        f,
+        [
+            click.option(
+                "--prestretch", type=float, default=3.0, show_default=True, help="λ0 = a/A (≥ 1)."
+            ),
+            click.option(
+                "--pressure", type=float, default=0.0, show_default=True, help="Static P = pA/(μH)."
+            ),
+            click.option(
+                "--voltage",
+                type=float,
+                default=0.0,
+                show_default=True,
+                help="DC voltage φdc (normalised).",
+            ),
+            click.option(
+                "--ac",
+                type=float,
+                default=0.0,
+                show_default=True,
+                help="AC amplitude φac (eq 24), same unit as --voltage.",
+            ),
+            click.option(
+                "--material",
+                default="neo-hookean",
+                show_default=True,
+                help="A built-in material, e.g. gent:jm=97.2.",
+            ),
+            click.option(
+                "--electrode-mass",
+                type=float,
+                default=0.0,
+                show_default=True,
+                help="mₑ: electrode mass per reference area over ρH.",
+            ),
+            click.option(
+                "--elements",
+                type=int,
+                default=None,
+                help="Elements of the dynamics mesh (default 5).",
+            ),
+            click.option(
+                "--order",
+                type=int,
+                default=None,
+                help="Element order of the dynamics mesh (default 4).",
+            ),
+            click.option(
+                "--damping-ratio",
+                type=float,
+                default=None,
+                help="Viscous damping ratio ζ of --damping-mode (0 ≤ ζ < 1); or "
+                "[damping] in a case.  Without damping the system is conservative.",
+            ),
+            click.option(
+                "--damping-mode",
+                type=int,
+                default=1,
+                show_default=True,
+                help="The mode whose damping ratio is given.",
+            ),
+            click.option(
+                "--damping-kind",
+                type=click.Choice(["stiffness", "mass", "rayleigh"]),
+                default="stiffness",
+                show_default=True,
+                help="C ∝ K₀, C ∝ M, or Rayleigh.",
+            ),
+            click.option(
+                "--plot",
+                "plot_path",
+                type=click.Path(dir_okay=False),
+                default=None,
+                help="Write a figure (.png, .pdf or .svg).",
+            ),
+        ],
+    )
+
+
+def _membrane(prestretch, material, electrode_mass, elements, order):
+    from ..analyses.response import dynamic_membrane
+    from ..materials import material_by_name
+
+    return dynamic_membrane(prestretch, material_by_name(material), electrode_mass, elements, order)
+
+
+def _damping(case, ratio, mode, kind):
+    damping, viscoelastic, _ = _dissipation(case, ratio, mode, kind, None)
+    if viscoelastic:
+        raise click.UsageError(
+            "periodic orbits take viscous damping only; the case's [viscoelastic] branches "
+            "add internal state that shooting does not carry (use respond or sweep)"
+        )
+    return _dissipation_objects(damping, None, None).get("damping")
+
+
+def _check_plot(path):
+    if path and not path.lower().endswith((".png", ".pdf", ".svg")):
+        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint="--plot")
+
+
+def _save(fig, path):
+    fig.savefig(path, dpi=130)
+    click.echo(f"figure written to {path}", err=True)
+
+
+def _range(name, text, n_parts):
+    """start:stop (n_parts 2) or start:stop:count (3) → floats (count as int)."""
+    parts = str(text).split(":")
+    if len(parts) != n_parts:
+        form = "start:stop" if n_parts == 2 else "start:stop:count (or one value)"
+        raise click.BadParameter(f"must be {form}, got {text!r}", param_hint=name)
+    try:
+        vals = [float(p) for p in parts[:2]]
+        if n_parts == 3:
+            vals.append(int(parts[2]))
+    except ValueError:
+        raise click.BadParameter(f"must be numbers, got {text!r}", param_hint=name) from None
+    return vals
+
+
+@main.command()
+@with_case(*KEYS)
+@orbit_options
+@click.option(
+    "--omega",
+    "omega_text",
+    default=None,
+    help="AC frequency Ω: one value (one orbit) or start:stop:count (continuation).",
+)
+@click.option(
+    "--frequency",
+    "frequency_text",
+    default=None,
+    help="With --case: AC frequency in Hz, one value or start:stop:count.",
+)
+@click.option(
+    "--periods",
+    type=int,
+    default=1,
+    show_default=True,
+    help="Orbit period in excitation periods (2: the subharmonic route).",
+)
+@click.option(
+    "--max-amplitude",
+    type=float,
+    default=1.0,
+    show_default=True,
+    help="End a branch where the apex amplitude passes this (units A).",
+)
+@json_flag
+@out_option
+def periodic(
+    prestretch,
+    pressure,
+    voltage,
+    ac,
+    material,
+    electrode_mass,
+    elements,
+    order,
+    damping_ratio,
+    damping_mode,
+    damping_kind,
+    plot_path,
+    omega_text,
+    frequency_text,
+    periods,
+    max_amplitude,
+    as_json,
+    out_path,
+    case,
+):
+    """Periodic response by shooting, with its Floquet multipliers.
+
+    One Ω: the periodic orbit, its stability and multipliers.  start:stop:count: the
+    frequency-response curve by continuation of periodic orbits in Ω (folds, period
+    doubling, jumps of an up/down sweep), with amplitude, stability and the leading
+    multipliers per point.  Without damping the system is conservative and stability is at
+    best neutral (all multipliers on the unit circle).
+    """
+    from ..analyses.frequency_response import frequency_response
+    from ..analyses.periodic import periodic_orbit
+
+    check_out(out_path)
+    _check_plot(plot_path)
+    text = frequency_text if case is not None else omega_text
+    if case is not None and omega_text is not None:
+        raise click.UsageError("with --case give --frequency in Hz")
+    if case is None and frequency_text is not None:
+        raise click.UsageError("--frequency (Hz) needs --case; without it use --omega")
+    if text is None:
+        raise click.UsageError("give --omega (or --frequency with --case)")
+    conv = case.scales.to_omega_from_hz if case is not None else float
+    m = _membrane(prestretch, material, electrode_mass, elements, order)
+    damping = _damping(case, damping_ratio, damping_mode, damping_kind)
+    if ":" not in str(text):
+        try:
+            om = float(conv(float(text)))
+        except ValueError:
+            raise click.BadParameter(
+                f"must be a number, got {text!r}", param_hint="--omega"
+            ) from None
+        o = periodic_orbit(m, pressure, voltage, ac, om, periods=periods, damping=damping)
+        d = o.to_dict(multipliers=None if out_path else 8)
+        if case is not None:
+            d["frequency_hz"] = float(case.scales.to_hz(om))
+            d["amplitude_m"] = o.amplitude * case.scales.length
+        if out_path:
+            from .app import write_out
+
+            write_out(out_path, o.to_xarray(), d)
+        if plot_path:
+            import matplotlib
+
+            matplotlib.use("Agg")
+            _save(o.plot()[0].figure, plot_path)
+        if as_json:
+            echo_json(d)
+            return
+        click.echo(
+            f"Ω {om:g}: amplitude {o.amplitude:.6g} A, {o.stability}, max |μ| "
+            f"{o.max_modulus:.6f}; {o.iterations} Newton steps in {o.elapsed_s:.3f} s"
+        )
+        return
+    lo, hi, count = _range("--omega", text, 3)
+    fr = frequency_response(
+        m,
+        pressure,
+        voltage,
+        ac,
+        float(conv(lo)),
+        float(conv(hi)),
+        count,
+        damping=damping,
+        periods=periods,
+        max_amplitude=max_amplitude,
+    )
+    d = fr.to_dict()
+    if case is not None:
+        for p in d["points"]:
+            p["frequency_hz"] = float(case.scales.to_hz(p["omega"]))
+            p["amplitude_m"] = p["amplitude"] * case.scales.length
+        d["case"] = case.name
+    if out_path:
+        from .app import write_out
+
+        write_out(out_path, fr.to_xarray(), d)
+    if plot_path:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        _save(fr.plot().figure, plot_path)
+    if as_json:
+        echo_json(d)
+        return
+    click.echo(f"{'omega':>9} {'amplitude':>10} {'max|mu|':>9}  stability")
+    for o in fr.orbits:
+        click.echo(f"{o.omega:>9.5f} {o.amplitude:>10.5f} {o.max_modulus:>9.5f}  {o.stability}")
+    for e in fr.events:
+        click.echo(f"{e['type']} at Ω ≈ {e['omega']:.5g} (amplitude {e['amplitude']:.4g})")
+    for note in fr.notes:
+        click.echo("note: " + note)
+    click.echo(f"({len(fr.orbits)} orbits in {fr.stats['elapsed_s']:.2f} s)")
+
+
+@main.command("stability-chart")
+@with_case(*KEYS)
+@orbit_options
+@click.option(
+    "--omega",
+    "omega_text",
+    default="0.5:12",
+    show_default=True,
+    help="AC frequency range start:stop (normalised).",
+)
+@click.option(
+    "--frequency",
+    "frequency_text",
+    default=None,
+    help="With --case: AC frequency range in Hz, start:stop.",
+)
+@click.option(
+    "--ac-range",
+    "ac_text",
+    default="0:0.05",
+    show_default=True,
+    help="φac range 0:max (normalised); with --case in kV.",
+)
+@click.option("--modes", type=int, default=7, show_default=True, help="Tongues of modes 1…n.")
+@click.option(
+    "--orders",
+    default="1,3",
+    show_default=True,
+    help="Tongue orders k (odd: period doubling), a comma list.",
+)
+@click.option(
+    "--workers", type=int, default=None, help="Local worker processes (default: every core)."
+)
+@json_flag
+@out_option
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+def stability_chart(
+    prestretch,
+    pressure,
+    voltage,
+    ac,
+    material,
+    electrode_mass,
+    elements,
+    order,
+    damping_ratio,
+    damping_mode,
+    damping_kind,
+    plot_path,
+    omega_text,
+    frequency_text,
+    ac_text,
+    modes,
+    orders,
+    workers,
+    as_json,
+    out_path,
+    quiet,
+    case,
+):
+    """Arnold tongues: where the harmonic response loses stability by period doubling.
+
+    The tongues grow from Ω_e ≈ 2ω_n/k (Ω_e = Ω, or 2Ω when φdc = 0); each is traced by
+    continuation of its boundary, not by sampling a grid.  Inside the principal tongue
+    (k = 1) a subharmonic response grows (the paper's Fig. 11d).
+    """
+    from ..analyses.stability_chart import stability_chart as run
+
+    check_out(out_path)
+    _check_plot(plot_path)
+    if case is not None and frequency_text is None:
+        raise click.UsageError("with --case give --frequency LO:HI in Hz")
+    text = frequency_text if case is not None else omega_text
+    lo, hi = _range("--frequency" if case is not None else "--omega", text, 2)
+    a0, a1 = _range("--ac-range", ac_text, 2)
+    if a0 != 0:
+        raise click.BadParameter(f"must start at 0, got {ac_text!r}", param_hint="--ac-range")
+    try:
+        ks = tuple(int(k) for k in orders.split(","))
+    except ValueError:
+        raise click.BadParameter(
+            f"must be integers, got {orders!r}", param_hint="--orders"
+        ) from None
+    if workers is not None and workers < 1:
+        raise click.BadParameter(f"must be ≥ 1, got {workers}", param_hint="--workers")
+    if modes < 1:
+        raise click.BadParameter(f"must be ≥ 1, got {modes}", param_hint="--modes")
+    if case is not None:
+        s = case.scales
+        lo, hi = float(s.to_omega_from_hz(lo)), float(s.to_omega_from_hz(hi))
+        a1 = float(s.to_voltage(a1 * 1e3))
+    m = _membrane(prestretch, material, electrode_mass, elements, order)
+    damping = _damping(case, damping_ratio, damping_mode, damping_kind)
+    ch = run(
+        m,
+        pressure,
+        voltage,
+        (lo, hi),
+        a1,
+        damping=damping,
+        modes=modes,
+        orders=ks,
+        workers=workers,
+        progress=not quiet,
+    )
+    d = ch.to_dict()
+    if case is not None:
+        s = case.scales
+        d["case"] = case.name
+        d["units"] = {"frequency_hz": "Hz", "ac_kv": "kV"}
+        for t in d["tongues"]:
+            t["boundary_hz_kv"] = [
+                [float(s.to_hz(u)), float(s.from_voltage(v)) / 1e3] for u, v in t["boundary"]
+            ]
+            t["tip_hz"] = float(s.to_hz(t["tip"]))
+    if out_path:
+        from .app import write_out
+
+        write_out(out_path, ch.to_xarray(), d)
+    if plot_path:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        kw = {}
+        if case is not None:
+            s = case.scales
+            kw = {
+                "omega_scale": float(s.to_hz(1.0)),
+                "ac_scale": float(s.from_voltage(1.0)) / 1e3,
+                "units": ("AC frequency (Hz)", "AC amplitude (kV)"),
+            }
+        _save(ch.plot(**kw).figure, plot_path)
+    if as_json:
+        echo_json(d)
+        return
+    for t in ch.tongues:
+        w = t.width_at(0.5 * ch.ac_max)
+        span = f"Ω {w[0]:.4f}–{w[1]:.4f} at φac = {0.5 * ch.ac_max:.3g}" if w else "—"
+        click.echo(
+            f"mode {t.mode}, k = {t.k}: tip Ω = {t.tip:.4f}, threshold "
+            f"{t.threshold if t.threshold is not None else '—'}, {span}"
+        )
+    click.echo(f"({len(ch.tongues)} tongues in {ch.stats['elapsed_s']:.1f} s)")
