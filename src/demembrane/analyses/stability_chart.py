@@ -237,13 +237,17 @@ def trace_tongue(
     def root(side, c=center, lv=top):
         """The boundary at φac = lv on `side` of the interior point Ω = c."""
         d = 1e-5 * tip
+        edge = bounds[0] if side < 0 else bounds[1]
         while True:
             om = c + side * d
-            if not (bounds[0] <= om <= bounds[1]):
-                return None
+            last = not (bounds[0] <= om <= bounds[1])
+            if last:
+                om = edge
             if g(om, lv) > 0:
                 a, b = sorted((c, om))
                 return brentq(lambda u: g(u, lv), a, b, xtol=1e-10 * tip)
+            if last:
+                return None
             d *= 2
 
     left, right = root(-1), root(+1)
