@@ -338,16 +338,18 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
         )
         ax.annotate(
             f"{t.mode},{t.k}",
-            (t.tip * omega_scale, chart.ac_max * ac_scale),
+            (b[np.argmax(b[:, 1]), 0] * omega_scale, chart.ac_max * ac_scale),
             ha="center",
             va="bottom",
             fontsize="x-small",
             color=c,
         )
+    label = r"harmonic resonances $\Omega_e = \omega_n$"
     for w in chart.natural_frequencies[:8]:
         f = w * (1.0 if chart.dc != 0.0 else 0.5)
         if chart.omega_range[0] <= f <= chart.omega_range[1]:
-            ax.axvline(f * omega_scale, color="0.7", lw=0.6, ls=":")
+            ax.axvline(f * omega_scale, color="0.7", lw=0.6, ls=":", label=label)
+            label = None
     for om, a, label in marks or []:
         ax.plot(om * omega_scale, a * ac_scale, "kx", ms=6)
         ax.annotate(
@@ -358,6 +360,7 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
             fontsize="x-small",
         )
     ax.set_xlim(chart.omega_range[0] * omega_scale, chart.omega_range[1] * omega_scale)
+    ax.legend(fontsize="x-small", loc="lower right")
     ax.set_ylim(0, chart.ac_max * ac_scale * 1.08)
     xl, yl = units or (r"$\Omega A\sqrt{\rho/\mu}$", r"$\phi_{ac}$")
     ax.set_xlabel(xl)
