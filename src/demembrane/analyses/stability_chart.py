@@ -187,7 +187,7 @@ class Tongue:
 
 #: Tongues narrower than this fraction of their tip at φac_max are reported, not traced
 #: (the k = 3 tongues of a weakly modulated membrane: their width grows as φac³).
-MIN_WIDTH = 1e-3
+MIN_WIDTH = 2e-3
 
 
 def trace_tongue(
@@ -254,16 +254,25 @@ def trace_tongue(
     if left is None or right is None:
         return result(np.zeros((0, 2)), None, ["the tongue is wider than the search interval"])
     if right - left < min_width * tip:
+        # the small-amplitude laws: width ∝ φac^k, centre shift ∝ φac² (the mean of Φ²
+        # and the orbit's mean both grow as φac²)
+        s = np.linspace(0.0, 1.0, 21)
+        mid = tip + (0.5 * (left + right) - tip) * s**2
+        half = 0.5 * (right - left) * s**k
+        wedge = np.vstack(
+            [np.column_stack([mid - half, s * top]), np.column_stack([mid + half, s * top])[::-1]]
+        )
         return result(
-            np.array([[tip, 0.0], [left, top], [right, top]]),
+            wedge,
             0.0,
             [
                 f"narrower than {min_width:g}·tip (width {right - left:.3g} at φac = {top:g}): "
-                "shown as a wedge to its tip, not traced"
+                f"not traced; drawn from its top with width ∝ φac^{k} and lean ∝ φac²"
             ],
         )
-    # Ω scaled by the tongue's width at the top, so that both directions count alike
-    scale = (right - left, top)
+    # Ω scaled by the larger of the width at the top and the lean of the tongue from its
+    # tip, so that both directions count alike
+    scale = (max(right - left, abs(center - tip)), top)
     floor = 1e-3 * top
 
     def stop(u, v):

@@ -619,3 +619,92 @@ def _respond_or_none(m, pressure, ac, omega, duration, settle, **kw):
 
 
 BUILDERS["fig13_damped"] = fig13_damped
+
+
+def chart_paper(quick=False):
+    """Beyond the paper (issue 9): the Arnold tongues of the paper's case, with the
+    excitations of Figs 10 (the sweep at φac = 0.01) and 11 (a–d) marked."""
+    plt = _plt()
+    from ..analyses.stability_chart import stability_chart
+
+    c = PAPER_CASE
+    m = dynamic_membrane(c["prestretch"])
+    ch = stability_chart(m, c["pressure"], c["voltage"], (0.5, 12.0), 0.05, progress=False)
+    w = ch.natural_frequencies
+    fig11 = {"a": w[0], "b": w[0] / 2, "c": w[2], "d": 2 * w[0]}
+    fig, ax = plt.subplots(figsize=(9, 4.2), constrained_layout=True)
+    ax.axhline(c["ac"], color="k", lw=0.6, ls="--")
+    ax.annotate(
+        "Fig. 10 sweep",
+        (10.8, c["ac"]),
+        textcoords="offset points",
+        xytext=(0, 3),
+        fontsize="x-small",
+    )
+    marks = [(om, c["ac"], f"11{tag}") for tag, om in fig11.items()]
+    ch.plot(ax=ax, marks=marks)
+    found = {
+        tag: {"omega": float(om), "in_tongues": ch.regions_at(om, c["ac"])}
+        for tag, om in fig11.items()
+    }
+    return FigureResult(
+        "chart_paper",
+        "Beyond the paper: parametric-resonance map of the paper's case",
+        fig,
+        ch.to_xarray(),
+        {
+            "fig11": found,
+            "tongues": [
+                {"mode": t.mode, "k": t.k, "tip": t.tip, "width_at_0.01": t.width_at(0.01)}
+                for t in ch.tongues
+            ],
+            "elapsed_s": ch.stats["elapsed_s"],
+        },
+    )
+
+
+def chart_vhb4905(quick=False):
+    """Beyond the paper (issue 9): the tongues of the VHB 4905 membrane (Φdc = 0) in Hz and
+    kV, with the Fig. 13 excitations (1.5 kV) marked."""
+    plt = _plt()
+    from ..analyses.stability_chart import stability_chart
+
+    vhb = load_case("vhb4905")
+    n, s = vhb.normalised(), vhb.scales
+    m = dynamic_membrane(n["prestretch"], electrode_mass=n["electrode_mass"])
+    lo, hi = (float(s.to_omega_from_hz(f)) for f in (10.0, 80.0))
+    ch = stability_chart(
+        m, n["pressure"], 0.0, (lo, hi), float(s.to_voltage(2000.0)), progress=False
+    )
+    hz, kv = float(s.to_hz(1.0)), float(s.from_voltage(1.0)) / 1e3
+    fig, ax = plt.subplots(figsize=(9, 4.2), constrained_layout=True)
+    marks = [(float(s.to_omega_from_hz(f)), n["ac"], f"13{tag}") for tag, (f, _) in FIG13.items()]
+    ch.plot(
+        ax=ax,
+        marks=marks,
+        omega_scale=hz,
+        ac_scale=kv,
+        units=("AC frequency (Hz)", "AC amplitude (kV)"),
+    )
+    found = {
+        tag: {
+            "ac_hz": f,
+            "paper": what,
+            "in_tongues": ch.regions_at(float(s.to_omega_from_hz(f)), n["ac"]),
+        }
+        for tag, (f, what) in FIG13.items()
+    }
+    ds = ch.to_xarray()
+    ds["frequency_hz"] = ds["omega"] * hz
+    ds["ac_kv"] = ds["ac"] * kv
+    return FigureResult(
+        "chart_vhb4905",
+        "Beyond the paper: parametric-resonance map of VHB 4905 (Hz, kV)",
+        fig,
+        ds,
+        {"fig13": found, "elapsed_s": ch.stats["elapsed_s"]},
+    )
+
+
+BUILDERS["chart_paper"] = chart_paper
+BUILDERS["chart_vhb4905"] = chart_vhb4905
