@@ -25,7 +25,7 @@ from .periodic import PeriodicOrbit, PeriodMap, _orbit_from, shoot
 
 #: The state change (RMS over the components of y, units A and A/time) that the arclength
 #: metric equates with a unit change of Ω.
-STATE_SCALE = 0.2
+STATE_SCALE = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -228,7 +228,8 @@ def _continue(pm, ac, y, om, direction, lo, hi, hmax, max_points, max_amplitude,
         Yp = np.concatenate([y, [om]]) + h * t
         Y = Yp.copy()
         ok = False
-        for _ in range(6):
+        its = 0
+        for its in range(6):  # noqa: B007  (its is read after the loop)
             yy, oo = Y[:n2], Y[n2]
             if oo <= 0:
                 break
@@ -246,7 +247,6 @@ def _continue(pm, ac, y, om, direction, lo, hi, hmax, max_points, max_amplitude,
             J[n2, :n2] = w**2 * t[:n2]
             J[n2, n2] = t[n2]
             Y = Y + np.linalg.solve(J, -R)
-            its = _ + 1
         if not ok:
             h *= 0.5
             if h < 1e-5 * hmax:
@@ -302,7 +302,7 @@ def frequency_response(
     t0 = time.perf_counter()
     pm = PeriodMap(membrane, pressure, dc, damping=damping, periods=periods, omega_min=lo)
     hmax = (hi - lo) / (count - 1)
-    max_points = max_points or 6 * count
+    max_points = max_points or 10 * count
     orbits, branch, tom, notes = [], [], [], []
     reached_top = False
     for b, (om0, direction) in enumerate(((lo, 1.0), (hi, -1.0))):
