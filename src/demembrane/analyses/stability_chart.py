@@ -98,24 +98,24 @@ def _modes(pm):
 
 
 class MathieuTest:
-    """g(Ω, a) for q̈ + 2ζq̇ + (1 + a cos Ωt) q = 0 (the single-mode reduction, ω_n = 1).
+    """g(Ω, a) for the Mathieu equation q̈ + 2ζω_n q̇ + ω_n²(1 + h·a cos Ωt) q = 0.
 
-    In Mathieu's form x'' + (δ + ε cos τ) x = 0 (τ = Ωt): δ = 1/Ω², ε = a/Ω².  The
-    monodromy is integrated to 1e-12 (DOP853); g = 2 ± tr M for the ∓1 tongues (det M = 1
-    without damping).
+    With ω_n = h = 1, in Mathieu's form x'' + (δ + ε cos τ) x = 0 (τ = Ωt): δ = 1/Ω²,
+    ε = a/Ω².  The monodromy is integrated to 1e-12 (DOP853); g = (μ1 ∓ 1)(μ2 ∓ 1) =
+    1 ± tr M + det M for the ∓1 tongues (k odd / even).
     """
 
-    def __init__(self, k, zeta=0.0):
+    def __init__(self, k, zeta=0.0, omega_n=1.0, depth=1.0):
         self.target = -1.0 if k % 2 else 1.0
-        self.zeta = zeta
+        self.zeta, self.omega_n, self.depth = zeta, omega_n, depth
 
     def monodromy(self, omega, a):
-        z = self.zeta
+        z, w, h = self.zeta, self.omega_n, self.depth
 
         def rhs(t, y):
             q, qd, p, pd = y
-            c = 1.0 + a * np.cos(omega * t)
-            return [qd, -2 * z * qd - c * q, pd, -2 * z * pd - c * p]
+            c = w * w * (1.0 + h * a * np.cos(omega * t))
+            return [qd, -2 * z * w * qd - c * q, pd, -2 * z * w * pd - c * p]
 
         s = solve_ivp(rhs, (0, 2 * np.pi / omega), [1, 0, 0, 1], "DOP853", rtol=1e-12, atol=1e-14)
         y = s.y[:, -1]
@@ -124,6 +124,72 @@ class MathieuTest:
     def __call__(self, omega, a):
         mu = np.linalg.eigvals(self.monodromy(omega, a))
         return pair_test(mu, np.ones(2), self.target)
+
+
+@dataclass(frozen=True)
+class MathieuReduction:
+    """The single-mode reduction of the membrane about its static state (P, Φdc).
+
+    Mode n, mass-normalised ψ: q̈ + ω_n²(1 + h(φac) sin Ω_e t) q = 0, with the stiffness
+    modulation h = ψᵀ(∂K/∂s + ∂K/∂x·X_s)ψ/ω_n² · Δs, s = φ²: the direct part through the
+    dielectric term and the part from the harmonic orbit X_s = −(K − Ω_e²M)⁻¹ ∂f/∂s (at the
+    tip Ω_e = 2ω_n) it rides on.  Δs = 2Φdc·φac (the amplitude of Φ² at Ω), or φac²/2
+    when Φdc = 0 (at 2Ω).  `depth` is h per unit Δs.  The mean of Φ² also rises by
+    φac²/2, which moves ω_n² by `mean_depth`·ω_n² per unit s (the static X = −K⁻¹∂f/∂s):
+    first order in the modulation when Φdc = 0, second order otherwise.
+    """
+
+    mode: int
+    omega_n: float
+    depth: float
+    dc: float
+    mean_depth: float = 0.0
+
+    def modulation(self, ac: float) -> float:
+        ds = 2 * self.dc * ac if self.dc != 0.0 else 0.5 * ac * ac
+        return abs(self.depth * ds)
+
+    def principal_tongue(self, ac: float) -> tuple[float, float]:
+        """First-order boundaries (Ω_left, Ω_right) of the principal tongue, AC frequency:
+        Ω_e = 2ω_n(1 ∓ h/4) (Mathieu: δ = ¼ ± ε/2)."""
+        h = self.modulation(ac)
+        f = 1.0 if self.dc != 0.0 else 0.5
+        w = self.omega_n * np.sqrt(max(1.0 + self.mean_depth * 0.5 * ac * ac, 0.0))
+        return float(2 * w * (1 - h / 4) * f), float(2 * w * (1 + h / 4) * f)
+
+
+def single_mode_reduction(membrane: Membrane, pressure: float, dc: float, mode: int = 1):
+    """The `MathieuReduction` of `mode` (derivatives by central differences)."""
+    from scipy.linalg import eigh
+
+    from ..solvers import banded
+
+    m, u = membrane, membrane.bandwidth
+    x = PeriodMap(m, pressure, dc).static.x
+
+    def K(x, s):
+        return banded.to_dense(m.residual_and_tangent(x, pressure, np.sqrt(s))[1], u)
+
+    M = banded.to_dense(m.mass(), u)
+    s0 = dc * dc
+    e = 1e-4 * max(s0, 1e-2)  # a relative step in s = φ² (s0 ± e stays ≥ 0)
+    K0 = K(x, s0)
+    w2, Psi = eigh(K0, M)
+    psi, wn = Psi[:, mode - 1], float(np.sqrt(w2[mode - 1]))
+    lo = max(s0 - e, 0.0)
+    Ks = (K(x, s0 + e) - K(x, lo)) / (s0 + e - lo)
+    fs = (m.residual(x, pressure, np.sqrt(s0 + e)) - m.residual(x, pressure, np.sqrt(lo))) / (
+        s0 + e - lo
+    )
+    X = -np.linalg.solve(K0 - (2 * wn) ** 2 * M, fs)
+    h = 1e-6 / max(np.abs(X).max(), 1e-300)
+    DK = (K(x + h * X, s0) - K(x - h * X, s0)) / (2 * h)
+    depth = float(psi @ (Ks + DK) @ psi) / wn**2
+    X0 = -np.linalg.solve(K0, fs)
+    h0 = 1e-6 / max(np.abs(X0).max(), 1e-300)
+    DK0 = (K(x + h0 * X0, s0) - K(x - h0 * X0, s0)) / (2 * h0)
+    mean = float(psi @ (Ks + DK0) @ psi) / wn**2
+    return MathieuReduction(mode, wn, depth, float(dc), mean)
 
 
 @dataclass(frozen=True, eq=False)
