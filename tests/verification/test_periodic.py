@@ -118,15 +118,15 @@ def test_classify_multipliers():
 
 
 def test_events_locate_folds_and_period_doubling():
-    class O:  # the fields _events reads
+    class Orbit:  # the fields _events reads
         def __init__(self, om, amp, mu):
             self.omega, self.amplitude, self.multipliers = om, amp, np.array(mu, complex)
 
     orbits = [
-        O(1.0, 0.1, [0.5, -0.9]),
-        O(1.1, 0.2, [0.5, -1.1]),  # a multiplier crosses −1
-        O(1.2, 0.3, [0.5, -1.1]),
-        O(1.15, 0.4, [0.5, -1.1]),  # dΩ/ds changes sign between 1.2 and 1.15
+        Orbit(1.0, 0.1, [0.5, -0.9]),
+        Orbit(1.1, 0.2, [0.5, -1.1]),  # a multiplier crosses −1
+        Orbit(1.2, 0.3, [0.5, -1.1]),
+        Orbit(1.15, 0.4, [0.5, -1.1]),  # dΩ/ds changes sign between 1.2 and 1.15
     ]
     ev = _events(orbits, [1.0, 1.0, 1.0, -1.0], np.zeros(4, int))
     types = [e["type"] for e in ev]

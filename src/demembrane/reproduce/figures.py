@@ -629,7 +629,10 @@ def chart_paper(quick=False):
 
     c = PAPER_CASE
     m = dynamic_membrane(c["prestretch"])
-    ch = stability_chart(m, c["pressure"], c["voltage"], (0.5, 12.0), 0.05, progress=False)
+    # quick: the tongues of modes 1-3 only
+    ch = stability_chart(
+        m, c["pressure"], c["voltage"], (0.5, 12.0), 0.05, modes=3 if quick else 7, progress=False
+    )
     w = ch.natural_frequencies
     fig11 = {"a": w[0], "b": w[0] / 2, "c": w[2], "d": 2 * w[0]}
     fig, ax = plt.subplots(figsize=(9, 4.2), constrained_layout=True)

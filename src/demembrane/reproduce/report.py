@@ -126,6 +126,21 @@ def _rows(numbers, fit):
             "information",
         )
     )
+    for key, fig, tags in (("fig11", "chart_paper", "abcd"), ("fig13", "chart_vhb4905", "abcd")):
+        for tag in tags if fig in numbers else ():
+            inside = numbers[fig][key][tag]["in_tongues"]
+            want = [[1, 1]] if tag == "d" else []
+            got = [list(t) for t in inside]
+            rows.append(
+                (
+                    f"beyond the paper: Fig. {key[3:]}({tag}) in a period-doubling tongue",
+                    "mode 1, k = 1 (subharmonic)" if want else "none",
+                    ", ".join(f"mode {n}, k = {k}" for n, k in got) or "none",
+                    "",
+                    got == want,
+                    "consistent with the time integration's class",
+                )
+            )
     for tag, d in numbers.get("fig13_damped", {}).items():
         ratio = d["undamped_mm"] / d["viscoelastic_mm"]
         rows.append(
