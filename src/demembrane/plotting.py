@@ -360,7 +360,8 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
             fontsize="x-small",
         )
     ax.set_xlim(chart.omega_range[0] * omega_scale, chart.omega_range[1] * omega_scale)
-    ax.legend(fontsize="x-small", loc="lower right")
+    if label is None:  # a resonance line was drawn
+        ax.legend(fontsize="x-small", loc="lower right")
     ax.set_ylim(0, chart.ac_max * ac_scale * 1.08)
     xl, yl = units or (r"$\Omega A\sqrt{\rho/\mu}$", r"$\phi_{ac}$")
     ax.set_xlabel(xl)

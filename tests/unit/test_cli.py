@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -294,3 +295,105 @@ def test_damping_and_viscoelastic_from_the_cli():
     assert code == 2 and "damping ratio" in err
     code, _, err = run("respond", "--case", "vhb4905", "--set", "viscoelastic.preset=foo")
     assert code == 2 and "vhb-wang2016" in err
+
+
+# -- periodic orbits and stability charts (issue 9) ---------------------------------------
+
+PAPER = ["--pressure", "0.1", "--voltage", "0.1", "--ac", "0.01"]
+
+
+def test_periodic_orbit_json():
+    code, out, err = run("periodic", "--omega", "4.5569", *PAPER, "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["stability"] == "unstable (period doubling)" and d["conservative"] is True
+    mu = d["multipliers"][0]
+    assert mu[0] < -1 and abs(mu[1]) < 1e-9
+    assert d["residual"] < 1e-10 and d["amplitude"] > 0
+
+
+def test_periodic_continuation_json_and_outputs(tmp_path):
+    nc, png = tmp_path / "fr.nc", tmp_path / "fr.png"
+    code, out, err = run(
+        "periodic",
+        "--omega",
+        "2:3:12",
+        *PAPER,
+        "--damping-ratio",
+        "0.02",
+        "--json",
+        "--out",
+        str(nc),
+        "--plot",
+        str(png),
+    )
+    assert code == 0, err
+    d = json.loads(out)
+    pts = d["points"]
+    assert len(pts) >= 12 and all(p["stable"] for p in pts)
+    assert {"omega", "amplitude", "stability", "multipliers", "max_modulus"} <= set(pts[0])
+    assert all(p["max_modulus"] < 1 for p in pts)  # damped: every multiplier decays
+    assert d["bending"]["mode"] == 1 and d["conservative"] is False
+    import xarray as xr
+
+    with xr.open_dataset(nc, engine="h5netcdf") as ds:
+        assert ds.sizes["point"] == len(pts)
+    assert png.stat().st_size > 10_000
+
+
+def test_periodic_with_a_case_in_hz():
+    code, out, err = run("periodic", "--case", "vhb4905", "--frequency", "30", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert abs(d["frequency_hz"] - 30) < 1e-9 and d["amplitude_m"] > 0
+
+
+def test_stability_chart_json(tmp_path):
+    png = tmp_path / "chart.png"
+    code, out, err = run(
+        "stability-chart",
+        "--omega",
+        "4:5",
+        "--ac-range",
+        "0:0.02",
+        *PAPER[:4],
+        "--modes",
+        "1",
+        "--orders",
+        "1",
+        "--json",
+        "--quiet",
+        "--plot",
+        str(png),
+        "--workers",
+        "1",
+    )
+    assert code == 0, err
+    d = json.loads(out)
+    (t,) = d["tongues"]
+    assert t["mode"] == 1 and t["k"] == 1 and t["kind"] == "period doubling"
+    b = np.array(t["boundary"])
+    assert b[:, 1].max() <= 0.02 + 1e-12 and b[:, 1].min() == 0.0
+    assert b[:, 0].min() < t["tip"] < b[:, 0].max()
+    assert png.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["periodic"], "--omega"),
+        (["periodic", "--omega", "-1", "--ac", "0.01"], "omega"),
+        (["periodic", "--omega", "2:1"], "start:stop:count"),
+        (["periodic", "--omega", "1", "--ac", "-0.1"], "ac"),
+        (["periodic", "--omega", "1", "--periods", "0"], "periods"),
+        (["periodic", "--omega", "1", "--plot", "x.txt"], "--plot"),
+        (["periodic", "--case", "vhb4905", "--omega", "1"], "--frequency"),
+        (["stability-chart", "--ac-range", "0.01:0.05"], "must start at 0"),
+        (["stability-chart", "--omega", "5:1"], "omega"),
+        (["stability-chart", "--orders", "2"], "odd"),
+        (["stability-chart", "--modes", "0"], "--modes"),
+    ],
+)
+def test_bad_periodic_input_cli(args, needle):
+    code, _, err = run(*args)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and needle in err, err

@@ -302,7 +302,7 @@ def frequency_response(
     t0 = time.perf_counter()
     pm = PeriodMap(membrane, pressure, dc, damping=damping, periods=periods, omega_min=lo)
     hmax = (hi - lo) / (count - 1)
-    max_points = max_points or 10 * count
+    max_points = max_points or 5 * count
     orbits, branch, tom, notes = [], [], [], []
     reached_top = False
     for b, (om0, direction) in enumerate(((lo, 1.0), (hi, -1.0))):
