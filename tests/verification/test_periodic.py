@@ -109,6 +109,25 @@ def test_period_doubling_at_twice_the_first_frequency(mem):
     assert np.min(np.abs(o.multipliers - 1 / mu)) < 1e-9
 
 
+def test_subharmonic_orbit_inside_the_principal_tongue(mem):
+    # ζ = 0.002 leaves the tongue's threshold (φac ≈ 4ζ/h ≈ 0.004) below φac = 0.01: the
+    # harmonic orbit is unstable and the response settles on an orbit of period 2T_e
+    w1 = PeriodMap(mem, P, DC).natural[0]
+    d = Damping(0.002)
+    h = periodic_orbit(mem, P, DC, AC, 2 * w1, damping=d)
+    assert h.loss == "period doubling"
+    s = periodic_orbit(
+        mem, P, DC, AC, 2 * w1, periods=2, damping=d, guess="integrate", settle_periods=1000
+    )
+    assert s.periods == 2 and s.stable and not s.notes  # a genuine period-2 orbit
+    z = s.apex[:-1] - s.apex[:-1].mean()
+    spec = np.abs(np.fft.rfft(z))
+    assert np.argmax(spec) == 1  # its dominant frequency is Ω/2: the subharmonic response
+    # asked for period 2 from the static state, Newton finds the harmonic orbit, and says so
+    o = periodic_orbit(mem, P, DC, AC, 2 * w1, periods=2, damping=d)
+    assert o.periods == 1 and o.notes and o.loss == "period doubling"
+
+
 def test_classify_multipliers():
     assert classify_multipliers(np.array([0.5, 0.9j, -0.9j])) == (True, "")
     assert classify_multipliers(np.array([1.2, 1 / 1.2])) == (False, "fold")

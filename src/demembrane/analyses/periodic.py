@@ -91,8 +91,9 @@ class PeriodMap:
         self.static = solve_equilibrium(m, pressure, dc)
         xs = self.static.x
         dt_stable, self.omega_max = stable_time_step(m, xs, pressure, dc, cfl)
-        T = self.periods * excitation_period(omega_min, self.dc)
-        self.steps = int(steps) if steps else int(np.ceil(T / dt_stable))
+        # a whole number of steps per excitation period, so the map of one period is part of it
+        Te = excitation_period(omega_min, self.dc)
+        self.steps = int(steps) if steps else self.periods * int(np.ceil(Te / dt_stable))
         if self.steps < 1:
             raise InputError(f"steps must be ≥ 1, got {steps!r}")
         self.n = m.n_dof
@@ -244,6 +245,7 @@ class PeriodicOrbit(SummaryHTML):
     apex: np.ndarray = field(default=None, repr=False)
     eigenvectors: np.ndarray = field(default=None, repr=False)
     elapsed_s: float = 0.0
+    notes: tuple = ()
 
     @property
     def max_modulus(self) -> float:
@@ -276,6 +278,7 @@ class PeriodicOrbit(SummaryHTML):
             "multipliers": [[float(c.real), float(c.imag)] for c in mu],
             "iterations": self.iterations,
             "residual": self.residual,
+            "notes": list(self.notes),
         }
 
     def to_xarray(self):
@@ -379,11 +382,16 @@ def periodic_orbit(
     guess=None,
     steps: int | None = None,
     tol: float = 1e-10,
+    settle_periods: int = 400,
 ) -> PeriodicOrbit:
     """The periodic response of period `periods`·T_e to P and Φdc + Φac sin Ωt, by shooting.
 
-    From the static state (or `guess`, a state (x, v)), Newton on the period map; if that
-    fails, the orbit is continued in Φac from 0.  Raises NumericalError if no orbit is found.
+    `guess`: None (the static state; if Newton fails there, the orbit is continued in Φac
+    from 0), a state (x, v) at t = 0, or "integrate": the state after `settle_periods`
+    excitation periods of time integration from rest, with the same time step — the way to
+    reach an attracting subharmonic orbit (``periods=2`` inside a period-doubling tongue,
+    with damping).  Raises NumericalError if no orbit is found.  A ``periods ≥ 2`` result
+    that is in fact T_e-periodic (the harmonic orbit) says so in `notes`.
     """
     ac = check_finite("ac", ac)
     omega = check_finite("omega", omega)
@@ -395,6 +403,10 @@ def periodic_orbit(
     pm = PeriodMap(
         membrane, pressure, dc, damping=damping, periods=periods, omega_min=omega, steps=steps
     )
+    if isinstance(guess, str):
+        if guess != "integrate":
+            raise InputError(f"guess must be a state or 'integrate', got {guess!r}")
+        guess = _settled_state(pm, omega, ac, settle_periods)
     try:
         y, mon, it, res = shoot(pm, omega, ac, guess, tol)
     except NumericalError:
@@ -404,4 +416,32 @@ def periodic_orbit(
         for a in np.linspace(0, ac, 9)[1:]:  # continue in φac from the static state
             y, mon, k, res = shoot(pm, omega, a, y, tol)
             it += k
-    return _orbit_from(pm, y, omega, ac, mon, it, res, time.perf_counter() - t0)
+    notes = ()
+    if pm.periods > 1:
+        one = PeriodMap(
+            membrane, pressure, dc, damping=damping, omega_min=omega, steps=pm.steps // pm.periods
+        )
+        yT, mon1 = one(y, omega, ac)
+        if np.linalg.norm(yT - y) <= 1e-6 * (1 + np.linalg.norm(y)):
+            # the harmonic orbit: over k periods a period-doubling multiplier μ would read
+            # μ^k, so it is returned with the multipliers of one excitation period
+            pm, mon = one, mon1
+            notes = (
+                f"asked for period {periods}·T_e, found the harmonic orbit (period T_e); for a "
+                "subharmonic one inside a period-doubling tongue start from a settled run "
+                "(guess='integrate', or --settle-periods) with damping",
+            )
+    orbit = _orbit_from(pm, y, omega, ac, mon, it, res, time.perf_counter() - t0)
+    object.__setattr__(orbit, "notes", notes)
+    return orbit
+
+
+def _settled_state(pm, omega, ac, settle_periods):
+    """(x, v) after about `settle_periods` excitation periods from rest: the period map
+    itself, iterated (the same discrete dynamics and step)."""
+    if not (isinstance(settle_periods, (int, np.integer)) and settle_periods >= 1):
+        raise InputError(f"settle_periods must be an integer ≥ 1, got {settle_periods!r}")
+    y = pm.static_state()
+    for _ in range(max(1, settle_periods // pm.periods)):
+        y = pm(y, omega, ac, tangent=False)[0]
+    return y

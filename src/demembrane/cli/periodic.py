@@ -157,6 +157,13 @@ def _range(name, text, n_parts):
     help="Orbit period in excitation periods (2: the subharmonic route).",
 )
 @click.option(
+    "--settle-periods",
+    type=int,
+    default=None,
+    help="One Ω: start Newton from the state after this many excitation periods of time "
+    "integration from rest (to reach an attracting subharmonic orbit, with --periods 2).",
+)
+@click.option(
     "--max-amplitude",
     type=float,
     default=1.0,
@@ -181,6 +188,7 @@ def periodic(
     omega_text,
     frequency_text,
     periods,
+    settle_periods,
     max_amplitude,
     as_json,
     out_path,
@@ -216,7 +224,12 @@ def periodic(
             raise click.BadParameter(
                 f"must be a number, got {text!r}", param_hint="--omega"
             ) from None
-        o = periodic_orbit(m, pressure, voltage, ac, om, periods=periods, damping=damping)
+        if settle_periods is not None and settle_periods < 1:
+            raise click.BadParameter(
+                f"must be ≥ 1, got {settle_periods}", param_hint="--settle-periods"
+            )
+        kw = {"guess": "integrate", "settle_periods": settle_periods} if settle_periods else {}
+        o = periodic_orbit(m, pressure, voltage, ac, om, periods=periods, damping=damping, **kw)
         d = o.to_dict(multipliers=None if out_path else 8)
         if case is not None:
             d["frequency_hz"] = float(case.scales.to_hz(om))
@@ -237,6 +250,8 @@ def periodic(
             f"Ω {om:g}: amplitude {o.amplitude:.6g} A, {o.stability}, max |μ| "
             f"{o.max_modulus:.6f}; {o.iterations} Newton steps in {o.elapsed_s:.3f} s"
         )
+        for note in o.notes:
+            click.echo("note: " + note)
         return
     lo, hi, count = _range("--omega", text, 3)
     fr = frequency_response(
