@@ -503,6 +503,16 @@ def _recipe(m: Membrane) -> tuple:
 
 
 def _tongue_job(job):
+    """One tongue, in a worker process.  BLAS runs single-threaded there: the products are
+    small (2n × n), and a threaded BLAS in every worker oversubscribes the cores (measured:
+    the paper's map took 2.4 times as long)."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        return _tongue(job)
+
+
+def _tongue(job):
     from ..materials import material_by_name
 
     recipe, pressure, dc, damping, n, k, tip, lo, hi, ac_max = job
