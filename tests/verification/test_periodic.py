@@ -257,3 +257,19 @@ def test_subharmonic_region_contains_twice_the_first_frequency(mem, principal):
     assert respond(mem, P, DC, AC, 2 * w1, 300.0).response == "subharmonic"
     # ... and not beside the tongue
     assert respond(mem, P, DC, AC, outside, 300.0).response != "subharmonic"
+
+
+def test_damped_tongue_has_the_threshold_of_its_reduction(mem):
+    # with damping ζ the principal tongue lifts off the axis: q̈ + 2ζωq̇ + ω²(1 + h cos)q
+    # is unstable only for h > 4ζ (to first order), i.e. φac > 4ζ/|h per unit φac|
+    z = 0.002
+    red = single_mode_reduction(mem, P, DC, 1)
+    tip = 2 * red.omega_n
+    g = MembraneFloquetTest(mem, P, DC, 1, 1, 0.8 * tip, Damping(z))
+    t = trace_tongue(g, tip, 0.5, 12.0, 0.02, mode=1, k=1)
+    assert "left boundary: top" in t.notes  # traced round the bottom in one piece
+    want = 4 * z / red.modulation(1.0)
+    # first order in h and ζ: the neglected terms are O(ζ) relative (0.2% here)
+    assert abs(t.threshold / want - 1) < 0.01
+    tm = trace_tongue(MathieuTest(1, zeta=z), 2.0, 0.5, 3.0, 0.05, k=1)
+    assert abs(tm.threshold / (4 * z) - 1) < 0.01

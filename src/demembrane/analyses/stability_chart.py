@@ -397,8 +397,24 @@ def trace_tongue(
         parts = ([[[tip, 0.0]]] if closes else []) + [down_l[::-1], down_r]
         boundary = np.vstack(parts)
     boundary = _clip_top(boundary, top)
-    thr = float(boundary[:, 1].min())
-    return result(boundary, 0.0 if thr <= floor else thr, notes)
+    return result(boundary, _threshold(boundary, floor), notes)
+
+
+def _threshold(b, floor):
+    """The lowest φac of the boundary: 0 if it reaches the floor (the tip), else the vertex
+    of the parabola φac(Ω) through the lowest traced point and its two neighbours (the
+    bottom of a damped tongue lies between traced points)."""
+    i = int(np.argmin(b[:, 1]))
+    low = float(b[i, 1])
+    if low <= floor:
+        return 0.0
+    if 0 < i < len(b) - 1:
+        u, v = b[i - 1 : i + 2, 0], b[i - 1 : i + 2, 1]
+        if len(set(u)) == 3:
+            c2, c1, c0 = np.polyfit(u, v, 2)
+            if c2 > 0:
+                return float(min(low, c0 - c1 * c1 / (4 * c2)))
+    return low
 
 
 def _clip_top(b, top):
