@@ -29,13 +29,6 @@ def orbit_options(f):
                 help="DC voltage φdc (normalised).",
             ),
             click.option(
-                "--ac",
-                type=float,
-                default=0.0,
-                show_default=True,
-                help="AC amplitude φac (eq 24), same unit as --voltage.",
-            ),
-            click.option(
                 "--material",
                 default="neo-hookean",
                 show_default=True,
@@ -137,6 +130,13 @@ def _range(name, text, n_parts):
 @main.command()
 @with_case(*KEYS)
 @orbit_options
+@click.option(
+    "--ac",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="AC amplitude φac (eq 24), same unit as --voltage.",
+)
 @click.option(
     "--omega",
     "omega_text",
@@ -295,7 +295,7 @@ def periodic(
 
 
 @main.command("stability-chart")
-@with_case(*KEYS)
+@with_case(*(k for k in KEYS if k != "ac"))
 @orbit_options
 @click.option(
     "--omega",
@@ -311,7 +311,7 @@ def periodic(
     help="With --case: AC frequency range in Hz, start:stop.",
 )
 @click.option(
-    "--ac-range",
+    "--ac",
     "ac_text",
     default="0:0.05",
     show_default=True,
@@ -334,7 +334,6 @@ def stability_chart(
     prestretch,
     pressure,
     voltage,
-    ac,
     material,
     electrode_mass,
     elements,
@@ -368,9 +367,9 @@ def stability_chart(
         raise click.UsageError("with --case give --frequency LO:HI in Hz")
     text = frequency_text if case is not None else omega_text
     lo, hi = _range("--frequency" if case is not None else "--omega", text, 2)
-    a0, a1 = _range("--ac-range", ac_text, 2)
+    a0, a1 = _range("--ac", ac_text, 2)
     if a0 != 0:
-        raise click.BadParameter(f"must start at 0, got {ac_text!r}", param_hint="--ac-range")
+        raise click.BadParameter(f"must start at 0, got {ac_text!r}", param_hint="--ac")
     try:
         ks = tuple(int(k) for k in orders.split(","))
     except ValueError:
@@ -404,6 +403,8 @@ def stability_chart(
         s = case.scales
         d["case"] = case.name
         d["units"] = {"frequency_hz": "Hz", "ac_kv": "kV"}
+        d["frequency_range_hz"] = [float(s.to_hz(w)) for w in (lo, hi)]
+        d["ac_max_kv"] = float(s.from_voltage(a1)) / 1e3
         for t in d["tongues"]:
             t["boundary_hz_kv"] = [
                 [float(s.to_hz(u)), float(s.from_voltage(v)) / 1e3] for u, v in t["boundary"]
