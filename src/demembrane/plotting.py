@@ -286,6 +286,19 @@ def plot_frequency_response(fr, ax=None, omega_scale=1.0, amplitude_scale=1.0, u
                 ls="-" if (st[i0] and st[i1]) else "--",
                 lw=1.2,
             )
+    bb, bend = fr.backbone, fr.bending()
+    if bb is not None and bend and bend.get("from") == "backbone" and bb.omega.size:
+        # the free-oscillation frequency as an AC frequency: Ω_e = ω/order, Ω = Ω_e/2 if φdc = 0
+        f = (0.5 if fr.stats.get("dc", 1.0) == 0.0 else 1.0) / bend["order"]
+        keep = bb.amplitude <= 1.05 * amp.max()
+        ax.plot(
+            bb.omega[keep] * f * omega_scale,
+            bb.amplitude[keep] * amplitude_scale,
+            color="0.5",
+            ls=":",
+            lw=1.2,
+            label=f"backbone, mode {bb.mode}",
+        )
     marks = {"fold": ("s", "tab:red"), "period doubling": ("^", "tab:green")}
     for typ, (mk, c) in marks.items():
         ev = [e for e in fr.events if e["type"] == typ]

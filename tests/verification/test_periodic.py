@@ -273,3 +273,33 @@ def test_damped_tongue_has_the_threshold_of_its_reduction(mem):
     assert abs(t.threshold / want - 1) < 0.01
     tm = trace_tongue(MathieuTest(1, zeta=z), 2.0, 0.5, 3.0, 0.05, k=1)
     assert abs(tm.threshold / (4 * z) - 1) < 0.01
+
+
+def test_backbone_against_free_vibration(mem):
+    from demembrane.analyses.backbone import backbone
+    from demembrane.analyses.response import dominant_frequency
+
+    b = backbone(mem, P, DC, 1, 0.4, 4)
+    wn = b.natural_frequency
+    pm = PeriodMap(mem, P, DC, omega_min=0.8 * wn)
+    dt = 2 * np.pi / b.omega[0] / pm.steps
+    # small amplitude: the linear frequency, shifted by velocity Verlet's (ω dt)²/24
+    assert abs(b.omega[0] / wn - 1) < 1.5 * (wn * dt) ** 2 / 24
+    # the largest orbit, released and left to vibrate freely for 40 periods: its dominant
+    # frequency is the backbone's (the FFT peak fit resolves ~1e-4 of 2π/duration)
+    from demembrane.analyses.response import Loads, integrate
+
+    T = 2 * np.pi / b.omega[-1]
+    x0 = pm.static.x + b.modal[-1] * _mode_shape(mem, pm)
+    tr = integrate(mem, Loads.constant(P, DC), 40 * T, initial=x0, dt=dt)
+    assert abs(dominant_frequency(tr.t, tr.apex_height) / b.omega[-1] - 1) < 2e-3
+    assert b.bending in ("nearly linear", "hardening", "softening")
+
+
+def _mode_shape(mem, pm):
+    from scipy.linalg import eigh
+
+    from demembrane.solvers import banded
+
+    K0 = banded.to_dense(mem.residual_and_tangent(pm.static.x, P, DC)[1], mem.bandwidth)
+    return eigh(K0, pm._M)[1][:, 0]

@@ -49,6 +49,7 @@ class FrequencyResponse(SummaryHTML):
     ac: float = 0.0
     stats: dict = field(default_factory=dict, repr=False)
     notes: list = field(default_factory=list)
+    backbone: object = None  # `backbone.Backbone` of the resonant mode, if computed
 
     @property
     def omega(self) -> np.ndarray:
@@ -67,23 +68,34 @@ class FrequencyResponse(SummaryHTML):
         return np.array([o.max_modulus for o in self.orbits])
 
     def bending(self) -> dict | None:
-        """Peak of the curve against the nearest natural frequency: 'softening' if the
-        peak lies below it, 'hardening' above."""
+        """The peak of the curve, the nearest natural frequency and how the resonance bends:
+        from the backbone of that mode when computed (its free-oscillation frequency against
+        amplitude), else from the side of the natural frequency the peak lies on (which
+        damping also moves)."""
         if not self.orbits:
             return None
         k = int(np.argmax(self.amplitude))
         om = self.omega[k]
         # the excitation frequency is Ω, or 2Ω when Φdc = 0
         exc = om * (2 if self.stats.get("dc", 1.0) == 0.0 else 1)
+        n, order = _resonance(self.natural_frequencies, exc)
         w = self.natural_frequencies
-        n = int(np.argmin(np.abs(w - exc)))
-        return {
+        out = {
             "peak_omega": float(om),
             "peak_amplitude": float(self.amplitude[k]),
             "mode": n + 1,
             "natural_frequency": float(w[n]),
-            "bending": "softening" if exc < w[n] else "hardening",
+            "order": order,  # the peak is where order·Ω_e ≈ ω_n (2, 3: superharmonic)
+            "bending": "softening" if order * exc < w[n] else "hardening",
+            "from": "peak",
         }
+        if self.backbone is not None and self.backbone.mode == n + 1:
+            out.update(
+                bending=self.backbone.bending,
+                relative_shift=self.backbone.relative_shift,
+                **{"from": "backbone"},
+            )
+        return out
 
     def _summary_fields(self) -> dict:
         return {
@@ -104,6 +116,7 @@ class FrequencyResponse(SummaryHTML):
             "events": self.events,
             "jumps": self.jumps,
             "bending": self.bending(),
+            "backbone": self.backbone.to_dict() if self.backbone is not None else None,
             "natural_frequencies": self.natural_frequencies.tolist(),
             "notes": self.notes,
             "stats": self.stats,
@@ -280,6 +293,7 @@ def frequency_response(
     periods: int = 1,
     max_points: int | None = None,
     max_amplitude: float = 1.0,
+    with_backbone: bool = True,
 ) -> FrequencyResponse:
     """Continue the periodic response in Ω from `omega_start` to `omega_stop`.
 
@@ -322,6 +336,11 @@ def frequency_response(
             tom.append(t_om)
     branch = np.array(branch)
     events = _events(orbits, tom, branch)
+    bb = None
+    if with_backbone and orbits:
+        bb = _backbone_of_peak(membrane, pressure, dc, orbits, pm)
+        if bb is not None:
+            notes += bb.notes
     if pm.conservative:
         notes.append(
             "no damping: the system is conservative, so stability is at best neutral "
@@ -343,7 +362,39 @@ def frequency_response(
             "points": len(orbits),
         },
         notes,
+        bb,
     )
+
+
+def _resonance(natural, exc, orders=(1, 2, 3)):
+    """(index n, order m) of the resonance m·Ω_e ≈ ω_n nearest to the excitation Ω_e."""
+    w = np.asarray(natural)[:12]
+    best = min(((abs(m * exc / wn - 1), i, m) for i, wn in enumerate(w) for m in orders))
+    return best[1], best[2]
+
+
+def _backbone_of_peak(membrane, pressure, dc, orbits, pm):
+    """The backbone of the mode nearest the curve's peak, up to the peak's amplitude."""
+    from .backbone import backbone
+
+    amp = np.array([o.amplitude for o in orbits])
+    k = int(np.argmax(amp))
+    exc = orbits[k].omega * (2 if pm.dc == 0.0 else 1)
+    n = _resonance(pm.natural, exc)[0] + 1
+    from scipy.linalg import eigh
+
+    from ..solvers import banded
+
+    K0 = banded.to_dense(
+        membrane.residual_and_tangent(pm.static.x, pressure, dc)[1], membrane.bandwidth
+    )
+    psi = eigh(K0, pm._M)[1][:, n - 1]
+    if abs(psi[0]) < 1e-3:  # an in-plane mode: the apex hardly moves
+        return None
+    try:
+        return backbone(membrane, pressure, dc, n, max(amp[k], 1e-3) / (2 * abs(psi[0])), 10)
+    except NumericalError:
+        return None
 
 
 def _start(pm, om, ac):

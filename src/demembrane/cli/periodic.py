@@ -289,6 +289,21 @@ def periodic(
         click.echo(f"{o.omega:>9.5f} {o.amplitude:>10.5f} {o.max_modulus:>9.5f}  {o.stability}")
     for e in fr.events:
         click.echo(f"{e['type']} at Ω ≈ {e['omega']:.5g} (amplitude {e['amplitude']:.4g})")
+    b = fr.bending()
+    if b:
+        shift = f", Δω/ω = {b['relative_shift']:.2g} along it" if "relative_shift" in b else ""
+        click.echo(
+            f"peak {b['peak_amplitude']:.4g} A at Ω = {b['peak_omega']:.5g}: mode {b['mode']} "
+            f"(order {b['order']}), {b['bending']} (from the {b['from']}{shift})"
+        )
+    for j in fr.jumps["sweep_up"]:
+        click.echo(
+            f"sweeping up: jump at Ω ≈ {j['omega']:.5g} from amplitude {j['from_amplitude']:.4g}"
+        )
+    for j in fr.jumps["sweep_down"]:
+        click.echo(
+            f"sweeping down: jump at Ω ≈ {j['omega']:.5g} from amplitude {j['from_amplitude']:.4g}"
+        )
     for note in fr.notes:
         click.echo("note: " + note)
     click.echo(f"({len(fr.orbits)} orbits in {fr.stats['elapsed_s']:.2f} s)")
