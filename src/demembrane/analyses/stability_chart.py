@@ -257,7 +257,19 @@ MIN_WIDTH = 2e-3
 
 
 def trace_tongue(
-    g, tip, lo, hi, ac_max, *, mode=0, k=1, width=SEARCH_WIDTH, max_points=40, min_width=MIN_WIDTH
+    g,
+    tip,
+    lo,
+    hi,
+    ac_max,
+    *,
+    mode=0,
+    k=1,
+    width=SEARCH_WIDTH,
+    max_points=40,
+    min_width=MIN_WIDTH,
+    power=1,
+    damped=False,
 ):
     """Trace the tongue of test function g (negative inside) growing from `tip`.
 
@@ -265,7 +277,9 @@ def trace_tongue(
     then the boundary on either side of it; each is continued down to the tip (no
     damping: the tongue reaches φac = 0) or round the bottom of the tongue and up the other
     side (damping: a threshold).  A tongue narrower than `min_width`·tip at φac_max is
-    returned as the triangle of its top points and tip, untraced.  Returns a `Tongue`.
+    drawn from its top points by the small-amplitude laws, untraced (`power`: the
+    modulation grows as φac^power — 1, or 2 when Φdc = 0); with `damped` such a tongue
+    has an unknown threshold, and only its top is drawn.  Returns a `Tongue`.
     """
     t0 = time.perf_counter()
     kind = "period doubling" if k % 2 else "fold"
@@ -320,20 +334,23 @@ def trace_tongue(
     if left is None or right is None:
         return result(np.zeros((0, 2)), None, ["the tongue is wider than the search interval"])
     if right - left < min_width * tip:
-        # the small-amplitude laws: width ∝ φac^k, centre shift ∝ φac² (the mean of Φ²
-        # and the orbit's mean both grow as φac²)
-        s = np.linspace(0.0, 1.0, 21)
+        # the small-amplitude laws: width ∝ h^k with the modulation h ∝ φac^power, centre
+        # shift ∝ φac² (the mean of Φ² and the orbit's mean both grow as φac²)
+        # with damping the tongue lifts off the axis at a threshold not traced here: only
+        # its top tenth is drawn
+        s = np.linspace(0.9 if damped else 0.0, 1.0, 21)
         mid = tip + (0.5 * (left + right) - tip) * s**2
-        half = 0.5 * (right - left) * s**k
+        half = 0.5 * (right - left) * s ** (k * power)
         wedge = np.vstack(
             [np.column_stack([mid - half, s * top]), np.column_stack([mid + half, s * top])[::-1]]
         )
         return result(
             wedge,
-            0.0,
+            None if damped else 0.0,
             [
                 f"narrower than {min_width:g}·tip (width {right - left:.3g} at φac = {top:g}): "
-                f"not traced; drawn from its top with width ∝ φac^{k} and lean ∝ φac²"
+                f"not traced; drawn from its top with width ∝ φac^{k * power} and lean ∝ φac²"
+                + (" (top tenth only: with damping its threshold is not known)" if damped else "")
             ],
         )
     # Ω scaled by the larger of the width at the top and the lean of the tongue from its
@@ -537,7 +554,9 @@ def _tongue(job):
     g = MembraneFloquetTest(
         membrane, pressure, dc, n, k, max(lo, tip * (1 - 2 * SEARCH_WIDTH)), damping
     )
-    return trace_tongue(g, tip, lo, hi, ac_max, mode=n, k=k)
+    return trace_tongue(
+        g, tip, lo, hi, ac_max, mode=n, k=k, power=2 if dc == 0.0 else 1, damped=damping is not None
+    )
 
 
 def tongue_tips(natural, dc, lo, hi, modes=7, orders=(1, 3)):
