@@ -366,10 +366,17 @@ def frequency_response(
     )
 
 
-def _resonance(natural, exc, orders=(1, 2, 3)):
-    """(index n, order m) of the resonance m·Ω_e ≈ ω_n nearest to the excitation Ω_e."""
+def _resonance(natural, exc, orders=(1, 2, 3), tol=0.05):
+    """(index n, order m) of the resonance m·Ω_e ≈ ω_n behind a peak at excitation Ω_e:
+    the lowest order with a natural frequency within `tol` (relative; a damped peak sits a
+    little off ω_n), else the nearest of all."""
     w = np.asarray(natural)[:12]
-    best = min(((abs(m * exc / wn - 1), i, m) for i, wn in enumerate(w) for m in orders))
+    cands = [(abs(m * exc / wn - 1), i, m) for m in orders for i, wn in enumerate(w)]
+    for m in orders:
+        best = min(c for c in cands if c[2] == m)
+        if best[0] < tol:
+            return best[1], best[2]
+    best = min(cands)
     return best[1], best[2]
 
 

@@ -284,17 +284,32 @@ def periodic(
     if as_json:
         echo_json(d)
         return
-    click.echo(f"{'omega':>9} {'amplitude':>10} {'max|mu|':>9}  stability")
-    for o in fr.orbits:
-        click.echo(f"{o.omega:>9.5f} {o.amplitude:>10.5f} {o.max_modulus:>9.5f}  {o.stability}")
+    if case is not None:
+        s = case.scales
+        click.echo(f"{'f (Hz)':>9} {'amp (mm)':>10} {'max|mu|':>9}  stability")
+        for o in fr.orbits:
+            click.echo(
+                f"{float(s.to_hz(o.omega)):>9.4f} {o.amplitude * s.length * 1e3:>10.4f} "
+                f"{o.max_modulus:>9.5f}  {o.stability}"
+            )
+    else:
+        click.echo(f"{'omega':>9} {'amplitude':>10} {'max|mu|':>9}  stability")
+        for o in fr.orbits:
+            click.echo(f"{o.omega:>9.5f} {o.amplitude:>10.5f} {o.max_modulus:>9.5f}  {o.stability}")
     for e in fr.events:
         click.echo(f"{e['type']} at Ω ≈ {e['omega']:.5g} (amplitude {e['amplitude']:.4g})")
     b = fr.bending()
     if b:
         shift = f", Δω/ω = {b['relative_shift']:.2g} along it" if "relative_shift" in b else ""
+        where = (
+            f"{b['peak_amplitude'] * case.scales.length * 1e3:.4g} mm at "
+            f"{float(case.scales.to_hz(b['peak_omega'])):.5g} Hz"
+            if case is not None
+            else f"{b['peak_amplitude']:.4g} A at Ω = {b['peak_omega']:.5g}"
+        )
         click.echo(
-            f"peak {b['peak_amplitude']:.4g} A at Ω = {b['peak_omega']:.5g}: mode {b['mode']} "
-            f"(order {b['order']}), {b['bending']} (from the {b['from']}{shift})"
+            f"peak {where}: mode {b['mode']} (order {b['order']}), {b['bending']} "
+            f"(from the {b['from']}{shift})"
         )
     for j in fr.jumps["sweep_up"]:
         click.echo(
