@@ -128,3 +128,48 @@ def test_random_command_lines_never_trace_back(cmd, args):
     if r.exit_code != 0:
         assert len(r.stderr.strip().splitlines()) == 1, (cmd, args, r.stderr)
         assert "internal error" not in r.stderr, (cmd, args, r.stderr)
+
+
+PERIODIC_TOKENS = [
+    "--omega",
+    "--ac",
+    "--pressure",
+    "--voltage",
+    "--periods",
+    "--settle-periods",
+    "--damping-ratio",
+    "--damping-kind",
+    "--max-amplitude",
+    "--json",
+    "--case",
+    "--frequency",
+    "2",
+    "2:2.2:3",
+    "1:2:0",
+    "3:1:4",
+    "0.01",
+    "0",
+    "-1",
+    "nan",
+    "inf",
+    "abc",
+    "1e9",
+    "mass",
+    "vhb4905",
+    "",
+]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.sampled_from(["2", "2:2.2:3", "nan", "1:2:0", "-1", "abc", "4.5:4.6:2"]),
+    st.lists(st.sampled_from(PERIODIC_TOKENS), max_size=6),
+)
+def test_random_periodic_command_lines_never_trace_back(omega, args):
+    r = CliRunner().invoke(main, ["periodic", "--omega", omega, *args])
+    out = r.stdout + r.stderr
+    assert "Traceback" not in out
+    assert r.exit_code in (0, 1, 2), (args, r.exit_code, out)
+    if r.exit_code != 0:
+        assert len(r.stderr.strip().splitlines()) == 1, (args, r.stderr)
+        assert "internal error" not in r.stderr, (args, r.stderr)
