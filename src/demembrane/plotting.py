@@ -357,6 +357,21 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
             fontsize="x-small",
             color=c,
         )
+    red_label = "single-mode reduction (1st order)"
+    for t in chart.tongues:
+        rb = chart.reduction_boundaries(t.mode) if t.k == 1 else None
+        if rb is None:
+            continue
+        for col in (1, 2):
+            ax.plot(
+                rb[:, col] * omega_scale,
+                rb[:, 0] * ac_scale,
+                color="k",
+                ls="--",
+                lw=0.6,
+                label=red_label,
+            )
+            red_label = None
     label = r"harmonic resonances $\Omega_e = \omega_n$"
     for w in chart.natural_frequencies[:8]:
         f = w * (1.0 if chart.dc != 0.0 else 0.5)
@@ -373,7 +388,7 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
             fontsize="x-small",
         )
     ax.set_xlim(chart.omega_range[0] * omega_scale, chart.omega_range[1] * omega_scale)
-    if label is None:  # a resonance line was drawn
+    if label is None or red_label is None:  # something labelled was drawn
         ax.legend(fontsize="x-small", loc="lower right")
     ax.set_ylim(0, chart.ac_max * ac_scale * 1.08)
     xl, yl = units or (r"$\Omega A\sqrt{\rho/\mu}$", r"$\phi_{ac}$")

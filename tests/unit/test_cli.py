@@ -375,6 +375,7 @@ def test_stability_chart_json(tmp_path):
     b = np.array(t["boundary"])
     assert b[:, 1].max() <= 0.02 + 1e-12 and b[:, 1].min() == 0.0
     assert b[:, 0].min() < t["tip"] < b[:, 0].max()
+    assert d["reductions"]["1"]["omega_n"] == pytest.approx(t["tip"] / 2, rel=1e-12)
     assert png.stat().st_size > 10_000
 
 

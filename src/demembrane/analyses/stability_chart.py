@@ -144,22 +144,30 @@ class MathieuReduction:
     depth: float
     dc: float
     mean_depth: float = 0.0
+    zeta: float = 0.0  # the mode's viscous damping ratio
 
     def modulation(self, ac: float) -> float:
         ds = 2 * self.dc * ac if self.dc != 0.0 else 0.5 * ac * ac
         return abs(self.depth * ds)
 
-    def principal_tongue(self, ac: float) -> tuple[float, float]:
+    def principal_tongue(self, ac: float) -> tuple[float, float] | None:
         """First-order boundaries (Ω_left, Ω_right) of the principal tongue, AC frequency:
-        Ω_e = 2ω_n(1 ∓ h/4) (Mathieu: δ = ¼ ± ε/2)."""
+        Ω_e = 2ω_n(1 ∓ ¼√(h² − 16ζ²)) (Mathieu: δ = ¼ ± ε/2 without damping); None below
+        the threshold h = 4ζ."""
         h = self.modulation(ac)
+        if h < 4 * self.zeta:
+            return None
+        d = 0.25 * np.sqrt(h * h - 16 * self.zeta**2)
         f = 1.0 if self.dc != 0.0 else 0.5
         w = self.omega_n * np.sqrt(max(1.0 + self.mean_depth * 0.5 * ac * ac, 0.0))
-        return float(2 * w * (1 - h / 4) * f), float(2 * w * (1 + h / 4) * f)
+        return float(2 * w * (1 - d) * f), float(2 * w * (1 + d) * f)
 
 
-def single_mode_reduction(membrane: Membrane, pressure: float, dc: float, mode: int = 1):
-    """The `MathieuReduction` of `mode` (derivatives by central differences)."""
+def single_mode_reduction(
+    membrane: Membrane, pressure: float, dc: float, mode: int = 1, damping=None
+):
+    """The `MathieuReduction` of `mode` (derivatives by central differences); with
+    `damping`, the mode's damping ratio too."""
     from scipy.linalg import eigh
 
     from ..solvers import banded
@@ -189,7 +197,10 @@ def single_mode_reduction(membrane: Membrane, pressure: float, dc: float, mode: 
     h0 = 1e-6 / max(np.abs(X0).max(), 1e-300)
     DK0 = (K(x + h0 * X0, s0) - K(x - h0 * X0, s0)) / (2 * h0)
     mean = float(psi @ (Ks + DK0) @ psi) / wn**2
-    return MathieuReduction(mode, wn, depth, float(dc), mean)
+    zeta = 0.0
+    if damping is not None and damping.ratio > 0:
+        zeta = float(damping.ratio_at(np.sqrt(np.abs(w2)))[mode - 1])
+    return MathieuReduction(mode, wn, depth, float(dc), mean, zeta)
 
 
 @dataclass(frozen=True, eq=False)
@@ -464,6 +475,24 @@ class StabilityChart(SummaryHTML):
     dc: float = 0.0
     conservative: bool = True
     stats: dict = field(default_factory=dict, repr=False)
+    reductions: dict = field(default_factory=dict, repr=False)  # mode -> MathieuReduction
+
+    def reduction_boundaries(self, mode: int, points: int = 30) -> np.ndarray | None:
+        """First-order boundaries of mode `mode`'s principal tongue from its single-mode
+        reduction (undamped): (points, 3) rows (φac, Ω_left, Ω_right); None if absent."""
+        red = self.reductions.get(mode)
+        if red is None:
+            return None
+        a = np.linspace(0.0, self.ac_max, points)
+        if red.zeta > 0:  # start at the threshold
+            a0 = 4 * red.zeta / max(red.modulation(1.0), 1e-300)
+            if red.dc == 0.0:
+                a0 = np.sqrt(a0)
+            if a0 >= self.ac_max:
+                return None
+            a = a0 + (self.ac_max - a0) * np.linspace(0, 1, points) ** 2
+        rows = [(x, *b) for x in a if (b := red.principal_tongue(x)) is not None]
+        return np.array(rows) if rows else None
 
     def regions_at(self, omega: float, ac: float) -> list:
         """The tongues (mode, k) that contain (Ω, φac)."""
@@ -493,6 +522,15 @@ class StabilityChart(SummaryHTML):
             "conservative": self.conservative,
             "natural_frequencies": self.natural_frequencies.tolist(),
             "tongues": [t.to_dict() for t in self.tongues],
+            "reductions": {
+                str(n): {
+                    "omega_n": r.omega_n,
+                    "depth": r.depth,
+                    "mean_depth": r.mean_depth,
+                    "zeta": r.zeta,
+                }
+                for n, r in self.reductions.items()
+            },
             "stats": self.stats,
         }
 
@@ -602,6 +640,9 @@ def stability_chart(
     recipe = _recipe(membrane)
     jobs = [(recipe, pressure, dc, damping, n, k, tip, lo, hi, ac_max) for n, k, tip in tips]
     tongues = map_points(_tongue_job, jobs, workers=workers, progress=progress, desc="tongues")
+    reductions = {
+        n: single_mode_reduction(membrane, pressure, dc, n, damping) for n, k, _ in tips if k == 1
+    }
     return StabilityChart(
         tongues,
         (lo, hi),
@@ -615,4 +656,5 @@ def stability_chart(
             "tongues": len(tongues),
             "excitation_period_at_tip": [excitation_period(t[2], dc) for t in tips],
         },
+        reductions,
     )
