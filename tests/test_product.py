@@ -69,7 +69,12 @@ def test_analyze_writes_a_report(tmp_path):
     assert s["frequencies_hz"][0] == pytest.approx(58.8, rel=0.01)
     assert s["critical_pressure_pa"] > 80 and 0 < s["pressure_margin"] < 1
     assert any("subharmonic" in w for w in s["warnings"])  # 2·f1 excitation = 58.8 Hz signal
-    for f in ("equilibrium", "modes", "response"):
+    # 58.8 Hz signals excite Φ² at 117.6 Hz ≈ 2f1: inside mode 1's principal tongue
+    (t1,) = [t for t in s["parametric_tongues"] if t.get("mode") == 1]
+    lo, hi = t1["unstable_hz_at_operating_ac"]
+    assert lo < 56.0 < hi  # the paper's Fig. 13d excitation
+    assert any("parametric" in w for w in s["warnings"])
+    for f in ("equilibrium", "modes", "response", "parametric"):
         assert (tmp_path / f"{f}.png").stat().st_size > 10_000
         assert (tmp_path / f"{f}.nc").exists()
     assert "Natural frequencies" in (tmp_path / "report.md").read_text()

@@ -3,10 +3,12 @@
 It gives the equilibrium shape and stretches at the case's loads, the distance
 to the critical state, the natural frequencies and modes (in-plane and
 out-of-plane marked), the frequency response over a band around the lowest
-modes, and — for a loudspeaker-type use — a warning when ω1/2 or 2ω1 falls in
-the case's operating band, since superharmonic and subharmonic responses
-distort the output (paper §6).  Everything is written as figures, datasets
-and report.md / report.html.
+modes, the principal tongues of parametric (subharmonic) resonance of the
+lowest modes in the (signal frequency, AC amplitude) plane, and — for a
+loudspeaker-type use — warnings when ω1/2 or 2ω1 falls in the case's operating
+band, or when the operating AC amplitude puts band frequencies inside a tongue,
+since superharmonic and subharmonic responses distort the output (paper §6).
+Everything is written as figures, datasets and report.md / report.html.
 """
 
 from __future__ import annotations
@@ -67,7 +69,14 @@ def analyze(
     s = case.scales
     n = case.normalised()
     t0 = time.perf_counter()
-    steps = ["equilibrium", "critical state", "modes", "frequency response", "report"]
+    steps = [
+        "equilibrium",
+        "critical state",
+        "modes",
+        "frequency response",
+        "parametric resonance",
+        "report",
+    ]
     bar = None
     if progress:
         from tqdm import tqdm
@@ -172,7 +181,10 @@ def analyze(
     )
     tick("frequency response")
 
-    warnings = distortion_warnings(f1, case.band, case.voltage)
+    tongues, tongue_warnings = _parametric(case, n, ac, signal_hz, out)
+    tick("parametric resonance")
+
+    warnings = distortion_warnings(f1, case.band, case.voltage) + tongue_warnings
     summary = {
         "case": case.name,
         "prestretch": case.prestretch,
@@ -188,6 +200,7 @@ def analyze(
         "kinds": md.kind,
         "warnings": warnings,
         "response_ac_v": float(s.from_voltage(ac)),
+        "parametric_tongues": tongues,
         "elapsed_s": time.perf_counter() - t0,
     }
     if (
@@ -205,6 +218,77 @@ def analyze(
     if bar:
         bar.close()
     return summary
+
+
+def _parametric(case, n, ac, signal_hz, out):
+    """The principal tongues of modes 1–3 over the signal band, up to 1.5× the operating
+    AC amplitude `ac` (normalised); a figure, a dataset, and warnings for band frequencies
+    inside a tongue at `ac`.  Viscous damping from the case is included; a viscoelastic
+    case gets the undamped tongues (shooting carries no internal state) and a note."""
+    import matplotlib.pyplot as plt
+
+    from .analyses.dissipation import Damping
+    from .analyses.response import dynamic_membrane
+    from .analyses.stability_chart import stability_chart
+
+    s = case.scales
+    damping = Damping(**n["damping"]) if n.get("damping") else None
+    m = dynamic_membrane(n["prestretch"], material_by_name(n["material"]), n["electrode_mass"])
+    lo, hi = (float(w) for w in s.to_omega_from_hz(np.array([signal_hz[0], signal_hz[-1]])))
+    try:
+        ch = stability_chart(
+            m,
+            n["pressure"],
+            n["voltage"],
+            (lo, hi),
+            1.5 * ac,
+            damping=damping,
+            modes=3,
+            orders=(1,),
+            progress=False,
+        )
+    except DemembraneError as exc:
+        return [{"error": str(exc)}], []
+    hz, kv = float(s.to_hz(1.0)), float(s.from_voltage(1.0)) / 1e3
+    ax = ch.plot(omega_scale=hz, ac_scale=kv, units=("signal frequency (Hz)", "AC amplitude (kV)"))
+    ax.axhline(ac * kv, color="k", lw=0.7, ls="--")
+    ax.annotate(
+        "operating AC amplitude",
+        (signal_hz[0], ac * kv),
+        textcoords="offset points",
+        xytext=(2, 3),
+        fontsize="x-small",
+    )
+    if case.band is not None:
+        ax.axvspan(*case.band, color="tab:orange", alpha=0.12)
+    ax.figure.savefig(out / "parametric.png", dpi=110)
+    plt.close(ax.figure)
+    ds = ch.to_xarray()
+    ds["frequency_hz"] = ds["omega"] * hz
+    ds["ac_kv"] = ds["ac"] * kv
+    write_result(out / "parametric.nc", ds)
+    rows, warnings = [], []
+    for t in ch.tongues:
+        w = t.width_at(ac)
+        span = [w[0] * hz, w[1] * hz] if w else None
+        rows.append(
+            {
+                "mode": t.mode,
+                "tip_hz": t.tip * hz,
+                "threshold_v": None if t.threshold is None else t.threshold * kv * 1e3,
+                "unstable_hz_at_operating_ac": span,
+            }
+        )
+        if span and case.band is not None and span[0] <= case.band[1] and span[1] >= case.band[0]:
+            warnings.append(
+                f"subharmonic (parametric) resonance: at the operating AC amplitude "
+                f"{ac * kv * 1e3:.4g} V, signals at {span[0]:.4g}–{span[1]:.4g} Hz (in the band) "
+                f"lie in the principal tongue of mode {t.mode}, where the harmonic response is "
+                "unstable and a response at half the excitation frequency grows"
+            )
+    if n.get("viscoelastic"):
+        rows.append({"note": "viscoelastic branches are not included in the tongues"})
+    return rows, warnings
 
 
 def _lines(summary):
@@ -262,8 +346,35 @@ def _lines(summary):
     yield ""
     yield "![response](response.png)"
     yield ""
+    yield "## Parametric (subharmonic) resonance"
+    yield ""
     yield (
-        "Data: `equilibrium.nc`, `modes.nc`, `response.nc`, `summary.json` "
+        "Principal tongues of the lowest modes: inside, the harmonic response to the AC "
+        "voltage is unstable and a response at half the excitation frequency grows "
+        "(traced by continuation of periodic orbits; dashed: the single-mode estimate)."
+    )
+    yield ""
+    for t in sm.get("parametric_tongues", []):
+        if "mode" in t:
+            span = t["unstable_hz_at_operating_ac"]
+            where = f"{span[0]:.4g}–{span[1]:.4g} Hz" if span else "none"
+            if t["threshold_v"] is None:
+                thr = "no instability found up to 1.5× the operating amplitude"
+            elif t["threshold_v"] == 0:
+                thr = "0 (no damping)"
+            else:
+                thr = f"{t['threshold_v']:.4g} V"
+            yield (
+                f"- mode {t['mode']}: tip {t['tip_hz']:.4g} Hz, threshold {thr}, unstable "
+                f"signal frequencies at the operating amplitude: {where}"
+            )
+        else:
+            yield f"- {t.get('note') or t.get('error')}"
+    yield ""
+    yield "![parametric](parametric.png)"
+    yield ""
+    yield (
+        "Data: `equilibrium.nc`, `modes.nc`, `response.nc`, `parametric.nc`, `summary.json` "
         f"(computed in {sm['elapsed_s']:.1f} s)."
     )
 

@@ -281,6 +281,7 @@ def trace_tongue(
     min_width=MIN_WIDTH,
     power=1,
     damped=False,
+    center=None,
 ):
     """Trace the tongue of test function g (negative inside) growing from `tip`.
 
@@ -290,11 +291,14 @@ def trace_tongue(
     side (damping: a threshold).  A tongue narrower than `min_width`·tip at φac_max is
     drawn from its top points by the small-amplitude laws, untraced (`power`: the
     modulation grows as φac^power — 1, or 2 when Φdc = 0); with `damped` such a tongue
-    has an unknown threshold, and only its top is drawn.  Returns a `Tongue`.
+    has an unknown threshold, and only its top is drawn.  `center`: where to search at
+    φac_max (default the tip; the single-mode reduction predicts the lean).  Returns a
+    `Tongue`.
     """
     t0 = time.perf_counter()
     kind = "period doubling" if k % 2 else "fold"
-    bounds = (max(lo, tip * (1 - width)), min(hi, tip * (1 + width)))
+    c0 = tip if center is None else center  # where the tongue is expected at φac_max
+    bounds = (max(lo, c0 - width * tip), min(hi, c0 + width * tip))
     top = ac_max
     evaluations = lambda: getattr(g, "evaluations", 0)  # noqa: E731
 
@@ -311,21 +315,7 @@ def trace_tongue(
             time.perf_counter() - t0,
         )
 
-    try:
-        r = minimize_scalar(
-            lambda om: g(om, top), bounds=bounds, method="bounded", options={"xatol": 1e-7 * tip}
-        )
-    except NumericalError as e:
-        return result(np.zeros((0, 2)), None, [f"no harmonic orbit at φac = {top:g}: {e}"])
-    if r.fun >= 0:
-        return result(
-            np.zeros((0, 2)),
-            None,
-            [f"no instability up to φac = {top:g} within ±{width:.0%} of the tip"],
-        )
-    center = r.x
-
-    def root(side, c=center, lv=top):
+    def root(side, c, lv):
         """The boundary at φac = lv on `side` of the interior point Ω = c."""
         d = 1e-5 * tip
         edge = bounds[0] if side < 0 else bounds[1]
@@ -341,9 +331,37 @@ def trace_tongue(
                 return None
             d *= 2
 
-    left, right = root(-1), root(+1)
+    # the interior and its two boundary points at the top; if the harmonic orbit cannot be
+    # followed there (a large, near-resonant response), at a lower level
+    notes, failure = [], None
+    for level in (ac_max, 0.7 * ac_max, 0.5 * ac_max):
+        try:
+            r = minimize_scalar(
+                lambda om, lv=level: g(om, lv),
+                bounds=bounds,
+                method="bounded",
+                options={"xatol": 1e-7 * tip},
+            )
+            if r.fun >= 0:
+                return result(
+                    np.zeros((0, 2)),
+                    None,
+                    notes
+                    + [f"no instability up to φac = {level:g} within ±{width:.0%} of the tip"],
+                )
+            center = r.x
+            left, right = root(-1, center, level), root(+1, center, level)
+            break
+        except NumericalError as e:
+            failure = e
+            notes.append(f"no harmonic orbit followed at φac = {level:g}: {e}")
+    else:
+        return result(np.zeros((0, 2)), None, notes or [str(failure)])
+    top = level
     if left is None or right is None:
-        return result(np.zeros((0, 2)), None, ["the tongue is wider than the search interval"])
+        return result(
+            np.zeros((0, 2)), None, notes + ["the tongue is wider than the search interval"]
+        )
     if right - left < min_width * tip:
         # the small-amplitude laws: width ∝ h^k with the modulation h ∝ φac^power, centre
         # shift ∝ φac² (the mean of Φ² and the orbit's mean both grow as φac²)
@@ -358,7 +376,8 @@ def trace_tongue(
         return result(
             wedge,
             None if damped else 0.0,
-            [
+            notes
+            + [
                 f"narrower than {min_width:g}·tip (width {right - left:.3g} at φac = {top:g}): "
                 f"not traced; drawn from its top with width ∝ φac^{k * power} and lean ∝ φac²"
                 + (" (top tenth only: with damping its threshold is not known)" if damped else "")
@@ -408,7 +427,6 @@ def trace_tongue(
                 pts = np.vstack([pts, rest])
         return pts, why
 
-    notes = []
     down_l, why_l = down(left, -1)
     notes.append(f"left boundary: {why_l}")
     if why_l == "top":  # round the bottom and up the other side: one closed curve
@@ -589,11 +607,36 @@ def _tongue(job):
     recipe, pressure, dc, damping, n, k, tip, lo, hi, ac_max = job
     lam, spec, me, ne, p, nq = recipe
     membrane = Membrane(lam, material_by_name(spec), me, ne, p, nq)
+    # the reduction predicts where the tongue leans to at φac_max (the mean of Φ² moves ω_n:
+    # first order in the modulation when Φdc = 0) and, for k = 1, how wide it is there
+    red = single_mode_reduction(membrane, pressure, dc, n, damping)
+    shift = np.sqrt(max(1.0 + red.mean_depth * 0.5 * ac_max**2, 0.25))
+    center = tip * shift
+    width = SEARCH_WIDTH
+    pt = red.principal_tongue(ac_max) if k == 1 else None
+    if pt is not None:
+        width = max(width, 0.75 * (pt[1] - pt[0]) / tip + 0.02)
     g = MembraneFloquetTest(
-        membrane, pressure, dc, n, k, max(lo, tip * (1 - 2 * SEARCH_WIDTH)), damping
+        membrane,
+        pressure,
+        dc,
+        n,
+        k,
+        max(lo, 0.95 * (min(center, tip) - width * tip), 1e-3 * tip),
+        damping,
     )
     return trace_tongue(
-        g, tip, lo, hi, ac_max, mode=n, k=k, power=2 if dc == 0.0 else 1, damped=damping is not None
+        g,
+        tip,
+        lo,
+        hi,
+        ac_max,
+        mode=n,
+        k=k,
+        power=2 if dc == 0.0 else 1,
+        damped=damping is not None,
+        center=center,
+        width=width,
     )
 
 
