@@ -290,16 +290,7 @@ def test_backbone_against_free_vibration(mem):
     from demembrane.analyses.response import Loads, integrate
 
     T = 2 * np.pi / b.omega[-1]
-    x0 = pm.static.x + b.modal[-1] * _mode_shape(mem, pm)
+    x0 = pm.static.x + b.modal[-1] * pm.modes[:, 0]
     tr = integrate(mem, Loads.constant(P, DC), 40 * T, initial=x0, dt=dt)
     assert abs(dominant_frequency(tr.t, tr.apex_height) / b.omega[-1] - 1) < 2e-3
     assert b.bending in ("nearly linear", "hardening", "softening")
-
-
-def _mode_shape(mem, pm):
-    from scipy.linalg import eigh
-
-    from demembrane.solvers import banded
-
-    K0 = banded.to_dense(mem.residual_and_tangent(pm.static.x, P, DC)[1], mem.bandwidth)
-    return eigh(K0, pm._M)[1][:, 0]

@@ -20,11 +20,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import eigh
 
 from ..errors import InputError, NumericalError
 from ..membrane import Membrane
-from ..solvers import banded
 from .periodic import PeriodMap
 
 
@@ -90,10 +88,8 @@ def backbone(
         raise InputError("backbone needs max_modal > 0 and count ≥ 2")
     m = membrane
     pm0 = PeriodMap(m, pressure, dc)
-    K0 = banded.to_dense(m.residual_and_tangent(pm0.static.x, pressure, dc)[1], m.bandwidth)
-    w2, Psi = eigh(K0, pm0._M)
-    wn = float(np.sqrt(w2[mode - 1]))
-    psi = Psi[:, mode - 1]
+    wn = float(pm0.natural[mode - 1])
+    psi = pm0.modes[:, mode - 1]
     psiM = psi @ pm0._M
     n = m.n_dof
     # the period enters the map through its "excitation frequency" (φac = 0, so the

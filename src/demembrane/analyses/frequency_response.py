@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Membrane
 from .display import SummaryHTML
-from .periodic import PeriodicOrbit, PeriodMap, _orbit_from, shoot
+from .periodic import PeriodicOrbit, PeriodMap, _orbit_from, shoot_or_ramp
 
 #: The state change (RMS over the components of y, units A and A/time) that the arclength
 #: metric equates with a unit change of Ω.
@@ -322,7 +322,7 @@ def frequency_response(
     for b, (om0, direction) in enumerate(((lo, 1.0), (hi, -1.0))):
         if b == 1 and reached_top:
             break
-        y0, _, _, _ = _start(pm, om0, a)
+        y0, _, _, _ = shoot_or_ramp(pm, om0, a)
         pts, reason = _continue(pm, a, y0, om0, direction, lo, hi, hmax, max_points, max_amplitude)
         if b == 0:
             reached_top = pts[-1][1] >= hi
@@ -388,31 +388,13 @@ def _backbone_of_peak(membrane, pressure, dc, orbits, pm):
     k = int(np.argmax(amp))
     exc = orbits[k].omega * (2 if pm.dc == 0.0 else 1)
     n = _resonance(pm.natural, exc)[0] + 1
-    from scipy.linalg import eigh
-
-    from ..solvers import banded
-
-    K0 = banded.to_dense(
-        membrane.residual_and_tangent(pm.static.x, pressure, dc)[1], membrane.bandwidth
-    )
-    psi = eigh(K0, pm._M)[1][:, n - 1]
+    psi = pm.modes[:, n - 1]
     if abs(psi[0]) < 1e-3:  # an in-plane mode: the apex hardly moves
         return None
     try:
         return backbone(membrane, pressure, dc, n, max(amp[k], 1e-3) / (2 * abs(psi[0])), 10)
     except NumericalError:
         return None
-
-
-def _start(pm, om, ac):
-    """The orbit at (Ω, φac): Newton from the static state, else continued in φac."""
-    try:
-        return shoot(pm, om, ac)
-    except NumericalError:
-        y = pm.static_state()
-        for a in np.linspace(0, ac, 11)[1:]:
-            y, mon, it, res = shoot(pm, om, a, y)
-        return y, mon, it, res
 
 
 __all__ = ["FrequencyResponse", "PeriodicOrbit", "frequency_response"]

@@ -103,9 +103,11 @@ class PeriodMap:
         self._M = banded.to_dense(m.mass(), ub)
         self._Minv = np.ascontiguousarray(np.linalg.inv(self._M))
         self.damping = damping if damping is not None and damping.ratio > 0 else None
-        K0 = m.residual_and_tangent(xs, pressure, dc)[1]
-        K0 = banded.to_dense(K0, ub)
-        w2 = eigh(K0, self._M, eigvals_only=True)
+        K0 = banded.to_dense(m.residual_and_tangent(xs, pressure, dc)[1], ub)
+        #: the tangent at the static state (dense), and its modes: natural frequencies ω_n
+        #: and mass-normalised shapes ψ_n (columns)
+        self.stiffness = K0
+        w2, self.modes = eigh(K0, self._M)
         self.natural = np.sqrt(np.abs(w2))
         if self.damping is not None:
             alpha, beta = self.damping.coefficients(self.natural)
@@ -306,7 +308,7 @@ class PeriodicOrbit(SummaryHTML):
         return plot_orbit(self, axes=axes)
 
 
-def _orbit_from(pm, y, omega, ac, mon, iterations, residual, elapsed):
+def _orbit_from(pm, y, omega, ac, mon, iterations, residual, elapsed, notes=()):
     mu, vec = np.linalg.eig(mon)
     order = np.argsort(-np.abs(mu))
     mu, vec = mu[order], vec[:, order]
@@ -330,6 +332,7 @@ def _orbit_from(pm, y, omega, ac, mon, iterations, residual, elapsed):
         apex,
         vec,
         elapsed,
+        tuple(notes),
     )
 
 
@@ -370,6 +373,20 @@ def shoot(pm: PeriodMap, omega: float, ac: float, guess=None, tol: float = 1e-10
     )
 
 
+def shoot_or_ramp(pm, omega, ac, guess=None, tol=1e-10, ramp=8):
+    """`shoot` from `guess` (default the static state); if Newton fails there, the orbit is
+    continued in φac from the static state in `ramp` steps.  Returns (y, monodromy,
+    Newton iterations, residual)."""
+    try:
+        return shoot(pm, omega, ac, guess, tol)
+    except NumericalError:
+        y, it = pm.static_state(), 0
+        for a in np.linspace(0.0, ac, ramp + 1)[1:]:
+            y, mon, k, res = shoot(pm, omega, a, y, tol)
+            it += k
+        return y, mon, it, res
+
+
 def periodic_orbit(
     membrane: Membrane,
     pressure: float,
@@ -407,15 +424,10 @@ def periodic_orbit(
         if guess != "integrate":
             raise InputError(f"guess must be a state or 'integrate', got {guess!r}")
         guess = _settled_state(pm, omega, ac, settle_periods)
-    try:
+    if guess is None:
+        y, mon, it, res = shoot_or_ramp(pm, omega, ac, tol=tol)
+    else:
         y, mon, it, res = shoot(pm, omega, ac, guess, tol)
-    except NumericalError:
-        if guess is not None:
-            raise
-        y, it = pm.static_state(), 0
-        for a in np.linspace(0, ac, 9)[1:]:  # continue in φac from the static state
-            y, mon, k, res = shoot(pm, omega, a, y, tol)
-            it += k
     notes = ()
     if pm.periods > 1:
         one = PeriodMap(
@@ -431,9 +443,7 @@ def periodic_orbit(
                 "subharmonic one inside a period-doubling tongue start from a settled run "
                 "(guess='integrate', or --settle-periods) with damping",
             )
-    orbit = _orbit_from(pm, y, omega, ac, mon, it, res, time.perf_counter() - t0)
-    object.__setattr__(orbit, "notes", notes)
-    return orbit
+    return _orbit_from(pm, y, omega, ac, mon, it, res, time.perf_counter() - t0, notes)
 
 
 def _settled_state(pm, omega, ac, settle_periods):

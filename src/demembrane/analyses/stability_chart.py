@@ -35,7 +35,7 @@ from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Membrane
 from ..solvers.curve import trace_curve
 from .display import SummaryHTML
-from .periodic import PeriodMap, excitation_period, shoot
+from .periodic import PeriodMap, excitation_period, shoot_or_ramp
 
 #: Half-width, relative to the tip, of the Ω interval searched for a tongue's interior.
 SEARCH_WIDTH = 0.1
@@ -53,9 +53,8 @@ class MembraneFloquetTest:
     def __init__(self, membrane, pressure, dc, mode, k, omega_min, damping=None):
         self.pm = PeriodMap(membrane, pressure, dc, damping=damping, omega_min=omega_min)
         pm = self.pm
-        w2, psi = _modes(pm)
-        self.omega_n = np.sqrt(np.abs(w2))
-        self.psiM = psi.T @ pm._M  # modal coordinates q = Ψᵀ M x
+        self.omega_n = pm.natural
+        self.psiM = pm.modes.T @ pm._M  # modal coordinates q = Ψᵀ M x
         self.mode = mode
         self.target = -1.0 if k % 2 else 1.0
         self.y = pm.static_state()
@@ -63,12 +62,7 @@ class MembraneFloquetTest:
         self.evaluations = 0
 
     def orbit(self, omega, a):
-        try:
-            y, mon, _, _ = shoot(self.pm, omega, a, self.y)
-        except NumericalError:
-            y = self.pm.static_state()  # continue in φac from the static state
-            for s in np.linspace(0.0, a, 6)[1:]:
-                y, mon, _, _ = shoot(self.pm, omega, s, y)
+        y, mon, _, _ = shoot_or_ramp(self.pm, omega, a, self.y)
         self.y, self.a = y, a
         return y, mon
 
@@ -84,17 +78,6 @@ class MembraneFloquetTest:
         energy = (self.omega_n[:, None] ** 2) * np.abs(q) ** 2 + np.abs(qd) ** 2
         share = energy[self.mode - 1] / energy.sum(axis=0)
         return pair_test(mu, share, self.target)
-
-
-def _modes(pm):
-    from scipy.linalg import eigh
-
-    from ..solvers import banded
-
-    K0 = banded.to_dense(
-        pm.membrane.residual_and_tangent(pm.static.x, pm.pressure, pm.dc)[1], pm.membrane.bandwidth
-    )
-    return eigh(K0, pm._M)
 
 
 class MathieuTest:
@@ -168,22 +151,18 @@ def single_mode_reduction(
 ):
     """The `MathieuReduction` of `mode` (derivatives by central differences); with
     `damping`, the mode's damping ratio too."""
-    from scipy.linalg import eigh
-
     from ..solvers import banded
 
     m, u = membrane, membrane.bandwidth
-    x = PeriodMap(m, pressure, dc).static.x
+    pm = PeriodMap(m, pressure, dc)
+    x, M, K0 = pm.static.x, pm._M, pm.stiffness
 
     def K(x, s):
         return banded.to_dense(m.residual_and_tangent(x, pressure, np.sqrt(s))[1], u)
 
-    M = banded.to_dense(m.mass(), u)
     s0 = dc * dc
     e = 1e-4 * max(s0, 1e-2)  # a relative step in s = φ² (s0 ± e stays ≥ 0)
-    K0 = K(x, s0)
-    w2, Psi = eigh(K0, M)
-    psi, wn = Psi[:, mode - 1], float(np.sqrt(w2[mode - 1]))
+    psi, wn = pm.modes[:, mode - 1], float(pm.natural[mode - 1])
     lo = max(s0 - e, 0.0)
     Ks = (K(x, s0 + e) - K(x, lo)) / (s0 + e - lo)
     fs = (m.residual(x, pressure, np.sqrt(s0 + e)) - m.residual(x, pressure, np.sqrt(lo))) / (
@@ -199,7 +178,7 @@ def single_mode_reduction(
     mean = float(psi @ (Ks + DK0) @ psi) / wn**2
     zeta = 0.0
     if damping is not None and damping.ratio > 0:
-        zeta = float(damping.ratio_at(np.sqrt(np.abs(w2)))[mode - 1])
+        zeta = float(damping.ratio_at(pm.natural)[mode - 1])
     return MathieuReduction(mode, wn, depth, float(dc), mean, zeta)
 
 

@@ -139,6 +139,12 @@ def check_out(out):
         check_out_path(out)
 
 
+def check_plot(path):
+    """A --plot path must name a figure format matplotlib writes."""
+    if path and not path.lower().endswith((".png", ".pdf", ".svg")):
+        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint="--plot")
+
+
 def write_out(path: str, dataset=None, record: dict | None = None):
     """Write a result to .nc (netCDF via h5netcdf), .csv or .json by extension."""
     from ..io import write_result

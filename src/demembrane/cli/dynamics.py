@@ -18,23 +18,78 @@ from .app import (
 DYN_KEYS = ("prestretch", "pressure", "voltage", "ac", "duration", "material", "electrode_mass")
 
 
+#: The membrane and static loads of the dynamics commands (respond, sweep, periodic, …).
+MEMBRANE_OPTIONS = [
+    click.option(
+        "--prestretch", type=float, default=3.0, show_default=True, help="λ0 = a/A (≥ 1)."
+    ),
+    click.option(
+        "--pressure", type=float, default=0.0, show_default=True, help="Static P = pA/(μH)."
+    ),
+    click.option(
+        "--voltage",
+        type=float,
+        default=0.0,
+        show_default=True,
+        help="DC voltage φdc (normalised as --voltage everywhere).",
+    ),
+    click.option(
+        "--material",
+        default="neo-hookean",
+        show_default=True,
+        help="A built-in material, e.g. gent:jm=97.2.",
+    ),
+    click.option(
+        "--electrode-mass",
+        type=float,
+        default=0.0,
+        show_default=True,
+        help="mₑ: electrode mass per reference area over ρH.",
+    ),
+    click.option(
+        "--elements",
+        type=int,
+        default=None,
+        help="Elements of the dynamics mesh (default 5).",
+    ),
+    click.option(
+        "--order",
+        type=int,
+        default=None,
+        help="Element order of the dynamics mesh (default 4).",
+    ),
+]
+
+#: Viscous damping by the damping ratio of one mode.
+DAMPING_OPTIONS = [
+    click.option(
+        "--damping-ratio",
+        type=float,
+        default=None,
+        help="Viscous damping ratio ζ of --damping-mode (0 ≤ ζ < 1); or [damping] in a case.",
+    ),
+    click.option(
+        "--damping-mode",
+        type=int,
+        default=1,
+        show_default=True,
+        help="The mode whose damping ratio is given.",
+    ),
+    click.option(
+        "--damping-kind",
+        type=click.Choice(["stiffness", "mass", "rayleigh"]),
+        default="stiffness",
+        show_default=True,
+        help="C ∝ K₀, C ∝ M, or Rayleigh with ζ at mode 1 and --damping-mode.",
+    ),
+]
+
+
 def dynamics_options(f):
     return _apply(
         f,
-        [
-            click.option(
-                "--prestretch", type=float, default=3.0, show_default=True, help="λ0 = a/A (≥ 1)."
-            ),
-            click.option(
-                "--pressure", type=float, default=0.0, show_default=True, help="Static P = pA/(μH)."
-            ),
-            click.option(
-                "--voltage",
-                type=float,
-                default=0.0,
-                show_default=True,
-                help="DC voltage φdc (normalised as --voltage everywhere).",
-            ),
+        MEMBRANE_OPTIONS[:3]
+        + [
             click.option(
                 "--ac",
                 type=float,
@@ -49,31 +104,9 @@ def dynamics_options(f):
                 show_default=True,
                 help="Simulated time, units A√(ρ/μ).",
             ),
-            click.option(
-                "--material",
-                default="neo-hookean",
-                show_default=True,
-                help="A built-in material, e.g. gent:jm=97.2.",
-            ),
-            click.option(
-                "--electrode-mass",
-                type=float,
-                default=0.0,
-                show_default=True,
-                help="mₑ: electrode mass per reference area over ρH.",
-            ),
-            click.option(
-                "--elements",
-                type=int,
-                default=None,
-                help="Elements of the dynamics mesh (default 5).",
-            ),
-            click.option(
-                "--order",
-                type=int,
-                default=None,
-                help="Element order of the dynamics mesh (default 4).",
-            ),
+        ]
+        + MEMBRANE_OPTIONS[3:]
+        + [
             click.option(
                 "--cfl",
                 type=float,
@@ -81,27 +114,9 @@ def dynamics_options(f):
                 show_default=True,
                 help="Time step as a fraction of the stability limit 2/ω_max.",
             ),
-            click.option(
-                "--damping-ratio",
-                type=float,
-                default=None,
-                help="Viscous damping ratio ζ of --damping-mode (0 ≤ ζ < 1); or "
-                "[damping] in a case.",
-            ),
-            click.option(
-                "--damping-mode",
-                type=int,
-                default=1,
-                show_default=True,
-                help="The mode whose damping ratio is given.",
-            ),
-            click.option(
-                "--damping-kind",
-                type=click.Choice(["stiffness", "mass", "rayleigh"]),
-                default="stiffness",
-                show_default=True,
-                help="C ∝ K₀, C ∝ M, or Rayleigh with ζ at mode 1 and --damping-mode.",
-            ),
+        ]
+        + DAMPING_OPTIONS
+        + [
             click.option(
                 "--settle",
                 type=float,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from .app import echo_json, json_flag, main
+from .app import check_plot, echo_json, json_flag, main
 
 
 @main.command()
@@ -47,8 +47,7 @@ def fit(data, case_spec, sets, fit, plot_path, as_json):
     from ..analyses.fitting import PVData, fit_pv
     from ..cases import load_case
 
-    if plot_path and not plot_path.lower().endswith((".png", ".pdf", ".svg")):
-        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint="--plot")
+    check_plot(plot_path)
     case = load_case(case_spec, sets)
     res = fit_pv(case, PVData.read_csv(data), fit)
     d = res.to_dict() | {"case": case.name}

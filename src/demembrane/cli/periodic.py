@@ -5,8 +5,18 @@ from __future__ import annotations
 
 import click
 
-from .app import _apply, check_out, echo_json, json_flag, main, out_option, with_case
-from .dynamics import _dissipation, _dissipation_objects
+from .app import (
+    _apply,
+    check_out,
+    check_plot,
+    echo_json,
+    json_flag,
+    main,
+    out_option,
+    with_case,
+    write_out,
+)
+from .dynamics import DAMPING_OPTIONS, MEMBRANE_OPTIONS, _dissipation, _dissipation_objects
 
 KEYS = ("prestretch", "pressure", "voltage", "ac", "material", "electrode_mass")
 
@@ -14,66 +24,9 @@ KEYS = ("prestretch", "pressure", "voltage", "ac", "material", "electrode_mass")
 def orbit_options(f):
     return _apply(
         f,
-        [
-            click.option(
-                "--prestretch", type=float, default=3.0, show_default=True, help="λ0 = a/A (≥ 1)."
-            ),
-            click.option(
-                "--pressure", type=float, default=0.0, show_default=True, help="Static P = pA/(μH)."
-            ),
-            click.option(
-                "--voltage",
-                type=float,
-                default=0.0,
-                show_default=True,
-                help="DC voltage φdc (normalised).",
-            ),
-            click.option(
-                "--material",
-                default="neo-hookean",
-                show_default=True,
-                help="A built-in material, e.g. gent:jm=97.2.",
-            ),
-            click.option(
-                "--electrode-mass",
-                type=float,
-                default=0.0,
-                show_default=True,
-                help="mₑ: electrode mass per reference area over ρH.",
-            ),
-            click.option(
-                "--elements",
-                type=int,
-                default=None,
-                help="Elements of the dynamics mesh (default 5).",
-            ),
-            click.option(
-                "--order",
-                type=int,
-                default=None,
-                help="Element order of the dynamics mesh (default 4).",
-            ),
-            click.option(
-                "--damping-ratio",
-                type=float,
-                default=None,
-                help="Viscous damping ratio ζ of --damping-mode (0 ≤ ζ < 1); or "
-                "[damping] in a case.  Without damping the system is conservative.",
-            ),
-            click.option(
-                "--damping-mode",
-                type=int,
-                default=1,
-                show_default=True,
-                help="The mode whose damping ratio is given.",
-            ),
-            click.option(
-                "--damping-kind",
-                type=click.Choice(["stiffness", "mass", "rayleigh"]),
-                default="stiffness",
-                show_default=True,
-                help="C ∝ K₀, C ∝ M, or Rayleigh.",
-            ),
+        MEMBRANE_OPTIONS
+        + DAMPING_OPTIONS
+        + [
             click.option(
                 "--plot",
                 "plot_path",
@@ -102,14 +55,20 @@ def _damping(case, ratio, mode, kind):
     return _dissipation_objects(damping, None, None).get("damping")
 
 
-def _check_plot(path):
-    if path and not path.lower().endswith((".png", ".pdf", ".svg")):
-        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint="--plot")
+def _outputs(out_path, plot_path, dataset, record, draw):
+    """Write --out (dataset and record) and --plot (the figure of `draw()`, an Axes)."""
+    if out_path:
+        write_out(out_path, dataset, record)
+    if plot_path:
+        import matplotlib
 
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
 
-def _save(fig, path):
-    fig.savefig(path, dpi=130)
-    click.echo(f"figure written to {path}", err=True)
+        fig = draw().figure
+        fig.savefig(plot_path, dpi=130)
+        plt.close(fig)
+        click.echo(f"figure written to {plot_path}", err=True)
 
 
 def _range(name, text, n_parts):
@@ -206,7 +165,7 @@ def periodic(
     from ..analyses.periodic import periodic_orbit
 
     check_out(out_path)
-    _check_plot(plot_path)
+    check_plot(plot_path)
     text = frequency_text if case is not None else omega_text
     if case is not None and omega_text is not None:
         raise click.UsageError("with --case give --frequency in Hz")
@@ -234,15 +193,7 @@ def periodic(
         if case is not None:
             d["frequency_hz"] = float(case.scales.to_hz(om))
             d["amplitude_m"] = o.amplitude * case.scales.length
-        if out_path:
-            from .app import write_out
-
-            write_out(out_path, o.to_xarray(), d)
-        if plot_path:
-            import matplotlib
-
-            matplotlib.use("Agg")
-            _save(o.plot()[0].figure, plot_path)
+        _outputs(out_path, plot_path, o.to_xarray(), d, lambda: o.plot()[0])
         if as_json:
             echo_json(d)
             return
@@ -272,15 +223,7 @@ def periodic(
             p["frequency_hz"] = float(case.scales.to_hz(p["omega"]))
             p["amplitude_m"] = p["amplitude"] * case.scales.length
         d["case"] = case.name
-    if out_path:
-        from .app import write_out
-
-        write_out(out_path, fr.to_xarray(), d)
-    if plot_path:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        _save(fr.plot().figure, plot_path)
+    _outputs(out_path, plot_path, fr.to_xarray(), d, fr.plot)
     if as_json:
         echo_json(d)
         return
@@ -392,7 +335,7 @@ def stability_chart(
     from ..analyses.stability_chart import stability_chart as run
 
     check_out(out_path)
-    _check_plot(plot_path)
+    check_plot(plot_path)
     if case is not None and frequency_text is None:
         raise click.UsageError("with --case give --frequency LO:HI in Hz")
     text = frequency_text if case is not None else omega_text
@@ -440,23 +383,15 @@ def stability_chart(
                 [float(s.to_hz(u)), float(s.from_voltage(v)) / 1e3] for u, v in t["boundary"]
             ]
             t["tip_hz"] = float(s.to_hz(t["tip"]))
-    if out_path:
-        from .app import write_out
-
-        write_out(out_path, ch.to_xarray(), d)
-    if plot_path:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        kw = {}
-        if case is not None:
-            s = case.scales
-            kw = {
-                "omega_scale": float(s.to_hz(1.0)),
-                "ac_scale": float(s.from_voltage(1.0)) / 1e3,
-                "units": ("AC frequency (Hz)", "AC amplitude (kV)"),
-            }
-        _save(ch.plot(**kw).figure, plot_path)
+    kw = {}
+    if case is not None:
+        s = case.scales
+        kw = {
+            "omega_scale": float(s.to_hz(1.0)),
+            "ac_scale": float(s.from_voltage(1.0)) / 1e3,
+            "units": ("AC frequency (Hz)", "AC amplitude (kV)"),
+        }
+    _outputs(out_path, plot_path, ch.to_xarray(), d, lambda: ch.plot(**kw))
     if as_json:
         echo_json(d)
         return
