@@ -36,6 +36,27 @@ class NoEquilibriumError(InputError):
         self.reached = reached or {}
 
 
+class InadmissibleStateError(InputError):
+    """A state outside the material's admissible domain (exit status 2).
+
+    Raised for a prestretch, an equilibrium, a time step or an orbit whose
+    stretches leave the domain where the free energy is defined (e.g. beyond
+    the Gent lock I1 − 3 < Jm, or the Arruda–Boyce locking stretch).
+
+    Attributes
+    ----------
+    material : str
+        The material's name.
+    where : str
+        Which state was refused ("prestretch", "equilibrium", "time step", …).
+    """
+
+    def __init__(self, message: str, material: str = "", where: str = ""):
+        super().__init__(message)
+        self.material = material
+        self.where = where
+
+
 class NumericalError(DemembraneError, RuntimeError):
     """A solver failed for a reason other than bad input (exit status 1)."""
 
