@@ -20,8 +20,61 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InadmissibleStateError, InputError
 from . import kernels
+
+
+def first_invariant(l1, l2):
+    """I1 = λ1² + λ2² + λ1⁻²λ2⁻² of the incompressible membrane (eqs 1–2, λ3 = 1/(λ1λ2))."""
+    l1 = np.asarray(l1, dtype=float)
+    l2 = np.asarray(l2, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return l1 * l1 + l2 * l2 + 1.0 / (l1 * l1 * l2 * l2)
+
+
+def equibiaxial_stretch(i1: float) -> float:
+    """The equibiaxial stretch λ ≥ 1 at which I1(λ, λ) = 2λ² + λ⁻⁴ equals `i1` (≥ 3)."""
+    # t = λ²: 2t³ − I1 t² + 1 = 0; the largest real root is the branch t ≥ 1
+    roots = np.roots([2.0, -float(i1), 0.0, 1.0])
+    real = roots[np.abs(roots.imag) < 1e-9 * max(1.0, float(i1))].real
+    return float(np.sqrt(real.max()))
+
+
+@dataclass(frozen=True)
+class Limit:
+    """An upper bound of the admissible domain: ``value(λ1, λ2) < bound``.
+
+    Attributes
+    ----------
+    quantity : str
+        The bounded quantity's symbol, e.g. ``"I1 − 3"``.
+    parameter : str
+        The material parameter that bounds it, e.g. ``"jm"``.
+    bound : float
+        Its value (dimensionless).
+    value : callable
+        ``value(l1, l2)``: the quantity at arrays of stretches (NaN-safe numpy).
+    meaning : str
+        What the limit is, in words (e.g. ``"the Gent lock"``).
+    equibiaxial : float
+        The equibiaxial stretch λ1 = λ2 at the limit, e.g. the largest
+        admissible flat prestretch.
+    """
+
+    quantity: str
+    parameter: str
+    bound: float
+    value: Callable = field(repr=False)
+    meaning: str = ""
+    equibiaxial: float = np.inf
+
+    def describe(self) -> str:
+        """One phrase: the limit, its meaning and the equibiaxial stretch at it."""
+        text = f"{self.quantity} < {self.parameter} = {self.bound:g}"
+        extra = [self.meaning] if self.meaning else []
+        if np.isfinite(self.equibiaxial):
+            extra.append(f"an equibiaxial stretch below {self.equibiaxial:.4g}")
+        return text + (f" ({'; '.join(extra)})" if extra else "")
 
 
 @dataclass(frozen=True)
@@ -61,12 +114,116 @@ class Material:
         (Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22); a compiled kernel.
     displacement : callable
         ``displacement(l1, l2, phi)`` gives D̃ = −∂Ŵ/∂φ.
+    limit : Limit, optional
+        The bound of the admissible domain beyond λ1, λ2 > 0 (e.g. the Gent
+        lock), or None.
+
+    Notes
+    -----
+    The admissible domain (`domain`, `admissible`, `check_admissible`) is the
+    set of states where the energy is defined: λ1, λ2 > 0 and finite, below
+    the material's `limit` if it has one, and Ŵ with its first and second
+    derivatives finite and real.  The compiled kernels mark every other
+    point with Ŵ = inf and NaN derivatives.
     """
 
     name: str
     params: dict
     evaluate_into: Callable = field(repr=False)
     displacement_fn: Callable = field(repr=False)
+    limit: Limit | None = field(default=None, repr=False)
+
+    # -- the admissible domain ---------------------------------------------------
+    @property
+    def domain(self) -> str:
+        """The admissible domain in words, e.g. ``"λ1, λ2 > 0 and I1 − 3 < jm = 3 (…)"``."""
+        text = "λ1, λ2 > 0"
+        if self.limit is not None:
+            text += " and " + self.limit.describe()
+        return text + ", with a finite real energy"
+
+    def admissible_points(self, l1, l2, hat: np.ndarray) -> np.ndarray:
+        """Admissibility of points whose `evaluate_raw` output `hat` (n × 6) is known.
+
+        The test of `admissible` without evaluating the energy again.
+        """
+        a = np.asarray(l1, dtype=float).ravel()
+        b = np.asarray(l2, dtype=float).ravel()
+        ok = np.isfinite(a) & np.isfinite(b) & (a > 0) & (b > 0)
+        if self.limit is not None:
+            with np.errstate(invalid="ignore"):
+                ok &= self.limit.value(a, b) < self.limit.bound
+        return ok & np.all(np.isfinite(hat), axis=1)
+
+    def admissible(self, l1, l2, phi: float = 0.0) -> np.ndarray:
+        """True where (λ1, λ2; φ) lies inside the material's admissible `domain`.
+
+        Returns a bool array of the broadcast shape of `l1` and `l2`.
+        """
+        a, b = np.broadcast_arrays(np.asarray(l1, float), np.asarray(l2, float))
+        with np.errstate(all="ignore"):
+            hat = self.evaluate_raw(a, b, phi)
+        return self.admissible_points(a, b, hat).reshape(a.shape)
+
+    def check_admissible(self, l1, l2, phi: float = 0.0, where: str = "the state") -> None:
+        """Raise `InadmissibleStateError` if any point lies outside the `domain`.
+
+        Parameters
+        ----------
+        l1, l2 : array_like
+            Principal stretches λ1 (meridional), λ2 (circumferential).
+        phi : float
+            Normalised nominal field φ = Φ/(H√(μ/ε)) (eq 13).
+        where : str
+            Which state this is, for the message: ``"the prestretch"``,
+            ``"the equilibrium"``, ``"time step 12 (t = 0.3)"``, ``"the orbit"``.
+
+        The one-line message names the material, the limit and the worst point,
+        e.g. ``gent: I1 − 3 = 15 exceeds jm = 3 at the prestretch (…)``.
+        """
+        a, b = np.broadcast_arrays(np.asarray(l1, float), np.asarray(l2, float))
+        a, b = a.ravel(), b.ravel()
+        with np.errstate(all="ignore"):
+            hat = self.evaluate_raw(a, b, phi)
+        ok = self.admissible_points(a, b, hat)
+        if not np.all(ok):
+            raise InadmissibleStateError(
+                self._violation(a, b, float(phi), ok, where), material=self.name, where=where
+            )
+
+    def _violation(self, a, b, phi, ok, where) -> str:
+        """The one-line message for the worst inadmissible point."""
+        bad = ~ok
+        with np.errstate(all="ignore"):
+            geometric = ~(np.isfinite(a) & np.isfinite(b) & (a > 0) & (b > 0))
+        if np.any(geometric):
+            k = int(np.flatnonzero(geometric)[0])
+            return (
+                f"{self.name}: the stretches λ1 = {a[k]:.6g}, λ2 = {b[k]:.6g} at {where} "
+                "are not positive and finite (a folded or torn membrane); "
+                f"the material's domain is {self.domain}"
+            )
+        lim = self.limit
+        if lim is not None:
+            with np.errstate(invalid="ignore"):
+                v = lim.value(a, b)
+            over = bad & ~(v < lim.bound)
+            if np.any(over):
+                k = int(np.flatnonzero(over)[np.argmax(v[over])])
+                ends = [lim.meaning] if lim.meaning else []
+                if np.isfinite(lim.equibiaxial):
+                    ends.append(f"an equibiaxial stretch of {lim.equibiaxial:.4g}")
+                return (
+                    f"{self.name}: {lim.quantity} = {v[k]:.6g} exceeds {lim.parameter} = "
+                    f"{lim.bound:g} at {where} (λ1 = {a[k]:.6g}, λ2 = {b[k]:.6g})"
+                    + (f"; the domain ends at {', '.join(ends)}" if ends else "")
+                )
+        k = int(np.flatnonzero(bad)[0])
+        return (
+            f"{self.name}: the energy or its derivatives are not finite and real at {where} "
+            f"(λ1 = {a[k]:.6g}, λ2 = {b[k]:.6g}, φ = {phi:.6g}); "
+            f"the material's domain is {self.domain}"
+        )
 
     # -- the protocol ---------------------------------------------------------
     def evaluate_raw(self, l1: np.ndarray, l2: np.ndarray, phi: float) -> np.ndarray:
@@ -153,13 +310,13 @@ def _ideal_displacement(l1, l2, phi):
     return phi * (l1 * l2) ** 2
 
 
-def _builtin(name: str, model: int, params: dict, kernel_params) -> Material:
+def _builtin(name: str, model: int, params: dict, kernel_params, limit=None) -> Material:
     p = np.ascontiguousarray(kernel_params, dtype=float)
 
     def evaluate_into(l1, l2, phi, out, _model=model, _p=p):
         kernels.hat_points(_model, _p, l1, l2, phi, out)
 
-    mat = Material(name, params, evaluate_into, _ideal_displacement)
+    mat = Material(name, params, evaluate_into, _ideal_displacement, limit)
     object.__setattr__(mat, "kernel_params", p)  # for the fused time-stepping kernel
     return mat
 
@@ -177,9 +334,18 @@ def gent(jm: float) -> Material:
     jm : float
         Limit of I1 − 3 (dimensionless, > 0); neo-Hookean as Jm → ∞.
     """
-    if not (jm > 0 and np.isfinite(jm)):
+    jm = _parameter("gent", "jm", jm)
+    if not jm > 0:
         raise InputError(f"gent jm must be a finite number > 0, got {jm!r}")
-    return _builtin("gent", kernels.GENT, {"jm": float(jm)}, [jm])
+    limit = Limit(
+        "I1 − 3",
+        "jm",
+        jm,
+        lambda a, b: first_invariant(a, b) - 3.0,
+        "the Gent lock",
+        equibiaxial_stretch(3.0 + jm),
+    )
+    return _builtin("gent", kernels.GENT, {"jm": jm}, [jm], limit)
 
 
 def arruda_boyce(stretch_limit: float) -> Material:
@@ -189,22 +355,37 @@ def arruda_boyce(stretch_limit: float) -> Material:
     of Arruda & Boyce (1993) and k chosen so that the small-strain shear
     modulus is exactly μ.
 
+    The admissible domain is below the locking stretch: the chain stretch of
+    the eight-chain cell λ_chain = √(I1/3) < λm, i.e. I1 < 3N.  The truncated
+    series is finite beyond it, but the model it approximates (inverse
+    Langevin) is not, so such states are refused.
+
     Parameters
     ----------
     stretch_limit : float
         Chain locking stretch λm (dimensionless, > 1).
     """
-    if not (stretch_limit > 1 and np.isfinite(stretch_limit)):
+    lm = _parameter("arruda-boyce", "stretch_limit", stretch_limit)
+    if not lm > 1:
         raise InputError(
             f"arruda-boyce stretch_limit must be a finite number > 1, got {stretch_limit!r}"
         )
-    n = float(stretch_limit) ** 2
+    n = lm**2
     factor = sum(2 * (i + 1) * c * 3.0**i / n**i for i, c in enumerate(kernels.AB_C))
+    limit = Limit(
+        "chain stretch √(I1/3)",
+        "stretch_limit",
+        lm,
+        lambda a, b: np.sqrt(first_invariant(a, b) / 3.0),
+        "the locking stretch λm",
+        equibiaxial_stretch(3.0 * n),
+    )
     return _builtin(
         "arruda-boyce",
         kernels.ARRUDA_BOYCE,
-        {"stretch_limit": float(stretch_limit)},
+        {"stretch_limit": lm},
         [n, 1.0 / factor],
+        limit,
     )
 
 
@@ -216,9 +397,20 @@ def mooney_rivlin(alpha: float) -> Material:
     alpha : float
         C2/(C1 + C2), in [0, 1); α = 0 is neo-Hookean.
     """
+    alpha = _parameter("mooney-rivlin", "alpha", alpha)
     if not (0 <= alpha < 1):
         raise InputError(f"mooney-rivlin alpha must be in [0, 1), got {alpha!r}")
-    return _builtin("mooney-rivlin", kernels.MOONEY_RIVLIN, {"alpha": float(alpha)}, [alpha])
+    return _builtin("mooney-rivlin", kernels.MOONEY_RIVLIN, {"alpha": alpha}, [alpha])
+
+
+def _parameter(material: str, name: str, value) -> float:
+    """A material parameter as a finite float; bools, strings and NaN/inf are refused."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
+        raise InputError(f"{material} {name} must be a number, got {value!r}")
+    v = float(value)
+    if not np.isfinite(v):
+        raise InputError(f"{material} {name} must be a finite number, got {value!r}")
+    return v
 
 
 #: name -> (constructor, default parameters).  Defaults are illustrative values

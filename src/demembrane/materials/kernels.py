@@ -38,7 +38,7 @@ def _elastic_f(model, i1, i2, p):
     if model == GENT:
         jm = p[0]
         g = 1.0 - (i1 - 3.0) / jm
-        if g <= 0.0:
+        if not g > 0.0:  # the Gent lock I1 − 3 ≥ Jm (or NaN)
             return np.inf, np.nan, np.nan, np.nan, np.nan, np.nan
         return -0.5 * jm * np.log(g), 0.5 / g, 0.0, 0.5 / (jm * g * g), 0.0, 0.0
     if model == ARRUDA_BOYCE:
@@ -46,6 +46,8 @@ def _elastic_f(model, i1, i2, p):
         # the factor 1 + 3/(5N) + 99/(175N²) + ..., so that f1(3) = ½ and the
         # small-strain shear modulus is exactly μ.
         n = p[0]
+        if not i1 < 3.0 * n:  # chain stretch √(I1/3) at or beyond the locking stretch λm
+            return np.inf, np.nan, np.nan, np.nan, np.nan, np.nan
         f = 0.0
         f1 = 0.0
         f11 = 0.0
@@ -87,7 +89,9 @@ def hat_points(model, params, l1, l2, phi, out):
     Writes ``out[k] = (Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22)`` for each point k, where
     Ŵ1 = s1 and Ŵ2 = s2 are the nominal stresses (eqs 7–8, 15–16) and the
     second derivatives are the tangent moduli, all in units of μ.
-    Points with an inadmissible state (λ ≤ 0, Gent lock) get Ŵ = inf.
+    Points outside the admissible domain (λ ≤ 0, the Gent lock I1 − 3 ≥ Jm,
+    the Arruda–Boyce locking I1 ≥ 3λm², or any non-finite result) get
+    Ŵ = inf and NaN derivatives.
     """
     for k in range(l1.size):
         a = l1[k]
@@ -132,6 +136,12 @@ def hat_points(model, params, l1, l2, phi, out):
         out[k, 5] = (
             f11 * i1b * i1b + 2.0 * f12 * i1b * i2b + f22 * i2b * i2b + f1 * i1bb + f2 * i2bb + d22
         )
+        for j in range(6):
+            if not np.isfinite(out[k, j]):
+                out[k, 0] = np.inf
+                for i in range(1, 6):
+                    out[k, i] = np.nan
+                break
 
 
 @nb.njit(cache=True, inline="always")
@@ -141,9 +151,13 @@ def _elastic_df(model, i1, i2, p):
         return 0.5, 0.0
     if model == GENT:
         g = 1.0 - (i1 - 3.0) / p[0]
-        return (0.5 / g if g > 0.0 else np.nan), 0.0
+        if not g > 0.0:  # the Gent lock
+            return np.nan, np.nan
+        return 0.5 / g, 0.0
     if model == ARRUDA_BOYCE:
         n = p[0]
+        if not i1 < 3.0 * n:  # beyond the locking stretch
+            return np.nan, np.nan
         f1 = 0.0
         scale = 1.0
         for k in range(5):
@@ -155,7 +169,11 @@ def _elastic_df(model, i1, i2, p):
 
 @nb.njit(cache=True, inline="always")
 def stress_point(model, params, a, b, phi):
-    """Nominal stresses (s1, s2) = (∂Ŵ/∂λ1, ∂Ŵ/∂λ2) at one point (eqs 15–16)."""
+    """Nominal stresses (s1, s2) = (∂Ŵ/∂λ1, ∂Ŵ/∂λ2) at one point (eqs 15–16).
+
+    NaN outside the admissible domain (the Gent lock, the Arruda–Boyce locking
+    stretch), so that a trajectory leaving it shows it.
+    """
     ia = 1.0 / a
     ib = 1.0 / b
     ia2 = ia * ia

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, check_finite
+from ..errors import InadmissibleStateError, InputError, check_finite
 from ..materials import Material, neo_hookean
 from . import kernels
 from .mesh import Mesh
@@ -24,10 +24,53 @@ from .mesh import Mesh
 DEFAULT_ELEMENTS = 10
 DEFAULT_ORDER = 6
 
+#: Largest accepted ring prestretch λ0 (dimensionless).
+MAX_PRESTRETCH = 1e3
+#: Largest accepted electrode mass mₑ (per area, over ρH).
+MAX_ELECTRODE_MASS = 1e6
+#: Largest accepted mesh, in nodes (elements·order + 1): keeps memory and time sane.
+MAX_NODES = 20001
+
+
+def _real(name: str, value) -> float:
+    """`value` as a finite float; bools and non-numbers are refused, naming `name`."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
+        raise InputError(f"{name} must be a number, got {value!r}")
+    return check_finite(name, value)
+
+
+def _integer(name: str, value, lo: int, hi: int) -> int:
+    """`value` as an int in [lo, hi]; bools, floats and strings are refused, naming `name`."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"{name} must be an integer from {lo} to {hi}, got {value!r}")
+    if not lo <= value <= hi:
+        raise InputError(f"{name} must be an integer from {lo} to {hi}, got {value}")
+    return int(value)
+
+
+def _check_prestretch(value) -> float:
+    """λ0 in [1, MAX_PRESTRETCH] (ring radius over undeformed radius)."""
+    lam = _real("prestretch", value)
+    if not 1.0 <= lam <= MAX_PRESTRETCH:
+        raise InputError(
+            f"prestretch must be in [1, {MAX_PRESTRETCH:g}] "
+            f"(ring radius/undeformed radius), got {lam:g}"
+        )
+    return lam
+
 
 @dataclass(frozen=True, eq=False)
 class GaussState:
-    """Kinematics and material response at the Gauss points."""
+    """Kinematics and material response at the Gauss points.
+
+    Attributes
+    ----------
+    rq, a, b : r, ∂r/∂R and ∂z/∂R at the points (elements × points), units A.
+    l1, l2 : stretches λ1 = √(r'² + z'²), λ2 = r/R (eqs 1–2).
+    hat : (Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22) per point (n × 6), units μ.
+    admissible : per point, inside the material's domain (`Material.admissible`);
+        None for a state built without a material (all finite `hat` then).
+    """
 
     rq: np.ndarray
     a: np.ndarray
@@ -35,11 +78,14 @@ class GaussState:
     l1: np.ndarray
     l2: np.ndarray
     hat: np.ndarray
+    admissible: np.ndarray | None = None
 
     @property
     def valid(self) -> bool:
-        """True when every point is admissible (λ > 0, finite energy)."""
-        return bool(np.all(np.isfinite(self.hat[:, :3])))
+        """True when every point is inside the material's admissible domain."""
+        if self.admissible is not None:
+            return bool(np.all(self.admissible))
+        return bool(np.all(np.isfinite(self.hat)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,16 +95,22 @@ class Membrane:
     Parameters
     ----------
     prestretch : float
-        λ0 = a/A, ring radius over undeformed radius (dimensionless, ≥ 1).
+        λ0 = a/A, ring radius over undeformed radius (dimensionless, in
+        [1, 1e3]).  The flat prestretched state λ1 = λ2 = λ0 must lie in the
+        material's admissible domain (`Material.domain`), or
+        `InadmissibleStateError` is raised.
     material : Material
         The free energy; neo-Hookean ideal dielectric by default (eq 14).
     electrode_mass : float
-        mₑ, electrode mass per area over ρH (dimensionless, ≥ 0); the kinetic
-        energy is ½(1 + mₑ)∫(ṙ² + ż²) R dR.
+        mₑ, electrode mass per area over ρH (dimensionless, in [0, 1e6]); the
+        kinetic energy is ½(1 + mₑ)∫(ṙ² + ż²) R dR.
     elements, order : int
-        The mesh: number of elements and their polynomial order.
+        The mesh: number of elements (≥ 1) and their polynomial order (1 to
+        12), with at most 20001 nodes (elements·order + 1).
     quadrature : int
-        Gauss points per element (0: order + 3, see `Mesh`).
+        Gauss points per element (0: order + 3, see `Mesh`; at most 32).
+
+    Invalid arguments raise `InputError` naming the parameter.
     """
 
     prestretch: float
@@ -72,15 +124,32 @@ class Membrane:
     dof_z: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
-        lam = check_finite("prestretch", self.prestretch)
-        if lam < 1.0:
-            raise InputError(f"prestretch must be ≥ 1 (ring radius/undeformed radius), got {lam:g}")
-        me = check_finite("electrode_mass", self.electrode_mass)
-        if me < 0:
-            raise InputError(f"electrode_mass must be ≥ 0 (ratio to membrane mass), got {me:g}")
+        if not isinstance(self.material, Material):
+            raise InputError(
+                f"material must be a Material (e.g. demembrane.gent(97.2) or "
+                f"demembrane.material_by_name('gent:jm=97.2')), got {self.material!r}"
+            )
+        lam = _check_prestretch(self.prestretch)
+        me = _real("electrode_mass", self.electrode_mass)
+        if not 0 <= me <= MAX_ELECTRODE_MASS:
+            raise InputError(
+                f"electrode_mass must be in [0, {MAX_ELECTRODE_MASS:g}] "
+                f"(ratio to membrane mass), got {me:g}"
+            )
+        elements = _integer("elements", self.elements, 1, MAX_NODES - 1)
+        order = _integer("order", self.order, 1, 12)
+        if elements * order + 1 > MAX_NODES:
+            raise InputError(
+                f"elements·order + 1 (the number of nodes) must be ≤ {MAX_NODES}, "
+                f"got elements = {elements}, order = {order}"
+            )
+        quadrature = _integer("quadrature", self.quadrature, 0, 32)
         object.__setattr__(self, "prestretch", lam)
         object.__setattr__(self, "electrode_mass", me)
-        mesh = Mesh(self.elements, self.order, self.quadrature)
+        object.__setattr__(self, "elements", elements)
+        object.__setattr__(self, "order", order)
+        mesh = Mesh(elements, order, quadrature)
+        object.__setattr__(self, "quadrature", mesh.quadrature)
         nn = mesh.n_nodes
         dof_r = np.full(nn, -1, np.int64)
         dof_z = np.full(nn, -1, np.int64)
@@ -90,16 +159,56 @@ class Membrane:
         object.__setattr__(self, "mesh", mesh)
         object.__setattr__(self, "dof_r", dof_r)
         object.__setattr__(self, "dof_z", dof_z)
+        self._check_prestretch_admissible()
+
+    def _check_prestretch_admissible(self) -> None:
+        """The flat prestretched state λ1 = λ2 = λ0, φ = 0 must lie in the material's domain."""
+        self.material.check_admissible(
+            [self.prestretch],
+            [self.prestretch],
+            0.0,
+            where=f"the prestretch λ0 = {self.prestretch:g}",
+        )
 
     def with_prestretch(self, prestretch: float) -> Membrane:
         """The same membrane and mesh on a ring of another prestretch (cheap copy)."""
-        lam = check_finite("prestretch", prestretch)
-        if lam < 1.0:
-            raise InputError(f"prestretch must be ≥ 1, got {lam:g}")
+        lam = _check_prestretch(prestretch)
         new = object.__new__(Membrane)
         new.__dict__.update(self.__dict__)
         object.__setattr__(new, "prestretch", lam)
+        new._check_prestretch_admissible()
         return new
+
+    def check_admissible(self, x: np.ndarray, phi: float, where: str = "the state") -> None:
+        """Raise `InadmissibleStateError` if a Gauss point of state `x` is outside the domain.
+
+        Parameters
+        ----------
+        x : ndarray
+            State vector (nodal r, z; see the module docstring), units A.
+        phi : float
+            Normalised voltage φ = Φ/(H√(μ/ε)) (eq 13).
+        where : str
+            Which state this is, for the one-line message: ``"the equilibrium"``,
+            ``"time step 12 (t = 0.3)"``, ``"the orbit"``, …
+
+        The stretches λ1, λ2 (eqs 1–2) at every Gauss point must satisfy
+        `Material.admissible` (λ > 0, below the material's limit such as the
+        Gent lock I1 − 3 < Jm, finite Ŵ and derivatives).  The message names
+        the material, the limit and `where`; the error is an `InputError`.
+        """
+        x = np.asarray(x, dtype=float)
+        if x.shape != (self.n_dof,):
+            raise InputError(f"state vector must have {self.n_dof} entries, got shape {x.shape}")
+        if not np.all(np.isfinite(x)):
+            raise InadmissibleStateError(
+                f"{self.material.name}: {where} has non-finite coordinates (NaN or inf)",
+                material=self.material.name,
+                where=where,
+            )
+        g = self.gauss_state(x, phi)
+        if not g.valid:
+            self.material.check_admissible(g.l1, g.l2, phi, where=where)
 
     # -- sizes -------------------------------------------------------------------
     @property
@@ -150,8 +259,10 @@ class Membrane:
         m = self.mesh
         r, z = self.fields(x)
         rq, a, b, l1, l2 = kernels.gauss_state(r, z, m.Rq, m.Nq, m.dNq, m.order)
-        hat = self.material.evaluate_raw(l1, l2, phi)
-        return GaussState(rq, a, b, l1, l2, hat)
+        with np.errstate(all="ignore"):
+            hat = self.material.evaluate_raw(l1, l2, phi)
+        ok = self.material.admissible_points(l1, l2, hat)
+        return GaussState(rq, a, b, l1, l2, hat, ok)
 
     def energy(self, x: np.ndarray, pressure: float, phi: float) -> float:
         """Potential energy Π (units 2πμHA²); inf for an inadmissible state."""
