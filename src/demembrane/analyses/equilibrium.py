@@ -322,6 +322,7 @@ def _slack_start(m: Membrane, P: float, attempt):
 
 def build_equilibrium(m: Membrane, x, P, phi, stable=None, stats=None) -> Equilibrium:
     """Post-process a solved state vector into an `Equilibrium`."""
+    m.check_admissible(x, phi, where="the equilibrium")
     r, z = m.fields(x)
     l1, l2 = m.nodal_stretches(x)
     if not (np.all(np.isfinite(l1)) and np.all(l1 > 0)):
