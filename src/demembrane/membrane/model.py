@@ -106,7 +106,7 @@ class Membrane:
         kinetic energy is ½(1 + mₑ)∫(ṙ² + ż²) R dR.
     elements, order : int
         The mesh: number of elements (≥ 1) and their polynomial order (1 to
-        12), with at most 20001 nodes (elements·order + 1).
+        12), with 3 to 20001 nodes (elements·order + 1).
     quadrature : int
         Gauss points per element (0: order + 3, see `Mesh`; at most 32).
 
@@ -138,10 +138,10 @@ class Membrane:
             )
         elements = _integer("elements", self.elements, 1, MAX_NODES - 1)
         order = _integer("order", self.order, 1, 12)
-        if elements * order + 1 > MAX_NODES:
+        if not 3 <= elements * order + 1 <= MAX_NODES:
             raise InputError(
-                f"elements·order + 1 (the number of nodes) must be ≤ {MAX_NODES}, "
-                f"got elements = {elements}, order = {order}"
+                f"elements·order + 1 (the number of nodes) must be from 3 (one free interior "
+                f"node) to {MAX_NODES}, got elements = {elements}, order = {order}"
             )
         quadrature = _integer("quadrature", self.quadrature, 0, 32)
         object.__setattr__(self, "prestretch", lam)
