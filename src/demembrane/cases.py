@@ -34,6 +34,7 @@ other module works in normalised units.  Errors name the key.
 from __future__ import annotations
 
 import difflib
+import os
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
@@ -180,6 +181,13 @@ class Case:
             self.density,
         )
 
+    @property
+    def breakdown_normalised(self) -> float | None:
+        """The breakdown field in units of √(μ/ε), or None when the case gives none."""
+        if self.breakdown_field is None:
+            return None
+        return self.breakdown_field / self.scales.field
+
     def material_spec(self) -> str:
         """The material as a `material_by_name` string."""
         if self.model in MODEL_PARAMS and self.model_parameter is not None:
@@ -224,12 +232,11 @@ def preset_names() -> list[str]:
 
 
 def _read(spec: str) -> tuple[str, dict]:
+    from .io import read_text_input
+
     path = Path(spec)
-    if path.suffix == ".toml" or path.exists():
-        try:
-            text = path.read_text()
-        except OSError as exc:
-            raise InputError(f"--case {spec}: cannot read ({exc.strerror})") from None
+    if path.suffix == ".toml" or os.path.lexists(path):
+        text = read_text_input(path, f"--case {spec}")
         name = path.stem
     else:
         names = preset_names()
@@ -458,3 +465,17 @@ def _viscoelastic(v, model):
         "branches": list(zip(mods, times)),
         "source": "case file",
     }
+
+
+def state_flags(state, case: Case | None = None) -> list[str]:
+    """The physical limits reached at an equilibrium `state`, as sentences: loss of
+    tension (a compressive true stress, eqs 18–19), a true field E = λ1λ2φ above the
+    case's breakdown field, and the state's branch note when it carries one (e.g. the
+    upper branch reached after a snap-through).  Every command that reports states
+    flags them with this one function, in every output format."""
+    out = list(state.flags(None if case is None else case.breakdown_normalised))
+    for attr in ("branch_note", "note"):
+        note = getattr(state, attr, None)
+        if isinstance(note, str) and note and note not in out:
+            out.append(note)
+    return out

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import shutil
+import stat
 import tempfile
 from pathlib import Path
 
@@ -38,9 +41,7 @@ def _atomic_write(path: Path, write):
     os.close(fd)
     try:
         write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual permissions
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -52,7 +53,110 @@ def check_out_path(path) -> Path:
     path = Path(path)
     if path.suffix.lower() not in FORMATS:
         raise InputError(f"--out must end in {', '.join(FORMATS)}, got {str(path)!r}")
+    if path.is_dir():
+        raise InputError(f"--out {path}: is a folder; name a file")
+    if path.exists() and not path.is_file():
+        raise InputError(f"--out {path}: not a regular file")
+    parent = path.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"--out {path}: cannot write in {parent}")
     return path
+
+
+#: The largest text input (case file, CSV data) read, in bytes.
+MAX_INPUT_BYTES = 1_000_000
+
+
+def read_text_input(path, what: str, limit: int = MAX_INPUT_BYTES) -> str:
+    """The text of a small input file: a regular file of at most `limit` bytes, UTF-8
+    (a byte-order mark is accepted).  `what` names the input in errors (e.g. "--case
+    x.toml").  The file is checked with os.stat before it is opened, so a FIFO or a
+    device (/dev/zero) is refused without blocking, and read with a size cap."""
+    try:
+        st = os.stat(path)
+    except OSError as exc:
+        raise InputError(f"{what}: cannot read ({exc.strerror or exc})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError(f"{what}: is a folder, not a file")
+    if not stat.S_ISREG(st.st_mode):
+        raise InputError(f"{what}: not a regular file (a pipe or device is not accepted)")
+    if st.st_size > limit:
+        raise InputError(f"{what}: {st.st_size} bytes; inputs up to {limit} bytes are accepted")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(limit + 1)
+    except OSError as exc:
+        raise InputError(f"{what}: cannot read ({exc.strerror or exc})") from None
+    if len(data) > limit:
+        raise InputError(f"{what}: more than {limit} bytes; inputs up to {limit} are accepted")
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise InputError(f"{what}: UTF-16 text; save it as UTF-8")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{what}: not UTF-8 text (byte {exc.start}); save it as UTF-8") from None
+    if "\x00" in text:
+        raise InputError(f"{what}: a binary file (NUL bytes), not text")
+    return text
+
+
+def check_out_dir(path, option: str = "--out") -> Path:
+    """A folder output: a folder or a new name, whose nearest existing parent is a
+    writable folder, and not the current folder or one that contains it (the folder
+    is replaced as a whole when the run completes, see `atomic_folder`)."""
+    path = Path(path)
+    if str(path).strip() == "":
+        raise InputError(f"{option} must name a folder")
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{option} {path}: exists and is not a folder")
+    here, target = Path.cwd().resolve(), path.resolve()
+    if target == here or target in here.parents:
+        raise InputError(
+            f"{option} {path}: contains the current folder; name a new or a results folder"
+        )
+    parent = target.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"{option} {path}: cannot write in {parent}")
+    return path
+
+
+@contextlib.contextmanager
+def atomic_folder(path, option: str = "--out"):
+    """Write a folder output as a whole: yields a temporary sibling folder; when the
+    block completes, it is renamed to `path`.  A previous folder at `path` stays in
+    place until then; the files in it that the new run did not write are carried
+    over, then it is removed.  On any error (or a kill) the previous folder is left
+    as it was, and the temporary one is removed (or, after a kill, left as a hidden
+    ``.name.tmp-*`` sibling)."""
+    path = check_out_dir(path, option)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.tmp-"))
+    try:
+        yield tmp
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    os.chmod(tmp, 0o777 & ~_umask())
+    if not path.exists():
+        os.replace(tmp, path)
+        return
+    old = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.old-"))
+    os.replace(path, old / path.name)
+    os.replace(tmp, path)
+    for entry in (old / path.name).iterdir():
+        if not (path / entry.name).exists():
+            os.replace(entry, path / entry.name)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
 
 
 def dataset_from_record(record: dict):
@@ -107,8 +211,29 @@ def write_result(path, dataset=None, record: dict | None = None):
         ds = _clean_attrs(ds)
         _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
     else:
+        df = _table(ds)
+        _atomic_write(path, lambda tmp: df.to_csv(tmp, index=bool(ds.sizes)))
+
+
+def _table(ds):
+    """The CSV table of a dataset: its variables over its dimension(s); a dataset of
+    attributes only (one state, e.g. a critical point) is one row of them.  The state
+    flags (attribute `flags`, a list of sentences) become a column `flags`, joined
+    by '; ' (empty when none), on every row."""
+    import pandas as pd
+
+    if ds.sizes:
         df = ds.to_dataframe()
-        _atomic_write(path, lambda tmp: df.to_csv(tmp))
+    else:
+        df = pd.DataFrame([{k: _cell(v) for k, v in ds.attrs.items() if k != "flags"}])
+    flags = ds.attrs.get("flags")
+    if flags is not None and "flags" not in df.columns:
+        df["flags"] = flags if isinstance(flags, str) else "; ".join(map(str, flags))
+    return df
+
+
+def _cell(v):
+    return json.dumps(jsonable(v)) if isinstance(v, (dict, list, tuple)) else v
 
 
 def _clean_attrs(ds):
@@ -140,13 +265,18 @@ class Journal:
 
     def load(self) -> dict:
         """{index: result} of the points already finished."""
-        lines = self.path.read_text().splitlines()
+        try:
+            lines = self.path.read_text(encoding="utf-8").splitlines()
+        except (OSError, UnicodeDecodeError):
+            raise InputError(f"{self.path} is not a readable demembrane journal") from None
         if not lines:
             return {}
         try:
             head = json.loads(lines[0])
         except json.JSONDecodeError:
-            raise InputError(f"{self.path} is not a demembrane journal") from None
+            head = None
+        if not isinstance(head, dict) or head.get("journal") != "demembrane":
+            raise InputError(f"{self.path} is not a demembrane journal")
         if head.get("key") != self.key:
             raise InputError(
                 f"the journal {self.path} belongs to a sweep with other settings; "
@@ -156,9 +286,9 @@ class Journal:
         for line in lines[1:]:
             try:
                 rec = json.loads(line)
-            except json.JSONDecodeError:
-                break  # a line torn by a kill: that point is computed again
-            done[int(rec["k"])] = rec["result"]
+                done[int(rec["k"])] = rec["result"]
+            except (json.JSONDecodeError, TypeError, KeyError, ValueError):
+                break  # a line torn by a kill: that point and the rest are computed again
         return done
 
     def start(self):

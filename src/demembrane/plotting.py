@@ -11,6 +11,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import InputError
+
+
+def require_matplotlib(what: str = "figures"):
+    """Raise `InputError` naming the install command when matplotlib cannot be imported;
+    called before any computing by everything that draws (`what` names it)."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise InputError(
+            f"{what} need matplotlib, which is not installed: pip install 'demembrane[plot]'"
+        ) from None
+
 
 def _axes(ax, n=1, figsize=None):
     import matplotlib.pyplot as plt

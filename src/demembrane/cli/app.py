@@ -16,7 +16,7 @@ import sys
 import click
 from click.core import ParameterSource
 
-from ..errors import DemembraneError, InputError, check_finite
+from ..errors import DemembraneError, InputError, NoEquilibriumError, check_finite
 
 
 class _Group(click.Group):
@@ -24,7 +24,7 @@ class _Group(click.Group):
 
     def main(self, args=None, prog_name=None, **kwargs):
         args = list(sys.argv[1:] if args is None else args)
-        debug = "--debug" in args
+        debug = _global_debug(args)
         try:
             rv = super().main(
                 args=args, prog_name=prog_name or "demembrane", standalone_mode=False, **kwargs
@@ -35,7 +35,10 @@ class _Group(click.Group):
         except click.UsageError as exc:
             if debug:
                 raise
-            fail(exc.format_message(), 2)
+            message = exc.format_message()
+            if "--debug" in args and "no such option: --debug" in message.lower():
+                message = "--debug is an option of demembrane itself: demembrane --debug COMMAND …"
+            fail(message, 2)
         except click.exceptions.Abort:
             fail("aborted", 130)
         except DemembraneError as exc:
@@ -49,6 +52,21 @@ class _Group(click.Group):
                 raise
             fail(f"internal error: {type(exc).__name__}: {exc} (rerun with --debug)", 1)
         sys.exit(rv if isinstance(rv, int) else 0)
+
+
+def _global_debug(args) -> bool:
+    """Whether --debug is given to the group itself, before the command name.
+
+    The group's own options (--debug, --version, --help) take no value, so the
+    command is the first word that does not start with '-'; a "--debug" after it
+    is the command's business (an unknown option, or another option's value).
+    """
+    for a in args:
+        if a == "--debug":
+            return True
+        if a == "--" or not a.startswith("-"):
+            return False
+    return False
 
 
 def fail(message: str, code: int):
@@ -79,36 +97,60 @@ def echo_json(obj):
     click.echo(json.dumps(jsonable(obj), indent=2, allow_nan=False))
 
 
+#: The most values one start:stop:count range may ask for (checked before allocating).
+MAX_RANGE_COUNT = 1_000_000
+
+
+def _flag(name: str) -> str:
+    return name if name.startswith("-") else "--" + name.replace("_", "-")
+
+
 def parse_values(name: str, text: str) -> list[float]:
-    """A value, a comma list, or start:stop:count (count ≥ 1, inclusive ends)."""
+    """A value, a comma list, or start:stop:count (1 ≤ count ≤ MAX_RANGE_COUNT, inclusive
+    ends, stop > start when count > 1); errors name the option ``--name``."""
     import numpy as np
 
+    flag = _flag(name)
     text = str(text).strip()
     if ":" in text:
         parts = text.split(":")
         if len(parts) != 3:
-            raise InputError(f"{name} range must be start:stop:count, got {text!r}")
+            raise InputError(f"{flag} range must be start:stop:count, got {text!r}")
         try:
-            a, b = (check_finite(name, float(p)) for p in parts[:2])
+            a, b = (check_finite(flag, float(p)) for p in parts[:2])
             n = int(parts[2])
         except ValueError:
             raise InputError(
-                f"{name} range must be start:stop:count with an integer count, got {text!r}"
+                f"{flag} range must be start:stop:count with an integer count, got {text!r}"
             ) from None
-        if n < 1:
-            raise InputError(f"{name} range count must be ≥ 1, got {text!r}")
+        if not 1 <= n <= MAX_RANGE_COUNT:
+            raise InputError(f"{flag} range count must be in 1…{MAX_RANGE_COUNT}, got {text!r}")
         if n > 1 and b <= a:
-            raise InputError(f"{name} range stop must exceed start, got {text!r}")
+            raise InputError(f"{flag} range stop must exceed start, got {text!r}")
         return [float(v) for v in np.linspace(a, b, n)]
+    items = text.split(",")
+    if len(items) > MAX_RANGE_COUNT:
+        raise InputError(f"{flag} takes at most {MAX_RANGE_COUNT} values")
     vals = []
-    for item in text.split(","):
+    for item in items:
         try:
-            vals.append(check_finite(name, float(item)))
+            vals.append(check_finite(flag, float(item)))
         except ValueError:
             raise InputError(
-                f"{name} must be a number, a comma list or start:stop:count, got {text!r}"
+                f"{flag} must be a number, a comma list or start:stop:count, got {text!r}"
             ) from None
     return vals
+
+
+def fmt(value: float, spec: str = ".6g") -> str:
+    """`value` formatted by `spec`, never as a negative zero ("-0", "-0.0000000")."""
+    text = format(value, spec)
+    try:
+        if "-" in text and float(text) == 0:
+            return format(abs(value), spec)
+    except ValueError:
+        pass
+    return text
 
 
 def warm_up():
@@ -127,8 +169,8 @@ def make_membrane(prestretch, material, electrode_mass, elements, order):
         prestretch,
         material_by_name(material),
         electrode_mass,
-        elements or DEFAULT_ELEMENTS,
-        order or DEFAULT_ORDER,
+        DEFAULT_ELEMENTS if elements is None else elements,
+        DEFAULT_ORDER if order is None else order,
     )
 
 
@@ -139,10 +181,34 @@ def check_out(out):
         check_out_path(out)
 
 
-def check_plot(path):
-    """A --plot path must name a figure format matplotlib writes."""
-    if path and not path.lower().endswith((".png", ".pdf", ".svg")):
-        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint="--plot")
+def check_plot(path, option: str = "--plot"):
+    """A figure path, checked before any computing: a format matplotlib writes (.png,
+    .pdf, .svg), in an existing writable folder, and matplotlib installed."""
+    if not path:
+        return
+    import os
+    from pathlib import Path
+
+    if not str(path).lower().endswith((".png", ".pdf", ".svg")):
+        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint=option)
+    p = Path(path)
+    folder = p.parent
+    if p.is_dir():
+        raise InputError(f"{option} {path}: is a folder; name a figure file")
+    if not folder.is_dir():
+        raise InputError(f"{option} {path}: the folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError(f"{option} {path}: cannot write in the folder {str(folder)!r}")
+    from ..plotting import require_matplotlib
+
+    require_matplotlib(option)
+
+
+def check_out_dir(path, option: str = "--out"):
+    """A folder output (reproduce, analyze), checked before any computing."""
+    from ..io import check_out_dir as check
+
+    check(path, option)
 
 
 def write_out(path: str, dataset=None, record: dict | None = None):
@@ -254,7 +320,10 @@ def with_case(*keys, text=()):
                         )
                     if k in norm:
                         kw[k] = str(norm[k]) if k in text else norm[k]
-            return f(*args, case=case, **kw)
+            try:
+                return f(*args, case=case, **kw)
+            except DemembraneError as exc:
+                raise in_case_units(exc, case) from None
 
         wrapper = click.option(
             "--set",
@@ -275,6 +344,39 @@ def with_case(*keys, text=()):
         return wrapper
 
     return deco
+
+
+def in_case_units(exc: DemembraneError, case) -> DemembraneError:
+    """`exc` with its loads restated in the case's units (Pa, V) when it carries them
+    as normalised attributes (`pressure`, `voltage`, `critical_pressure`,
+    `critical_voltage`); the original message follows in brackets.  Without a case,
+    or without those attributes, `exc` is returned as it is."""
+    if case is None or getattr(exc, "_in_case_units", False):
+        return exc
+    s = case.scales
+    got = {
+        k: getattr(exc, k, None)
+        for k in ("pressure", "voltage", "critical_pressure", "critical_voltage")
+    }
+    got = {k: float(v) for k, v in got.items() if isinstance(v, (int, float)) and v == v}
+    if not got:
+        return exc
+    parts = []
+    if "pressure" in got:
+        parts.append(f"pressure {fmt(float(s.from_pressure(got['pressure'])))} Pa")
+    if "voltage" in got:
+        parts.append(f"voltage {fmt(float(s.from_voltage(got['voltage'])))} V")
+    crit = []
+    if "critical_pressure" in got:
+        crit.append(f"critical pressure {fmt(float(s.from_pressure(got['critical_pressure'])))} Pa")
+    if "critical_voltage" in got:
+        crit.append(f"critical voltage {fmt(float(s.from_voltage(got['critical_voltage'])))} V")
+    head = "no stable equilibrium" if isinstance(exc, NoEquilibriumError) else "refused"
+    where = f" at {', '.join(parts)}" if parts else ""
+    message = f"case {case.name}: {head}{where}" + (f"; {', '.join(crit)}" if crit else "")
+    exc.args = (f"{message} [normalised: {exc}]",)
+    exc._in_case_units = True
+    return exc
 
 
 def json_flag(f):

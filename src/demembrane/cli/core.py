@@ -9,6 +9,7 @@ import click
 from .app import (
     check_out,
     echo_json,
+    fmt,
     json_flag,
     main,
     make_membrane,
@@ -37,23 +38,22 @@ def _header(eq, case=None) -> str:
             f"case {case.name}: prestretch {eq.prestretch:g}, pressure "
             f"{float(s.from_pressure(eq.pressure)):.6g} Pa, voltage "
             f"{float(s.from_voltage(eq.voltage)):.6g} V, {eq.membrane.material!r}\n"
-            f"apex height {eq.apex_height * s.length * 1e3:.6g} mm, volume "
-            f"{eq.volume * s.volume * 1e6:.6g} ml, apex stretch {eq.apex_stretch:.6g}, "
+            f"apex height {fmt(eq.apex_height * s.length * 1e3)} mm, volume "
+            f"{fmt(eq.volume * s.volume * 1e6)} ml, apex stretch {eq.apex_stretch:.6g}, "
             f"{'stable' if eq.stable else 'UNSTABLE'}"
         )
     return (
         f"prestretch {eq.prestretch:g}, pressure {eq.pressure:g}, voltage {eq.voltage:g}, "
-        f"{eq.membrane.material!r}\napex height {eq.apex_height:.6g} A, "
-        f"volume {eq.volume:.6g} A^3, apex stretch {eq.apex_stretch:.6g}, "
+        f"{eq.membrane.material!r}\napex height {fmt(eq.apex_height)} A, "
+        f"volume {fmt(eq.volume)} A^3, apex stretch {eq.apex_stretch:.6g}, "
         f"{'stable' if eq.stable else 'UNSTABLE'}"
     )
 
 
-def _breakdown(case):
-    """The case's breakdown field in normalised units, or None."""
-    if case is None or case.breakdown_field is None:
-        return None
-    return case.breakdown_field / case.scales.field
+def _flags(eq, case):
+    from ..cases import state_flags
+
+    return state_flags(eq, case)
 
 
 def _equilibrium(prestretch, pressure, voltage, material, electrode_mass, elements, order):
@@ -95,6 +95,7 @@ def modes(
     eq = _equilibrium(prestretch, pressure, voltage, material, electrode_mass, elements, order)
     md = natural_modes(eq, count)
     elapsed = time.perf_counter() - t0
+    flags = _flags(eq, case)
     stats = {
         "elapsed_s": elapsed,
         "unknowns": eq.membrane.n_dof,
@@ -117,7 +118,7 @@ def modes(
             "apex_height": eq.apex_height * s.length,
             "volume": eq.volume * s.volume,
             "stable": eq.stable,
-            "flags": eq.flags(_breakdown(case)),
+            "flags": flags,
             "normalised": {
                 "omega": md.omega.tolist(),
                 "pressure": eq.pressure,
@@ -145,11 +146,12 @@ def modes(
             "apex_height": eq.apex_height,
             "volume": eq.volume,
             "stable": eq.stable,
-            "flags": eq.flags(_breakdown(case)),
+            "flags": flags,
             "stats": stats,
         }
     if out_path:
         ds = md.to_xarray()
+        ds.attrs["flags"] = flags
         if case is not None:
             ds = ds.assign(frequency_hz=("mode", out["frequency_hz"], {"units": "Hz"}))
         write_out(out_path, ds, out)
@@ -157,16 +159,16 @@ def modes(
         echo_json(out)
         return
     click.echo(_header(eq, case))
-    for flag in eq.flags(_breakdown(case)):
+    for flag in flags:
         click.echo(f"warning: {flag}")
     if case is not None:
         click.echo(f"{'mode':>4}  {'omega':>12}  {'f (Hz)':>10}  kind")
         for i, (w, f, k) in enumerate(zip(md.omega, out["frequency_hz"], md.kind), 1):
-            click.echo(f"{i:>4}  {w:>12.7f}  {f:>10.4f}  {k}")
+            click.echo(f"{i:>4}  {fmt(w, '>12.7f')}  {fmt(f, '>10.4f')}  {k}")
     else:
         click.echo(f"{'mode':>4}  {'omega':>12}  kind")
         for i, (w, k) in enumerate(zip(md.omega, md.kind), 1):
-            click.echo(f"{i:>4}  {w:>12.7f}  {k}")
+            click.echo(f"{i:>4}  {fmt(w, '>12.7f')}  {k}")
     click.echo(
         f"({eq.membrane.n_dof} unknowns, {elapsed * 1e3:.1f} ms; omega in units of sqrt(mu/rho)/A)"
     )
@@ -204,8 +206,10 @@ def equilibrium(
     eq = _equilibrium(prestretch, pressure, voltage, material, electrode_mass, elements, order)
     elapsed = time.perf_counter() - t0
     table = eq.table()
+    flags = _flags(eq, case)
     summary = dict(eq.summary())
     summary["material"] = eq.membrane.material.name
+    summary["flags"] = flags
     if case is not None:
         s = case.scales
         scale = {
@@ -252,6 +256,7 @@ def equilibrium(
         units = summary.get("units", {})
         for k in ds.variables:
             ds[k].attrs["units"] = units.get(k, eq.to_xarray()[k].attrs.get("units", ""))
+        ds.attrs["flags"] = flags
         write_out(out_path, ds, record)
     if as_json:
         echo_json(record)
@@ -259,14 +264,14 @@ def equilibrium(
     if as_csv:
         click.echo(",".join(cols))
         for row in zip(*table.values()):
-            click.echo(",".join(f"{v:.12g}" for v in row))
+            click.echo(",".join(fmt(v, ".12g") for v in row))
         return
     click.echo(_header(eq, case))
-    for flag in eq.flags(_breakdown(case)):
+    for flag in flags:
         click.echo(f"warning: {flag}")
     click.echo("  ".join(f"{c:>10}" for c in cols))
     for row in zip(*table.values()):
-        click.echo("  ".join(f"{v:>10.6g}" for v in row))
+        click.echo("  ".join(fmt(v, ">10.6g") for v in row))
 
 
 @main.command()
