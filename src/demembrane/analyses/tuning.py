@@ -113,8 +113,13 @@ def tune(
     electrode_mass: float = 0.0,
     elements: int = DEFAULT_ELEMENTS,
     order: int = DEFAULT_ORDER,
+    breakdown_field: float | None = None,
 ) -> Tuning:
-    """Natural frequencies at every (λ0, P, φ) of the Cartesian product."""
+    """Natural frequencies at every (λ0, P, φ) of the Cartesian product.
+
+    Each point carries `Equilibrium.flags(breakdown_field)`: loss of tension, and a
+    true field above `breakdown_field` (normalised, units √(μ/ε)) when given.
+    """
     material = material or neo_hookean()
     t0 = time.perf_counter()
     points = []
@@ -140,7 +145,7 @@ def tune(
                         float(phi),
                         md.omega.tolist(),
                         eq.stable,
-                        flags=tuple(eq.flags()),
+                        flags=tuple(eq.flags(breakdown_field)),
                     )
                 )
             except DemembraneError as exc:
