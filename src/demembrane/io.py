@@ -164,6 +164,7 @@ def dataset_from_record(record: dict):
     over one dimension `point`, scalars and strings become attributes."""
     import xarray as xr
 
+    record = _flatten(record)
     lists = {
         k: v
         for k, v in record.items()
@@ -186,6 +187,26 @@ def dataset_from_record(record: dict):
         if k not in data and isinstance(v, (int, float, str, bool, np.number)):
             ds.attrs[k] = v
     return ds
+
+
+def _flatten(record: dict, prefix: str = "") -> dict:
+    """Nested tables become prefixed keys ("maximum" → "maximum_pressure", …), and a
+    list of flag sentences one string joined by '; ', so that nothing is dropped."""
+    out = {}
+    for k, v in record.items():
+        key = f"{prefix}{k}"
+        if k == "units" and not prefix:
+            out[k] = v
+        elif isinstance(v, dict):
+            out |= _flatten(v, f"{key}_")
+        elif (k == "flags" or k.endswith("_flags")) and isinstance(v, (list, tuple)):
+            if all(isinstance(f, str) for f in v):
+                out[key] = "; ".join(v)
+            else:
+                out[key] = ["; ".join(f) if isinstance(f, (list, tuple)) else f for f in v]
+        else:
+            out[key] = v
+    return out
 
 
 def write_result(path, dataset=None, record: dict | None = None):

@@ -6,9 +6,12 @@ from __future__ import annotations
 import time
 
 import click
+from click.core import ParameterSource
 
+from ..errors import NoEquilibriumError
 from .app import (
     echo_json,
+    fmt,
     json_flag,
     main,
     make_membrane,
@@ -21,6 +24,14 @@ from .app import (
 )
 
 MEMBRANE_KEYS = ("prestretch", "material", "electrode_mass")
+
+
+def _state_flags(membrane, x, pressure, voltage, case, stable=None):
+    """`cases.state_flags` of the state vector `x` (loss of tension, breakdown)."""
+    from ..analyses.equilibrium import build_equilibrium
+    from ..cases import state_flags
+
+    return state_flags(build_equilibrium(membrane, x, pressure, voltage, stable=stable), case)
 
 
 def _si(case):
@@ -122,6 +133,7 @@ def critical(
             normalised={"pressure": c.pressure, "voltage": c.voltage},
             **_units(case),
         )
+    d["flags"] = _state_flags(mem, c.x, c.pressure, c.voltage, case, stable=False)
     d["stats"] = {"elapsed_s": elapsed, "unknowns": mem.n_dof}
     if out_path:
         write_out(out_path, None, d)
@@ -130,20 +142,24 @@ def critical(
         return
     unit = ("Pa" if c.control == "pressure" else "V") if case is not None else ""
     value = d["pressure"] if c.control == "pressure" else d["voltage"]
-    click.echo(f"critical {c.control} at prestretch {prestretch:g}: {value:.8g} {unit}".rstrip())
+    click.echo(
+        f"critical {c.control} at prestretch {prestretch:g}: {fmt(value, '.8g')} {unit}".rstrip()
+    )
     if case is not None:
-        click.echo(f"  pressure {d['pressure']:.6g} Pa, voltage {d['voltage']:.6g} V")
+        click.echo(f"  pressure {fmt(d['pressure'])} Pa, voltage {fmt(d['voltage'])} V")
         click.echo(
-            f"  volume {d['volume'] * 1e6:.6g} ml, apex height "
-            f"{d['apex_height'] * 1e3:.6g} mm, apex stretches {c.stretch1:.6g}, "
+            f"  volume {fmt(d['volume'] * 1e6)} ml, apex height "
+            f"{fmt(d['apex_height'] * 1e3)} mm, apex stretches {c.stretch1:.6g}, "
             f"{c.stretch2:.6g}"
         )
     else:
-        click.echo(f"  pressure {c.pressure:.8g}, voltage {c.voltage:.8g}")
+        click.echo(f"  pressure {fmt(c.pressure, '.8g')}, voltage {fmt(c.voltage, '.8g')}")
         click.echo(
-            f"  volume {c.volume + 0.0:.6g} A^3, apex height {c.apex_height + 0.0:.6g} A, "
+            f"  volume {fmt(c.volume)} A^3, apex height {fmt(c.apex_height)} A, "
             f"apex stretches {c.stretch1:.6g}, {c.stretch2:.6g}"
         )
+    for flag in d["flags"]:
+        click.echo(f"warning: {flag}")
 
 
 @main.command("critical-curve")
@@ -169,11 +185,11 @@ def critical_curve_cmd(
     from ..analyses.critical import critical_curve
 
     lams = parse_values("prestretch", prestretch)
+    mems = [make_membrane(lam, material, electrode_mass, elements, order) for lam in lams]
     warm_up()
     sp, sv, _, _ = _si(case)
     curves = []
-    for lam in lams:
-        mem = make_membrane(lam, material, electrode_mass, elements, order)
+    for lam, mem in zip(lams, mems):
         cc = critical_curve(mem, points)
         curves.append(
             {
@@ -184,7 +200,19 @@ def critical_curve_cmd(
             }
         )
     if out_path:
-        write_out(out_path, None, {"curves": curves} | _units(case))
+        # .nc/.csv: the curves one after another over `point`, each point with its prestretch
+        from ..io import dataset_from_record
+
+        table = {
+            "prestretch": [c["prestretch"] for c in curves for _ in c["pressure"]],
+            "pressure": [v for c in curves for v in c["pressure"]],
+            "voltage": [v for c in curves for v in c["voltage"]],
+        }
+        write_out(
+            out_path,
+            dataset_from_record(table | _units(case)),
+            {"curves": curves} | _units(case),
+        )
     if as_json:
         echo_json({"curves": curves} | _units(case))
         return
@@ -195,7 +223,7 @@ def critical_curve_cmd(
         units = " (Pa, V)" if case is not None else ""
         click.echo(f"  {'pressure':>10}  {'voltage':>10}{units}")
         for P, f in zip(c["pressure"], c["voltage"]):
-            click.echo(f"  {P:>10.6g}  {f:>10.6g}")
+            click.echo(f"  {fmt(P, '>10.6g')}  {fmt(f, '>10.6g')}")
 
 
 @main.command()
@@ -240,29 +268,40 @@ def tune(
 ):
     """Natural frequencies over a grid of prestretch, pressure and voltage (Figs 8–9).
 
-    The points are the Cartesian product of the three flags.  A point beyond
-    the critical state gets omega null and an error message.  With --case,
-    the case's point (vary it with --set), in Hz.
+    The points are the Cartesian product of the three flags; every value is checked
+    before any work.  A point beyond the critical state gets omega null and an error
+    message.  Each point carries its flags (loss of tension; with --case, a true
+    field above the breakdown field).  --out keeps every point: .nc/.csv have
+    omega1…omegaK (and frequency_hz1…K with --case), stable, flags (joined by '; ')
+    and error per point; .json the same record as --json.  With --case, the case's
+    point (vary it with --set), in Hz.
     """
     from ..analyses.tuning import tune as run_tune
-    from ..materials import material_by_name
-    from ..membrane import DEFAULT_ELEMENTS, DEFAULT_ORDER
+    from ..io import dataset_from_record
+    from ..membrane import check_loads
 
     lams = parse_values("prestretch", prestretch)
     Ps = parse_values("pressure", pressure)
     phis = parse_values("voltage", voltage)
     if not (isinstance(count, int) and count >= 1):
         raise click.BadParameter(f"must be ≥ 1, got {count}", param_hint="--count")
+    mems = [make_membrane(lam, material, electrode_mass, elements, order) for lam in lams]
+    for P in Ps:
+        check_loads(P, 0.0)
+    for phi in phis:
+        check_loads(0.0, phi)
     warm_up()
+    m0 = mems[0]
     res = run_tune(
         lams,
         Ps,
         phis,
         count,
-        material=material_by_name(material),
-        electrode_mass=electrode_mass,
-        elements=elements or DEFAULT_ELEMENTS,
-        order=order or DEFAULT_ORDER,
+        material=m0.material,
+        electrode_mass=m0.electrode_mass,
+        elements=m0.elements,
+        order=m0.order,
+        breakdown_field=None if case is None else case.breakdown_normalised,
     )
     points = [p.to_dict() for p in res.points]
     if case is not None:
@@ -272,28 +311,48 @@ def tune(
             p["voltage"] *= s.voltage
             if p["omega"] is not None:
                 p["frequency_hz"] = [float(s.to_hz(w)) for w in p["omega"]]
+    record = {"points": points, "stats": res.stats} | _units(
+        case, frequency_hz="Hz", omega="sqrt(mu/rho)/A"
+    )
     if out_path:
-        write_out(
-            out_path,
-            None,
-            {k: [p.get(k) for p in points] for k in ("prestretch", "pressure", "voltage", "stable")}
-            | {"omega1": [p["omega"][0] if p["omega"] else None for p in points]}
-            | _units(case),
-        )
+        table = {k: [p[k] for p in points] for k in ("prestretch", "pressure", "voltage")}
+        table["stable"] = [p["stable"] for p in points]
+        for i in range(count):
+            table[f"omega{i + 1}"] = [p["omega"][i] if p["omega"] else None for p in points]
+            if case is not None:
+                table[f"frequency_hz{i + 1}"] = [
+                    p["frequency_hz"][i] if p["omega"] else None for p in points
+                ]
+        table["flags"] = ["; ".join(p["flags"]) for p in points]
+        table["error"] = [p.get("error", "") for p in points]
+        units = _units(case).get("units", {})
+        if case is not None:
+            units |= {f"frequency_hz{i + 1}": "Hz" for i in range(count)}
+        write_out(out_path, dataset_from_record(table | {"units": units}), record)
     if as_json:
-        echo_json(
-            {"points": points, "stats": res.stats}
-            | _units(case, frequency_hz="Hz", omega="sqrt(mu/rho)/A")
+        echo_json(record)
+    else:
+        _tune_table(points)
+    if points and all(p["omega"] is None for p in points):
+        raise NoEquilibriumError(
+            f"no point of the grid has an equilibrium, e.g. {points[0]['error']}"
         )
-        return
+
+
+def _tune_table(points):
     click.echo(f"{'prestretch':>10} {'pressure':>10} {'voltage':>10}  omega")
     for p in points:
         w = (
-            ", ".join(f"{v:.6f}" for v in p["omega"])
+            ", ".join(fmt(v, ".6f") for v in p["omega"])
             if p["omega"] is not None
             else f"- ({p['error']})"
         )
-        click.echo(f"{p['prestretch']:>10g} {p['pressure']:>10g} {p['voltage']:>10g}  {w}")
+        click.echo(
+            f"{fmt(p['prestretch'], '>10g')} {fmt(p['pressure'], '>10g')} "
+            f"{fmt(p['voltage'], '>10g')}  {w}"
+        )
+        for flag in p["flags"]:
+            click.echo(f"{'':>10} warning: {flag}")
 
 
 @main.command("snap-through")
@@ -313,14 +372,22 @@ def tune(
 def snap_through_cmd(prestretch, voltage, material, elements, order, as_json, out_path, case):
     """Snap-through of a strain-stiffening membrane: both limit points and the jumps."""
     from ..analyses.critical import snap_through
+    from ..errors import NumericalError
 
     mem = make_membrane(prestretch, material, 0.0, elements, order)
     warm_up()
-    st = snap_through(mem, voltage)
+    try:
+        st = snap_through(mem, voltage)
+    except NumericalError as exc:
+        # the library's hint names its keyword stop_pressure, not an option of this command
+        exc.args = (str(exc).split("; trace further")[0],)
+        raise
     d = st.to_dict()
     sp, sv, svol, sl = _si(case)
     for key in ("maximum", "minimum"):
         p = d[key]
+        lp = getattr(st, key)
+        p["flags"] = _state_flags(mem, lp.x, lp.pressure, lp.voltage, case, stable=False)
         p.update(
             pressure=p["pressure"] * sp,
             voltage=p["voltage"] * sv,
@@ -346,9 +413,11 @@ def snap_through_cmd(prestretch, voltage, material, elements, order, as_json, ou
     for key in ("maximum", "minimum"):
         p = d[key]
         click.echo(
-            f"{key}: pressure {p['pressure']:.8g}, volume {p['volume']:.6g} {vu}, "
+            f"{key}: pressure {fmt(p['pressure'], '.8g')}, volume {fmt(p['volume'])} {vu}, "
             f"apex stretch {p['apex_stretch']:.6g}"
         )
+        for flag in p["flags"]:
+            click.echo(f"  warning: {flag}")
     for key in ("jump_up", "jump_down"):
         j = d[key]
         click.echo(
@@ -413,18 +482,41 @@ def path(
     """Equilibrium path by pseudo-arclength continuation, through limit points (Fig. 4).
 
     Each point has the loads, volume, apex height and stretch, the lowest
-    frequencies under pressure control and its stability; limit points are
-    refined with the extended system.  A traced load starts from 0 (the
-    prestretch from --prestretch).
+    frequencies under pressure control, its stability and its flags (loss of
+    tension; with --case, a true field above the breakdown field); limit points
+    are refined with the extended system.  A traced load starts from 0 (the
+    prestretch from --prestretch).  An option that does not apply to the traced
+    parameter is refused (--volume, --steps and --step-size belong to one kind of
+    path; --pressure is the unknown under volume control).
+
+    --out: .json holds the --json record; .nc has the points over `point`
+    (omega over `point` × `mode`) and the limit points over a second dimension
+    `limit_point` (limit_kind, limit_pressure, …); .csv has one row per point with
+    omega1…omegaK, and the refined limit points as extra rows, placed beside the
+    nearest path point and marked in the column `limit_point` ("maximum" or
+    "minimum"; empty on ordinary points).
     """
     from ..analyses.path import trace_path, volume_path
 
-    mem = make_membrane(prestretch, material, electrode_mass, elements, order)
-    warm_up()
+    ctx = click.get_current_context()
+
+    def given(name):
+        return ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
+
     if parameter == "volume":
+        misplaced = [n for n in ("steps", "step_size", "pressure") if given(n)]
         if volume is None:
             raise click.UsageError("--parameter volume needs --volume start:stop:count")
-        p = volume_path(mem, parse_values("volume", volume), voltage, count, stop_on_failure=True)
+    else:
+        misplaced = ["volume"] if volume is not None else []
+    if misplaced:
+        flags = ", ".join("--" + n.replace("_", "-") for n in misplaced)
+        raise click.UsageError(f"{flags} does not apply to --parameter {parameter}")
+    mem = make_membrane(prestretch, material, electrode_mass, elements, order)
+    volumes = parse_values("volume", volume) if parameter == "volume" else None
+    warm_up()
+    if parameter == "volume":
+        p = volume_path(mem, volumes, voltage, count, stop_on_failure=True)
     else:
         fixed = {"pressure": voltage, "voltage": pressure, "prestretch": (pressure, voltage)}[
             parameter
@@ -458,6 +550,17 @@ def path(
         }
         for lp in p.limit_points
     ]
+    flags = [
+        _state_flags(
+            mem.with_prestretch(float(p.prestretch[i])) if parameter == "prestretch" else mem,
+            x,
+            float(p.pressure[i]),
+            float(p.voltage[i]),
+            case,
+            stable=bool(p.stable[i]),
+        )
+        for i, x in enumerate(p.states)
+    ]
     out = {
         "parameter": parameter,
         "prestretch": p.prestretch.tolist(),
@@ -468,6 +571,7 @@ def path(
         "apex_stretch": p.apex_stretch.tolist(),
         "omega": p.omega.tolist(),
         "stable": [bool(s) for s in p.stable],
+        "flags": flags,
         "limit_points": limits,
         "note": p.note,
     }
@@ -475,12 +579,7 @@ def path(
         out["frequency_hz"] = case.scales.to_hz(p.omega).tolist()
         out |= _units(case, frequency_hz="Hz", omega="sqrt(mu/rho)/A")
     if out_path:
-        write_out(
-            out_path,
-            None,
-            {k: v for k, v in out.items() if k != "omega"}
-            | {"omega1": [w[0] for w in out["omega"]]},
-        )
+        write_out(out_path, _path_dataset(out, out_path), out)
     if as_json:
         echo_json(out)
         return
@@ -490,13 +589,81 @@ def path(
     )
     for i in range(len(p.pressure)):
         click.echo(
-            f"{p.prestretch[i]:>10.5f} {out['pressure'][i]:>10.6g} "
-            f"{out['voltage'][i]:>10.6g} {out['volume'][i]:>10.4g} "
-            f"{out['apex_height'][i]:>8.4g} {p.apex_stretch[i]:>8.4f} "
-            f"{p.omega[i, 0]:>9.5f}  {'yes' if p.stable[i] else 'no'}"
+            f"{p.prestretch[i]:>10.5f} {fmt(out['pressure'][i], '>10.6g')} "
+            f"{fmt(out['voltage'][i], '>10.6g')} {fmt(out['volume'][i], '>10.4g')} "
+            f"{fmt(out['apex_height'][i], '>8.4g')} {p.apex_stretch[i]:>8.4f} "
+            f"{fmt(p.omega[i, 0], '>9.5f')}  {'yes' if p.stable[i] else 'no'}"
+            + "".join(f"  warning: {f}" for f in flags[i])
         )
     for lp in limits:
         value = lp[lp["parameter"]] if lp["parameter"] in lp else None
-        click.echo(f"limit point ({lp['kind']} of {lp['parameter']}): {value:.10g}")
+        click.echo(f"limit point ({lp['kind']} of {lp['parameter']}): {fmt(value, '.10g')}")
     if p.note:
         click.echo(f"note: {p.note}")
+
+
+_PATH_COLUMNS = ("prestretch", "pressure", "voltage", "volume", "apex_height", "apex_stretch")
+
+
+def _path_dataset(out: dict, out_path):
+    """The path as a Dataset for --out .nc (limit points over `limit_point`) or .csv
+    (limit points as marked rows beside the nearest point); see `path`."""
+    import numpy as np
+    import xarray as xr
+
+    from ..io import dataset_from_record
+
+    n = len(out["pressure"])
+    omega = np.array(out["omega"], float).reshape(n, -1)
+    units = out.get("units", {})
+    rows = [
+        {k: out[k][i] for k in _PATH_COLUMNS}
+        | {f"omega{j + 1}": omega[i, j] for j in range(omega.shape[1])}
+        | {"stable": out["stable"][i], "flags": "; ".join(out["flags"][i]), "limit_point": ""}
+        for i in range(n)
+    ]
+    if str(out_path).lower().endswith(".csv"):
+        vol = np.array(out["volume"])
+        for lp in sorted(out["limit_points"], key=lambda q: -q["volume"]):
+            i = int(np.argmin(np.abs(vol - lp["volume"]))) if n else 0
+            at = i + 1 if n and lp["volume"] > vol[i] else i
+            rows.insert(
+                at,
+                {k: lp[k] for k in _PATH_COLUMNS}
+                | {f"omega{j + 1}": None for j in range(omega.shape[1])}
+                | {"stable": None, "flags": "", "limit_point": lp["kind"]},
+            )
+            vol = np.insert(vol, at, lp["volume"])
+        table = {k: [r[k] for r in rows] for k in rows[0]} if rows else {}
+        return dataset_from_record(
+            table | {"parameter": out["parameter"], "note": out["note"], "units": units}
+        )
+    ds = xr.Dataset(
+        {k: ("point", np.asarray(out[k], float)) for k in _PATH_COLUMNS}
+        | {
+            "omega": (("point", "mode"), omega),
+            "stable": ("point", np.asarray(out["stable"], bool)),
+            "flags": ("point", np.array([r["flags"] for r in rows], dtype=str)),
+        }
+        | {
+            f"limit_{k}": (
+                "limit_point",
+                np.array(
+                    [lp[k] for lp in out["limit_points"]], dtype=str if k == "kind" else float
+                ),
+            )
+            for k in ("kind",) + _PATH_COLUMNS
+        },
+        coords={
+            "point": np.arange(n),
+            "mode": np.arange(1, omega.shape[1] + 1),
+            "limit_point": np.arange(len(out["limit_points"])),
+        },
+    )
+    for k in _PATH_COLUMNS:
+        if k in units:
+            ds[k].attrs["units"] = units[k]
+            ds[f"limit_{k}"].attrs["units"] = units[k]
+    ds["omega"].attrs["units"] = "sqrt(mu/rho)/A"
+    ds.attrs.update(parameter=out["parameter"], note=out["note"])
+    return ds
