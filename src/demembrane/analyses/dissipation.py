@@ -41,6 +41,10 @@ class Damping:
     def coefficients(self, omegas) -> tuple[float, float]:
         """(α, β) of C = αM + βK₀ from the natural frequencies ω (ascending)."""
         w = np.asarray(omegas, float)
+        if self.mode > w.size:
+            raise InputError(
+                f"damping mode must be in 1…{w.size} (the modes of this mesh), got {self.mode}"
+            )
         wn = w[self.mode - 1]
         z = self.ratio
         if self.kind == "mass":

@@ -35,6 +35,34 @@ DYNAMIC_ELEMENTS = 5
 DYNAMIC_ORDER = 4
 DYNAMIC_QUADRATURE = 5
 
+#: Time steps per period 2π/Ω of a periodic excitation, at least.  The step must resolve
+#: the forcing as well as keep velocity Verlet stable (dt < 2/ω_max): far above ω_max the
+#: stability limit alone gives a few steps per period, and the amplitudes came out several
+#: times too small (issue 13).  Verlet's error in a forced amplitude is about (Ωdt)²/12,
+#: times the resonant gain ω_n²/|Ω² − ω_n²| of a nearby mode, and reading max − min from
+#: the steps adds up to (π/N)²/2.  Accuracy study (λ0 = 3, P = 0.05–0.1, Φdc = 0 and 0.1,
+#: Φac = 0.01–0.05, 20 time units, amplitude and stretch amplitude against a 10× finer
+#: step): N = 40 gives 1.4e-2 (stretch 3.8e-2) at Ω = 50, inside the mesh's spectrum (ω_max
+#: ≈ 96), and ≤ 1.7e-3 at Ω = 300 and 1000; the error falls as N⁻² (96: 5.6e-3, 128:
+#: 3.3e-3, 192: 1.6e-3), so N = 256 keeps every case within 1e-3
+#: (tests/reliability/test_forcing_resolution.py).  Below Ω ≈ 2.4 the stability limit
+#: gives more steps than this anyway.
+STEPS_PER_PERIOD = 256
+
+#: The memory the recorded histories of one run may take (bytes) unless told otherwise.
+DEFAULT_MEMORY_LIMIT = 2 * 2**30
+
+#: Bytes per time step of a run, at its peak: the times, apex height and stretch kept
+#: (3 × 8 B), the loads (2 × 8 B) while stepping, and the analysis of the history (the
+#: spectrum zero-padded to 4–8 times the steps, the least-squares fit of the phase).
+#: Measured peak (tracemalloc): 120–122 B per step with the padding at 5×; the worst
+#: padding (8×) adds about 46 B.
+BYTES_PER_STEP = 176
+
+#: The most time steps one run may take (about 20 min at 1 µs per step): a sanity bound on
+#: the CPU time, checked before the run.
+MAX_STEPS = 10**9
+
 HARMONIC = "harmonic"
 SUPERHARMONIC = "superharmonic"
 SUBHARMONIC = "subharmonic"
@@ -96,6 +124,39 @@ class Loads:
         return Loads(pressure, voltage, "user functions", omega)
 
 
+def motion_flags(
+    membrane: Membrane, states, times, voltages, breakdown_field: float | None = None
+) -> list[str]:
+    """Physical limits reached along a motion, as messages (empty if none).
+
+    Loss of tension: a compressive principal stress (σ1 or σ2 < 0) at a Gauss point — the
+    membrane would wrinkle.  Breakdown, if `breakdown_field` (the true field Ẽ at
+    breakdown, normalised by √(μ/ε)) is given: Ẽ = φλ1λ2 (eq 2, incompressible) above it.
+    `states` are state vectors x at `times`, under the voltages φ in `voltages`.
+    """
+    m = membrane
+    slack_t, over_t = [], []
+    for x, tk, fk in zip(states, times, voltages):
+        g = m.gauss_state(x, abs(fk))
+        if min((g.l1.ravel() * g.hat[:, 1]).min(), (g.l2.ravel() * g.hat[:, 2]).min()) < 0:
+            slack_t.append(tk)
+        if breakdown_field is not None and (g.l1 * g.l2).max() * abs(fk) > breakdown_field:
+            over_t.append(tk)
+    n = len(times)
+    out = []
+    if slack_t:
+        out.append(
+            f"loss of tension during the motion (first at t = {slack_t[0]:.4g}, in "
+            f"{len(slack_t)} of {n} checked samples): the membrane would wrinkle"
+        )
+    if over_t:
+        out.append(
+            f"true field above the breakdown field during the motion (first at "
+            f"t = {over_t[0]:.4g}, in {len(over_t)} of {n} checked samples)"
+        )
+    return out
+
+
 @dataclass(frozen=True, eq=False)
 class Trajectory(SummaryHTML):
     """A time history of the membrane.
@@ -129,31 +190,11 @@ class Trajectory(SummaryHTML):
         }
 
     def flags(self, breakdown_field: float | None = None, every: int = 5) -> list[str]:
-        """Physical limits reached during the motion (checked on every `every`-th sample):
-        loss of tension (a compressive principal stress at a Gauss point) and, if given, a
-        true field above `breakdown_field` (normalised, √(μ/ε))."""
-        m = self.membrane
+        """Physical limits reached during the motion (`motion_flags` on every `every`-th
+        sample): loss of tension and, if given, a true field above `breakdown_field`."""
         t = self.sample_t[::every]
         phi = np.broadcast_to(self.loads.voltage(t), t.shape)
-        slack_t, over_t = [], []
-        for x, tk, fk in zip(self.samples[::every], t, phi):
-            g = m.gauss_state(x, abs(fk))
-            if min((g.l1.ravel() * g.hat[:, 1]).min(), (g.l2.ravel() * g.hat[:, 2]).min()) < 0:
-                slack_t.append(tk)
-            if breakdown_field is not None and (g.l1 * g.l2).max() * abs(fk) > breakdown_field:
-                over_t.append(tk)
-        out = []
-        if slack_t:
-            out.append(
-                f"loss of tension during the motion (first at t = {slack_t[0]:.4g}, in "
-                f"{len(slack_t)} of {len(t)} checked samples): the membrane would wrinkle"
-            )
-        if over_t:
-            out.append(
-                f"true field above the breakdown field during the motion (first at "
-                f"t = {over_t[0]:.4g})"
-            )
-        return out
+        return motion_flags(self.membrane, self.samples[::every], t, phi, breakdown_field)
 
     def input_power(self, h: float = 1e-6) -> np.ndarray:
         """Power fed in by the loads, ∂Π/∂t at fixed x (units 2πμHA² per unit time), at the
@@ -264,6 +305,59 @@ def _mass_factors(m: Membrane):
     return (*out, p, dense)
 
 
+def _gib(nbytes: float) -> str:
+    return f"{nbytes / 2**30:.3g} GB"
+
+
+def check_memory_limit(memory_limit) -> float:
+    """`memory_limit` (bytes) as a float, or raise InputError unless finite and > 0."""
+    lim = check_finite("memory_limit", memory_limit)
+    if not lim > 0:
+        raise InputError(f"memory_limit must be > 0 bytes, got {memory_limit!r}")
+    return lim
+
+
+def check_cfl(cfl) -> float:
+    """The Courant fraction `cfl` as a float, or raise InputError unless 0 < cfl < 1."""
+    c = check_finite("cfl", cfl)
+    if not 0 < c < 1:
+        raise InputError(f"cfl must be in (0, 1), got {cfl!r}")
+    return c
+
+
+def time_step(
+    dt_stable: float, omega: float | None, steps_per_period: int = STEPS_PER_PERIOD
+) -> float:
+    """The step that is both stable and resolves the forcing: min(dt_stable, 2π/(N·Ω)),
+    N = `steps_per_period` (no forcing bound when `omega` is None)."""
+    if omega is None or not omega > 0:
+        return dt_stable
+    return min(dt_stable, 2 * np.pi / (steps_per_period * omega))
+
+
+def run_bytes(nsteps: int, n_samples: int, n_dof: int) -> float:
+    """Peak memory (bytes) of one run of `nsteps` steps that keeps `n_samples` states
+    (x and v, `n_dof` values each): `BYTES_PER_STEP` per step plus the samples."""
+    return float(BYTES_PER_STEP) * (nsteps + 1) + 16.0 * n_samples * n_dof
+
+
+def check_run_size(nsteps: int, n_samples: int, n_dof: int, memory_limit: float, what: str):
+    """Refuse a run of more than `MAX_STEPS` steps, or one whose recorded histories would
+    take more than `memory_limit` bytes, naming the parameters to change."""
+    if nsteps > MAX_STEPS:
+        raise InputError(
+            f"{what} needs {nsteps:.3g} time steps, more than the {MAX_STEPS:.0e} allowed: "
+            "shorten duration, or raise cfl"
+        )
+    need = run_bytes(nsteps, n_samples, n_dof)
+    if need > memory_limit:
+        raise InputError(
+            f"{what} needs {nsteps:.3g} time steps and about {_gib(need)} for its recorded "
+            f"histories, over memory_limit = {_gib(memory_limit)}: shorten duration, raise "
+            "cfl, sample fewer states (sample_every), or raise memory_limit"
+        )
+
+
 def integrate(
     membrane: Membrane,
     loads: Loads,
@@ -277,8 +371,10 @@ def integrate(
     damping=None,
     viscoelastic=None,
     viscoelastic_start: str = "relaxed",
+    steps_per_period: int = STEPS_PER_PERIOD,
+    memory_limit: float = DEFAULT_MEMORY_LIMIT,
 ) -> Trajectory:
-    """Integrate the equations of motion over [0, duration].
+    """Integrate the equations of motion M ẍ + ∂Π/∂x = 0 (eqs 11–12) over [0, duration].
 
     Starts from the static equilibrium under the loads at t = 0, at rest, unless
     `initial` (and `initial_velocity`) are given.  `damping` (`Damping`) adds
@@ -287,11 +383,32 @@ def integrate(
     network) — or, with ``viscoelastic_start="unrelaxed"``, with ξ = 1 (the prestretch
     applied just now, so the branches relax from t = 0).  With neither, the undamped kernel
     runs as plain velocity Verlet.
+
+    The time step (units A√(ρ/μ)) is `dt` if given (it must be below the stability limit
+    2/ω_max), else the smaller of cfl·2/ω_max and 2π/(N·Ω) for a periodic load of frequency
+    Ω (`loads.omega`), N = `steps_per_period` (≥ 40; default `STEPS_PER_PERIOD`), fitted so
+    that a whole number of steps spans `duration`.  A run of more than `MAX_STEPS` steps, or
+    whose recorded histories would exceed `memory_limit` bytes, is refused before it starts.
+    Every recorded state must lie in the material's domain (`Membrane.check_admissible`).
     """
     m = membrane
     T = check_finite("duration", duration)
     if T <= 0:
         raise InputError(f"duration must be > 0, got {T:g}")
+    cfl = check_cfl(cfl)
+    memory_limit = check_memory_limit(memory_limit)
+    if not (
+        isinstance(steps_per_period, (int, np.integer))
+        and not isinstance(steps_per_period, bool)
+        and steps_per_period >= 40
+    ):
+        raise InputError(f"steps_per_period must be an integer ≥ 40, got {steps_per_period!r}")
+    if sample_every is not None and not (
+        isinstance(sample_every, (int, np.integer))
+        and not isinstance(sample_every, bool)
+        and sample_every >= 1
+    ):
+        raise InputError(f"sample_every must be an integer ≥ 1, got {sample_every!r}")
     if m.material.name not in ("neo-hookean", "gent", "arruda-boyce", "mooney-rivlin"):
         raise InputError(
             f"time integration supports the built-in materials; {m.material.name!r} is not one"
@@ -299,6 +416,8 @@ def integrate(
     t0c = time.perf_counter()
     P0 = float(np.asarray(loads.pressure(np.array([0.0])))[0])
     phi0 = float(np.asarray(loads.voltage(np.array([0.0])))[0])
+    if not (np.isfinite(P0) and np.isfinite(phi0)):
+        raise InputError("loads must be finite at every time")
     f_eq = viscoelastic.equilibrium_factor if viscoelastic is not None else 1.0
     if initial is None:
         # the equilibrium network alone carries the load (relaxed branches); with modulus
@@ -306,15 +425,29 @@ def integrate(
         x = solve_equilibrium(m, P0 / f_eq, abs(phi0) / np.sqrt(f_eq)).x.copy()
     else:
         x = np.array(initial, float)
+        if x.shape != (m.n_dof,) or not np.all(np.isfinite(x)):
+            raise InputError(f"initial must be {m.n_dof} finite values (a state of this mesh)")
+        _check_admissible(m, x, abs(phi0), "the initial state")
     v = np.zeros_like(x) if initial_velocity is None else np.array(initial_velocity, float)
+    if v.shape != x.shape or not np.all(np.isfinite(v)):
+        raise InputError(f"initial_velocity must be {m.n_dof} finite values")
     dt_stable, wmax = stable_time_step(m, x, P0, abs(phi0), cfl)
     if viscoelastic is not None:  # the instantaneous response is stiffer
         inst = viscoelastic.instantaneous_factor
         dt_stable /= np.sqrt(max(inst, 1.0))
         wmax *= np.sqrt(max(inst, 1.0))
     if dt is None:
-        dt = dt_stable
-    nsteps = int(np.ceil(T / dt))
+        dt = time_step(dt_stable, loads.omega, steps_per_period)
+    else:
+        dt = check_finite("dt", dt)
+        if not 0 < dt < dt_stable / cfl:
+            raise InputError(
+                f"dt must be in (0, {dt_stable / cfl:.4g}) (the stability limit 2/ω_max of "
+                f"velocity Verlet here), got {dt:g}"
+            )
+    nsteps = int(min(np.ceil(T / dt), 4 * MAX_STEPS))
+    n_samples = nsteps // (sample_every or max(1, nsteps // 1000)) + 1
+    check_run_size(nsteps, n_samples, m.n_dof, memory_limit, f"a run of duration {T:g}")
     dt = T / nsteps
     t = np.arange(nsteps + 1) * dt
     P = np.ascontiguousarray(np.broadcast_to(loads.pressure(t), t.shape), dtype=float)
@@ -402,10 +535,19 @@ def integrate(
         extra["internal_state"] = (xi1, xi2)
     elapsed = time.perf_counter() - t1
     if done < nsteps:
+        where = f"at t = {(done + 1) * dt:.4g} of the motion under {loads.description}"
+        _check_admissible(m, x, abs(phi[done + 1]), where)
         raise NumericalError(
-            f"the motion became inadmissible (a stretch reached 0) at t={done * dt:.4g} under "
-            f"{loads.description}; the membrane may have lost stability (dynamic snap), "
-            "try smaller loads"
+            f"the motion became inadmissible (a stretch reached 0 or the state left the "
+            f"material's domain) {where}; the membrane may have lost stability (dynamic "
+            "snap): try smaller loads"
+        )
+    ns = done // sample_every + 1
+    if not (np.all(np.isfinite(samples[:ns])) and np.all(np.isfinite(apex))):
+        raise NumericalError(f"the motion under {loads.description} is not finite")
+    for k in range(0, ns, max(1, ns // 200)):  # the recorded states, in the domain
+        _check_admissible(
+            m, samples[k], abs(phi[k * sample_every]), f"at t = {t[k * sample_every]:.4g}"
         )
     tr = Trajectory(
         m,
@@ -429,6 +571,14 @@ def integrate(
     )
     object.__setattr__(tr, "damping_band", C)
     return tr
+
+
+def _check_admissible(m: Membrane, x, phi: float, where: str):
+    """Raise the membrane's InadmissibleStateError (naming the material limit) if the state
+    x at voltage φ lies outside the material's domain."""
+    check = getattr(m, "check_admissible", None)
+    if check is not None:
+        check(x, phi, where)
 
 
 def _kernel_material(m: Membrane):
@@ -502,6 +652,7 @@ class Response(SummaryHTML):
     harmonic_amplitude: float | None = None  # of z(0) at Ω_exc (single-sided), units A
     dissipated_per_cycle: float | None = None  # units 2πμHA², per excitation period
     settle: float = 0.0  # time discarded before measuring, units A√(ρ/μ)
+    flags: tuple = ()  # physical limits reached during the motion (`motion_flags`)
 
     def _summary_fields(self) -> dict:
         return self.to_dict()
@@ -518,11 +669,14 @@ class Response(SummaryHTML):
             "stretch_amplitude": self.stretch_amplitude,
             "dominant_omega": self.dominant_omega,
             "response": self.response,
+            "flags": list(self.flags),
         }
 
     def to_xarray(self):
         ds = self.trajectory.to_xarray()
-        ds.attrs.update({k: v for k, v in self.to_dict().items()})
+        d = self.to_dict()
+        d["flags"] = "; ".join(d["flags"])
+        ds.attrs.update(d)
         return ds
 
     def plot(self, axes=None):
@@ -533,13 +687,18 @@ class Response(SummaryHTML):
 
 
 def analyse(
-    traj: Trajectory, omega: float, excitation: float | None = None, settle: float = 0.0
+    traj: Trajectory,
+    omega: float,
+    excitation: float | None = None,
+    settle: float = 0.0,
+    breakdown_field: float | None = None,
 ) -> Response:
     """Amplitudes, dominant frequency, class, phase and dissipation of a trajectory.
 
     `omega` is the frequency Ω of the AC voltage; the class and phase are relative to
     `excitation` (default Ω), the frequency of the actual forcing.  Everything is measured
-    on t ≥ `settle` (the transient discarded).
+    on t ≥ `settle` (the transient discarded).  The flags (`Trajectory.flags`) cover the
+    whole run, with breakdown checked if `breakdown_field` (normalised) is given.
     """
     sel = traj.t >= settle
     t, z, s = traj.t[sel], traj.apex_height[sel], traj.apex_stretch[sel]
@@ -566,6 +725,7 @@ def analyse(
         float(np.hypot(a, b)),
         dissipated,
         float(settle),
+        tuple(traj.flags(breakdown_field)),
     )
 
 
@@ -613,24 +773,43 @@ def respond(
     ac: float,
     omega: float,
     duration: float,
+    *,
+    breakdown_field: float | None = None,
     **kw,
 ) -> Response:
     """Response to static P and Φ = Φdc + Φac sin Ωt (eq 24), normalised.
 
     The response is classed against the actual excitation frequency: Ω, or
     2Ω when Φdc = 0 (eq 25).  Keywords go to `integrate` (damping, viscoelastic, dt,
-    cfl, sample_every), except `settle`: the time discarded before measuring (default
-    `auto_settle`: none for the undamped model, as in the paper).
+    cfl, sample_every, steps_per_period, memory_limit), except `settle`: the time
+    discarded before measuring (0 ≤ settle < duration; default `auto_settle`: none for the
+    undamped model, as in the paper).  The result's flags name the physical limits reached
+    during the motion: loss of tension, and with `breakdown_field` (the true field at
+    breakdown, normalised by √(μ/ε)) a field above it.
     """
+    pressure = check_finite("pressure", pressure)
+    voltage = check_finite("voltage", voltage)
     ac = check_finite("ac", ac)
     omega = check_finite("omega", omega)
+    duration = check_finite("duration", duration)
     if omega <= 0:
         raise InputError(f"omega must be > 0, got {omega:g}")
     if ac < 0:
         raise InputError(f"ac must be ≥ 0, got {ac:g}")
+    if duration <= 0:
+        raise InputError(f"duration must be > 0, got {duration:g}")
+    if breakdown_field is not None and not check_finite("breakdown_field", breakdown_field) > 0:
+        raise InputError(f"breakdown_field must be > 0, got {breakdown_field!r}")
+    settle = kw.pop("settle", None)
+    if settle is not None:
+        settle = check_finite("settle", settle)
+        if not 0 <= settle < duration:
+            raise InputError(
+                f"settle must be in [0, duration) = [0, {duration:g}), got {settle:g}: the "
+                "time discarded before measuring must leave some of the run"
+            )
     loads = Loads.sinusoidal(pressure, voltage, ac, omega)
     excitation = 2.0 * omega if voltage == 0.0 else omega
-    settle = kw.pop("settle", None)
     traj = integrate(membrane, loads, duration, **kw)
     if settle is None:
         w1 = None
@@ -639,4 +818,4 @@ def respond(
 
             w1 = float(natural_modes(solve_equilibrium(membrane, pressure, voltage), 1).omega[0])
         settle = auto_settle(duration, kw.get("damping"), kw.get("viscoelastic"), w1)
-    return analyse(traj, omega, excitation, settle)
+    return analyse(traj, omega, excitation, settle, breakdown_field)

@@ -6,18 +6,40 @@ static state, spread over processes or a Dask cluster by `parallel`.
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import DemembraneError, InputError
+from ..errors import DemembraneError, InputError, NumericalError, check_finite
 from ..materials import material_by_name
 from ..parallel import map_points
 from .display import SummaryHTML
 from .equilibrium import solve_equilibrium
 from .modes import natural_modes
-from .response import dynamic_membrane, respond
+from .response import (
+    DEFAULT_MEMORY_LIMIT,
+    MAX_STEPS,
+    STEPS_PER_PERIOD,
+    _gib,
+    check_cfl,
+    check_memory_limit,
+    dynamic_membrane,
+    respond,
+    run_bytes,
+    stable_time_step,
+)
+
+#: The most excitation frequencies one sweep may have.
+MAX_POINTS = 1_000_000
+
+#: The most time steps of a whole sweep (all points; about 3 h of CPU at 1 µs per step).
+MAX_SWEEP_STEPS = 10**10
+
+#: Memory per point of the sweep's bookkeeping in the main process (its settings, future
+#: and result row), bytes; measured ≈ 2–3 kB.
+BYTES_PER_POINT = 4096
 
 
 def _point(spec: dict) -> dict:
@@ -50,10 +72,12 @@ def _point(spec: dict) -> dict:
             spec["omega"],
             spec["duration"],
             cfl=spec["cfl"],
+            breakdown_field=spec.get("breakdown"),
+            steps_per_period=spec.get("steps_per_period", STEPS_PER_PERIOD),
+            memory_limit=spec.get("memory_limit", DEFAULT_MEMORY_LIMIT),
             **extra,
         )
-        flags = r.trajectory.flags(spec.get("breakdown"))
-        return r.to_dict() | {"error": None, "flags": flags}
+        return r.to_dict() | {"error": None}
     except DemembraneError as exc:
         return {
             "omega": spec["omega"],
@@ -82,6 +106,22 @@ class Sweep(SummaryHTML):
     stats: dict = field(default_factory=dict, repr=False)
     flags: list = field(default_factory=list)  # per point: physical limits reached
 
+    @property
+    def failed(self) -> int:
+        """The number of points that failed (their reasons are in `errors`)."""
+        return sum(e is not None for e in self.errors)
+
+    def failure_summary(self) -> str | None:
+        """'k of n points failed (first at Ω = …: reason)', or None if none failed."""
+        bad = [i for i, e in enumerate(self.errors) if e is not None]
+        if not bad:
+            return None
+        i = bad[0]
+        return (
+            f"{len(bad)} of {len(self.errors)} sweep points failed (first at "
+            f"omega = {self.omega[i]:g}: {self.errors[i]})"
+        )
+
     def _summary_fields(self) -> dict:
         k = int(np.nanargmax(self.amplitude)) if np.any(np.isfinite(self.amplitude)) else 0
         return {
@@ -103,6 +143,7 @@ class Sweep(SummaryHTML):
             "natural_kinds": self.natural_kinds,
             "settings": self.settings,
             "errors": self.errors,
+            "failed": self.failed,
             "flags": self.flags,
         }
 
@@ -115,6 +156,8 @@ class Sweep(SummaryHTML):
                 "stretch_amplitude": ("omega", self.stretch_amplitude, {"units": "1"}),
                 "dominant_omega": ("omega", self.dominant_omega, {"units": "sqrt(mu/rho)/A"}),
                 "response": ("omega", np.array(self.response, dtype=str)),
+                "error": ("omega", np.array([e or "" for e in self.errors], dtype=str)),
+                "flags": ("omega", np.array(["; ".join(f) for f in self.flags], dtype=str)),
                 "natural_frequency": (
                     "mode",
                     self.natural_frequencies,
@@ -127,6 +170,7 @@ class Sweep(SummaryHTML):
             },
         )
         ds.attrs.update({k: v for k, v in self.settings.items() if v is not None})
+        ds.attrs["failed"] = self.failed
         return ds
 
     def plot(self, axes=None):
@@ -138,6 +182,14 @@ class Sweep(SummaryHTML):
 
 def _nan_none(a):
     return [None if not np.isfinite(v) else float(v) for v in a]
+
+
+def _check_int(name, value, low, allow_none=False):
+    if value is None and allow_none:
+        return None
+    if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= low):
+        raise InputError(f"{name} must be an integer ≥ {low}, got {value!r}")
+    return int(value)
 
 
 def sweep(
@@ -163,23 +215,85 @@ def sweep(
     damping: dict | None = None,
     viscoelastic: dict | None = None,
     settle: float | None = None,
+    steps_per_period: int = STEPS_PER_PERIOD,
+    memory_limit: float = DEFAULT_MEMORY_LIMIT,
 ) -> Sweep:
     """Forced response at every Ω in `omegas` (normalised units, eq 24).
 
-    With `journal` (a path), each finished point is appended to that file at once
-    (`io.Journal`); with `resume`, points already in it are not computed again, so an
-    interrupted sweep continues where it stopped and gives the same numbers.
+    Every input is checked before any work (InputError naming the parameter).  The run is
+    sized first: at most `MAX_POINTS` points and `MAX_SWEEP_STEPS` time steps in all, and
+    the recorded histories of the points running at once (one per worker) within
+    `memory_limit` bytes.  With `journal` (a path), each finished point is appended to that
+    file at once (`io.Journal`); with `resume`, points already in it are not computed again,
+    so an interrupted sweep continues where it stopped and gives the same numbers.
     `breakdown` (normalised true field) flags points whose field exceeds it; every
     point is also flagged where the membrane loses tension during the motion.
     `damping` ({ratio, mode, kind}) and `viscoelastic` ({equilibrium_factor, moduli,
     times}, normalised) add dissipation; `settle` is the time discarded before measuring
-    (default: chosen from the dissipation, see `response.auto_settle`).
+    (default: chosen from the dissipation, see `response.auto_settle`).  A point that fails
+    (e.g. the motion leaves the admissible states) keeps its reason in `Sweep.errors`;
+    if every point fails, NumericalError is raised with the first reason.
     """
-    omegas = np.asarray(omegas, float)
+    prestretch = check_finite("prestretch", prestretch)
+    pressure = check_finite("pressure", pressure)
+    voltage = check_finite("voltage", voltage)
+    ac = check_finite("ac", ac)
+    if ac < 0:
+        raise InputError(f"ac must be ≥ 0, got {ac:g}")
+    duration = check_finite("duration", duration)
+    if duration <= 0:
+        raise InputError(f"duration must be > 0, got {duration:g}")
+    cfl = check_cfl(cfl)
+    memory_limit = check_memory_limit(memory_limit)
+    workers = _check_int("workers", workers, 1, allow_none=True)
+    modes = _check_int("modes", modes, 1)
+    steps_per_period = _check_int("steps_per_period", steps_per_period, 40)
+    if settle is not None:
+        settle = check_finite("settle", settle)
+        if not 0 <= settle < duration:
+            raise InputError(f"settle must be in [0, duration) = [0, {duration:g}), got {settle:g}")
+    if breakdown is not None and not check_finite("breakdown", breakdown) > 0:
+        raise InputError(f"breakdown must be > 0, got {breakdown!r}")
+    if damping:
+        from .dissipation import Damping
+
+        Damping(**damping)
+    if viscoelastic:
+        from .dissipation import Viscoelastic
+
+        Viscoelastic(
+            viscoelastic["equilibrium_factor"],
+            tuple(viscoelastic["moduli"]),
+            tuple(viscoelastic["times"]),
+        )
+    if np.size(omegas) > MAX_POINTS:
+        raise InputError(f"omegas has {np.size(omegas)} points, more than {MAX_POINTS} allowed")
+    try:
+        omegas = np.asarray(omegas, float)
+    except (TypeError, ValueError):
+        raise InputError("omegas must be one or more finite values > 0") from None
     if omegas.ndim != 1 or omegas.size == 0 or np.any(~np.isfinite(omegas)) or np.any(omegas <= 0):
-        raise InputError("omega must be one or more finite values > 0")
+        raise InputError("omegas must be one or more finite values > 0")
     m = dynamic_membrane(prestretch, material_by_name(material), electrode_mass, elements, order)
     eq = solve_equilibrium(m, pressure, voltage)  # fail fast, before spawning workers
+    if damping:
+        from .dissipation import Damping
+
+        Damping(**damping).coefficients(np.arange(1, m.n_dof + 1))  # the mode exists
+    concurrent = 1 if workers == 1 or scheduler is not None else workers or os.cpu_count() or 1
+    _check_size(
+        m,
+        eq.x,
+        pressure,
+        voltage,
+        omegas,
+        duration,
+        cfl,
+        steps_per_period,
+        viscoelastic,
+        memory_limit,
+        min(concurrent, omegas.size),
+    )
     md = natural_modes(
         solve_equilibrium(
             dynamic_membrane(prestretch, material_by_name(material), electrode_mass, 10, 6),
@@ -204,8 +318,10 @@ def sweep(
         "viscoelastic": viscoelastic,
         "settle": settle,
     }
+    if steps_per_period != STEPS_PER_PERIOD:  # (the journal key of a default sweep unchanged)
+        spec["steps_per_period"] = steps_per_period
     del eq
-    items = [spec | {"omega": float(w)} for w in omegas]
+    items = [spec | {"omega": float(w), "memory_limit": memory_limit} for w in omegas]
     done, on_result, jr = {}, None, None
     if journal is not None:
         from ..io import Journal
@@ -239,7 +355,7 @@ def sweep(
         for k in ("amplitude", "stretch_amplitude", "dominant_omega")
     }
     stats = {"elapsed_s": elapsed, "points": len(rows), "resumed": len(done)}
-    return Sweep(
+    result = Sweep(
         spec,
         omegas,
         col["amplitude"],
@@ -252,3 +368,53 @@ def sweep(
         stats,
         [r.get("flags", []) for r in rows],
     )
+    if result.failed == len(rows):
+        if jr is not None:
+            jr.remove()  # the failures follow from the inputs: nothing to resume
+        raise NumericalError(
+            f"every point of the sweep failed ({len(rows)} of {len(rows)}); the first at "
+            f"omega = {omegas[0]:g}: {result.errors[0]}"
+        )
+    return result
+
+
+def _check_size(
+    m,
+    x,
+    pressure,
+    voltage,
+    omegas,
+    duration,
+    cfl,
+    steps_per_period,
+    viscoelastic,
+    memory_limit,
+    concurrent,
+):
+    """Refuse, before any point runs, a sweep whose steps or memory exceed the bounds."""
+    dt_stable, _ = stable_time_step(m, x, pressure, voltage, cfl)
+    if viscoelastic:
+        dt_stable /= np.sqrt(
+            max(viscoelastic["equilibrium_factor"] + float(sum(viscoelastic["moduli"])), 1.0)
+        )
+    dt = np.minimum(dt_stable, 2 * np.pi / (steps_per_period * omegas))
+    steps = np.ceil(duration / dt)
+    total, worst = float(steps.sum()), float(steps.max())
+    if worst > MAX_STEPS:
+        raise InputError(
+            f"a sweep point needs {worst:.3g} time steps, more than the {MAX_STEPS:.0e} allowed: "
+            "shorten duration, or lower the largest of omegas"
+        )
+    if total > MAX_SWEEP_STEPS:
+        raise InputError(
+            f"the sweep needs {total:.3g} time steps in all, more than the "
+            f"{MAX_SWEEP_STEPS:.0e} allowed: use fewer omegas or a shorter duration"
+        )
+    need = concurrent * run_bytes(int(worst), 1001, m.n_dof) + BYTES_PER_POINT * omegas.size
+    if need > memory_limit:
+        raise InputError(
+            f"the sweep needs about {_gib(need)} ({omegas.size} points, up to {worst:.3g} "
+            f"time steps each, {concurrent} at once), over memory_limit = "
+            f"{_gib(memory_limit)}: use fewer omegas, a shorter duration, fewer workers, or "
+            "raise memory_limit"
+        )

@@ -75,7 +75,8 @@ def residual_branches(
 
     In the same pass: if dt > 0, each branch's w = ξ⁻² is advanced by Heun's method from
     the stretches of the last call (held in Lo1, Lo2; cs = 1/(6τ) per branch) to those of
-    x, and Lo1, Lo2 are updated.  Returns False if a point is inadmissible (λ ≤ 0).
+    x, and Lo1, Lo2 are updated.  Returns False if a point is inadmissible: λ ≤ 0, or the
+    stress kernel gives NaN (outside the material's domain, e.g. past the Gent lock).
     """
     _fields(x, lam0, r, z)
     ne, nq = Rq.shape
@@ -99,6 +100,8 @@ def residual_branches(
             if not (l1 > 0.0 and l2 > 0.0):
                 return False
             W1, W2 = stress_point(model, params, l1, l2, phi)
+            if not (np.isfinite(W1) and np.isfinite(W2)):  # outside the material's domain
+                return False
             if eq_factor != 1.0:  # scale the network, not the dielectric term −φ²λ1λ2²
                 W1 = eq_factor * W1 + (1.0 - eq_factor) * (-phi * phi * l1 * l2 * l2)
                 W2 = eq_factor * W2 + (1.0 - eq_factor) * (-phi * phi * l2 * l1 * l1)
