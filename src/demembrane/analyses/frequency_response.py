@@ -22,6 +22,11 @@ from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Membrane
 from .display import SummaryHTML
 from .periodic import PeriodicOrbit, PeriodMap, _orbit_from, shoot_or_ramp
+from .response import DEFAULT_MEMORY_LIMIT, _gib, check_memory_limit
+
+#: The most points asked of one frequency response (`count`); the continuation may take up
+#: to five times as many orbits.
+MAX_COUNT = 2000
 
 #: The state change (RMS over the components of y, units A and A/time) that the arclength
 #: metric equates with a unit change of Ω.
@@ -132,6 +137,7 @@ class FrequencyResponse(SummaryHTML):
                 "stable": ("point", self.stable.astype(int)),
                 "max_modulus": ("point", self.max_modulus),
                 "branch": ("point", self.branch),
+                "flags": ("point", np.array(["; ".join(o.flags) for o in self.orbits], dtype=str)),
                 "multiplier_real": (("point", "k"), mu.real),
                 "multiplier_imag": (("point", "k"), mu.imag),
             },
@@ -294,6 +300,8 @@ def frequency_response(
     max_points: int | None = None,
     max_amplitude: float = 1.0,
     with_backbone: bool = True,
+    breakdown_field: float | None = None,
+    memory_limit: float = DEFAULT_MEMORY_LIMIT,
 ) -> FrequencyResponse:
     """Continue the periodic response in Ω from `omega_start` to `omega_stop`.
 
@@ -301,22 +309,44 @@ def frequency_response(
     the curve bends.  If the branch from the start leaves the range elsewhere (or stops),
     a second branch is continued back from the stop.  A branch also ends where the
     amplitude (max − min of the apex height) passes `max_amplitude` (units A): without
-    damping, resonant branches grow without bound.
+    damping, resonant branches grow without bound.  `count` ≤ `MAX_COUNT`; the orbits kept
+    (each with its multipliers, eigenvectors and apex history) must fit `memory_limit`
+    bytes.  Each orbit carries its flags (loss of tension; breakdown with
+    `breakdown_field`, normalised by √(μ/ε)).
     """
     a = check_finite("ac", ac)
-    lo, hi = sorted((check_finite("omega", omega_start), check_finite("omega", omega_stop)))
+    lo = check_finite("omega_start", omega_start)
+    hi = check_finite("omega_stop", omega_stop)
     if lo <= 0:
-        raise InputError(f"omega must be > 0, got {lo:g}")
+        raise InputError(f"omega_start must be > 0, got {lo:g}")
     if not hi > lo:
-        raise InputError("omega range must have start < stop")
-    if not (isinstance(count, (int, np.integer)) and count >= 2):
+        raise InputError(
+            f"omega_stop must exceed omega_start (the range runs upward), got {lo:g} to {hi:g}"
+        )
+    if not (isinstance(count, (int, np.integer)) and not isinstance(count, bool) and count >= 2):
         raise InputError(f"count must be an integer ≥ 2, got {count!r}")
+    if count > MAX_COUNT:
+        raise InputError(f"count must be at most {MAX_COUNT}, got {count}")
+    if max_points is not None and not (
+        isinstance(max_points, (int, np.integer)) and 1 <= max_points <= 5 * MAX_COUNT
+    ):
+        raise InputError(f"max_points must be an integer in 1…{5 * MAX_COUNT}, got {max_points!r}")
+    if not check_finite("max_amplitude", max_amplitude) > 0:
+        raise InputError(f"max_amplitude must be > 0, got {max_amplitude!r}")
     if a < 0:
         raise InputError(f"ac must be ≥ 0, got {a:g}")
     t0 = time.perf_counter()
+    memory_limit = check_memory_limit(memory_limit)
     pm = PeriodMap(membrane, pressure, dc, damping=damping, periods=periods, omega_min=lo)
     hmax = (hi - lo) / (count - 1)
     max_points = max_points or 5 * count
+    need = max_points * (16.0 * (2 * pm.n) ** 2 + 48.0 * (pm.steps + 1) + 64.0 * pm.n)
+    if need > memory_limit:
+        raise InputError(
+            f"the frequency response may keep {max_points} orbits of {pm.steps} steps, about "
+            f"{_gib(need)}, over memory_limit = {_gib(memory_limit)}: lower count, raise "
+            "omega_start, or raise memory_limit"
+        )
     orbits, branch, tom, notes = [], [], [], []
     reached_top = False
     for b, (om0, direction) in enumerate(((lo, 1.0), (hi, -1.0))):
@@ -331,7 +361,9 @@ def frequency_response(
         for y, om, mon, t_om in pts:
             if not (lo - 1e-12 <= om <= hi + 1e-12):
                 continue
-            orbits.append(_orbit_from(pm, y, om, a, mon, 0, 0.0, 0.0))
+            orbits.append(
+                _orbit_from(pm, y, om, a, mon, 0, 0.0, 0.0, breakdown_field=breakdown_field)
+            )
             branch.append(b)
             tom.append(t_om)
     branch = np.array(branch)

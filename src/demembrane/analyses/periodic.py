@@ -14,9 +14,12 @@ Without damping the system is conservative: the period map is symplectic, the mu
 come in pairs μ, 1/μ, and the best a periodic orbit can be is *neutrally* stable — all
 multipliers on the unit circle, nothing decays.  Results say so (``conservative``).
 
-The time step is the stable step of the dynamics (`response.stable_time_step`), fitted so
-that a whole number of steps spans the period; the orbit is therefore the exact periodic
-orbit of the same discrete dynamics `integrate` steps.
+The time step is that of the dynamics (`response.time_step`): stable (cfl·2/ω_max) and
+resolving the forcing (`response.STEPS_PER_PERIOD` steps per period 2π/Ω, at least), fitted
+so that a whole number of steps spans the period; the orbit is therefore the exact periodic
+orbit of the same discrete dynamics `integrate` steps.  Every orbit is checked to stay in
+the material's domain, and carries the flags of `response.motion_flags` (loss of tension,
+breakdown).
 """
 
 from __future__ import annotations
@@ -33,13 +36,26 @@ from ..membrane.variational import period_map
 from ..solvers import banded
 from .display import SummaryHTML
 from .equilibrium import solve_equilibrium
-from .response import _kernel_material, stable_time_step
+from .response import (
+    STEPS_PER_PERIOD,
+    _check_admissible,
+    _kernel_material,
+    check_cfl,
+    motion_flags,
+    stable_time_step,
+    time_step,
+)
 
 #: |μ| − 1 above which a multiplier counts as outside the unit circle.  The period map is
 #: symplectic without damping, so there the multipliers of an elliptic orbit sit on the
 #: circle to rounding (≈1e-12, tests/verification/test_periodic.py); 1e-6 leaves room for
 #: the conditioning of the 2n×2n eigenproblem.
 UNIT_TOL = 1e-6
+
+
+#: The most time steps per orbit of a period map (each step also carries the 2n tangent
+#: vectors: about 1e6 steps is already minutes of CPU).
+MAX_ORBIT_STEPS = 10**6
 
 
 def excitation_period(omega: float, dc: float) -> float:
@@ -57,9 +73,10 @@ class PeriodMap:
     damping : optional `Damping` (C = αM + βK₀ from the static state at (P, Φdc)).
     periods : k, the orbit period in excitation periods.
     omega_min : the lowest Ω this map will be used at; it fixes the number of steps per
-        orbit so that dt ≤ cfl·2/ω_max there.  (The step count is then held fixed, so the
-        map is smooth in Ω.)
-    steps : the number of steps per orbit, overriding the above.
+        orbit so that dt ≤ cfl·2/ω_max and dt ≤ 2π/(N·Ω) there, N = `steps_per_period`
+        (≥ 40, default `response.STEPS_PER_PERIOD`).  The step count is then held fixed, so
+        the map is smooth in Ω, and at higher Ω the step is only finer.
+    steps : the number of steps per orbit, overriding the above (at most `MAX_ORBIT_STEPS`).
     """
 
     def __init__(
@@ -73,6 +90,7 @@ class PeriodMap:
         omega_min: float = 1.0,
         steps: int | None = None,
         cfl: float = 0.5,
+        steps_per_period: int = STEPS_PER_PERIOD,
     ):
         m = membrane
         if m.material.name not in ("neo-hookean", "gent", "arruda-boyce", "mooney-rivlin"):
@@ -84,18 +102,36 @@ class PeriodMap:
         omega_min = check_finite("omega", omega_min)
         if omega_min <= 0:
             raise InputError(f"omega must be > 0, got {omega_min:g}")
+        cfl = check_cfl(cfl)
+        if not (
+            isinstance(steps_per_period, (int, np.integer))
+            and not isinstance(steps_per_period, bool)
+            and steps_per_period >= 40
+        ):
+            raise InputError(f"steps_per_period must be an integer ≥ 40, got {steps_per_period!r}")
+        if steps is not None and not (
+            isinstance(steps, (int, np.integer)) and not isinstance(steps, bool) and steps >= 1
+        ):
+            raise InputError(f"steps must be an integer ≥ 1, got {steps!r}")
         self.membrane = m
-        self.pressure = float(pressure)
-        self.dc = float(dc)
+        self.pressure = check_finite("pressure", pressure)
+        self.dc = check_finite("voltage", dc)
         self.periods = int(periods)
         self.static = solve_equilibrium(m, pressure, dc)
         xs = self.static.x
         dt_stable, self.omega_max = stable_time_step(m, xs, pressure, dc, cfl)
         # a whole number of steps per excitation period, so the map of one period is part of it
         Te = excitation_period(omega_min, self.dc)
-        self.steps = int(steps) if steps else self.periods * int(np.ceil(Te / dt_stable))
-        if self.steps < 1:
-            raise InputError(f"steps must be ≥ 1, got {steps!r}")
+        dt = time_step(dt_stable, omega_min, steps_per_period)
+        per = float(np.ceil(Te / dt))
+        if steps is None and self.periods * per > MAX_ORBIT_STEPS:
+            raise InputError(
+                f"an orbit at omega = {omega_min:g} needs {self.periods * per:.3g} time steps, "
+                f"more than the {MAX_ORBIT_STEPS:.0e} allowed: raise the lowest omega"
+            )
+        self.steps = int(steps) if steps else self.periods * int(per)
+        if self.steps > MAX_ORBIT_STEPS:
+            raise InputError(f"steps must be at most {MAX_ORBIT_STEPS:.0e}, got {steps!r}")
         self.n = m.n_dof
         self._params, self._model = _kernel_material(m)
         ub = m.bandwidth
@@ -145,10 +181,15 @@ class PeriodMap:
         """y = (x_s, 0): the static equilibrium at (P, Φdc), at rest."""
         return np.concatenate([self.static.x, np.zeros(self.n)])
 
-    def __call__(self, y, omega, ac, tangent=True, t0=0.0, record=False):
+    def __call__(
+        self, y, omega, ac, tangent=True, t0=0.0, record=False, states=False, strict=False
+    ):
         """Φ(y) after one orbit period, and the monodromy ∂Φ/∂y (None unless `tangent`).
 
-        With `record`, also z(0) at every step (returns a third item).
+        With `record`, also z(0) at every step (returns a third item); with `states` too,
+        x at every step (a fourth item, steps + 1 rows).  A motion that becomes
+        inadmissible raises NumericalError (so that Newton's line search can back off), or
+        with `strict` the membrane's InadmissibleStateError if it left the material's domain.
         """
         n = self.n
         x = np.array(y[:n], float)
@@ -162,6 +203,7 @@ class PeriodMap:
         N = self.steps
         dt = self.period(omega) / N
         apex = np.empty(N + 1)
+        xs = np.empty((N + 1 if states else 0, n))
         mesh = self.membrane.mesh
         done = period_map(
             x,
@@ -191,17 +233,25 @@ class PeriodMap:
             *self._kick(dt),
             self.damping is not None,
             apex,
+            xs,
         )
         if done < N:
+            phi = self.dc + ac * np.sin(omega * (t0 + (done + 1) * dt))
+            where = f"at t = {t0 + (done + 1) * dt:.4g} of the orbit at Ω={omega:g}, φac={ac:g}"
+            if strict:
+                _check_admissible(self.membrane, x, abs(phi), where)
             raise NumericalError(
-                f"the motion became inadmissible (a stretch reached 0) at Ω={omega:g}, "
-                f"φac={ac:g}: the membrane may snap dynamically; try smaller loads"
+                f"the motion became inadmissible (a stretch reached 0 or the state left the "
+                f"material's domain) {where}: the membrane may snap dynamically; try smaller "
+                "loads"
             )
         out = np.concatenate([x, v])
         mon = None
         if tangent:
             # row j of (dX, dV) is the image of unit vector j: the columns of ∂Φ/∂y
             mon = np.concatenate([dX, dV], axis=1).T
+        if states:
+            return out, mon, apex, xs
         return (out, mon, apex) if record else (out, mon)
 
 
@@ -248,6 +298,7 @@ class PeriodicOrbit(SummaryHTML):
     eigenvectors: np.ndarray = field(default=None, repr=False)
     elapsed_s: float = 0.0
     notes: tuple = ()
+    flags: tuple = ()  # physical limits reached on the orbit (`response.motion_flags`)
 
     @property
     def max_modulus(self) -> float:
@@ -281,6 +332,7 @@ class PeriodicOrbit(SummaryHTML):
             "iterations": self.iterations,
             "residual": self.residual,
             "notes": list(self.notes),
+            "flags": list(self.flags),
         }
 
     def to_xarray(self):
@@ -295,7 +347,7 @@ class PeriodicOrbit(SummaryHTML):
             },
             coords={"t": ("t", self.t, {"units": "A*sqrt(rho/mu)"}), "k": k},
             attrs={
-                key: (str(v) if isinstance(v, bool) else v)
+                key: (str(v) if isinstance(v, bool) else "; ".join(v) if key == "flags" else v)
                 for key, v in self.to_dict().items()
                 if key != "multipliers"
             },
@@ -308,13 +360,24 @@ class PeriodicOrbit(SummaryHTML):
         return plot_orbit(self, axes=axes)
 
 
-def _orbit_from(pm, y, omega, ac, mon, iterations, residual, elapsed, notes=()):
+#: States of an orbit checked for the material's domain and for the flags.
+ORBIT_CHECKS = 200
+
+
+def _orbit_from(
+    pm, y, omega, ac, mon, iterations, residual, elapsed, notes=(), breakdown_field=None
+):
     mu, vec = np.linalg.eig(mon)
     order = np.argsort(-np.abs(mu))
     mu, vec = mu[order], vec[:, order]
     stable, loss = classify_multipliers(mu)
-    _, _, apex = pm(y, omega, ac, tangent=False, record=True)
+    _, _, apex, xs = pm(y, omega, ac, tangent=False, states=True, strict=True)
     t = np.linspace(0.0, pm.period(omega), apex.size)
+    pick = np.unique(np.linspace(0, apex.size - 1, min(apex.size, ORBIT_CHECKS)).astype(int))
+    phis = np.abs(pm.dc + ac * np.sin(omega * t[pick]))
+    for k, f in zip(pick, phis):
+        _check_admissible(pm.membrane, xs[k], f, f"on the orbit at Ω={omega:g}, φac={ac:g}")
+    flags = motion_flags(pm.membrane, xs[pick], t[pick], phis, breakdown_field)
     return PeriodicOrbit(
         float(omega),
         float(ac),
@@ -333,6 +396,7 @@ def _orbit_from(pm, y, omega, ac, mon, iterations, residual, elapsed, notes=()):
         vec,
         elapsed,
         tuple(notes),
+        tuple(f.replace("during the motion", "on the orbit") for f in flags),
     )
 
 
@@ -400,6 +464,7 @@ def periodic_orbit(
     steps: int | None = None,
     tol: float = 1e-10,
     settle_periods: int = 400,
+    breakdown_field: float | None = None,
 ) -> PeriodicOrbit:
     """The periodic response of period `periods`·T_e to P and Φdc + Φac sin Ωt, by shooting.
 
@@ -408,7 +473,10 @@ def periodic_orbit(
     excitation periods of time integration from rest, with the same time step — the way to
     reach an attracting subharmonic orbit (``periods=2`` inside a period-doubling tongue,
     with damping).  Raises NumericalError if no orbit is found.  A ``periods ≥ 2`` result
-    that is in fact T_e-periodic (the harmonic orbit) says so in `notes`.
+    that is in fact T_e-periodic (the harmonic orbit) says so in `notes`.  An orbit that
+    leaves the material's domain is refused (InadmissibleStateError); its flags name the
+    physical limits reached on it: loss of tension, and with `breakdown_field` (normalised
+    by √(μ/ε)) a true field above it.
     """
     ac = check_finite("ac", ac)
     omega = check_finite("omega", omega)
@@ -443,7 +511,9 @@ def periodic_orbit(
                 "subharmonic one inside a period-doubling tongue start from a settled run "
                 "(guess='integrate', or --settle-periods) with damping",
             )
-    return _orbit_from(pm, y, omega, ac, mon, it, res, time.perf_counter() - t0, notes)
+    return _orbit_from(
+        pm, y, omega, ac, mon, it, res, time.perf_counter() - t0, notes, breakdown_field
+    )
 
 
 def _settled_state(pm, omega, ac, settle_periods):
@@ -453,5 +523,5 @@ def _settled_state(pm, omega, ac, settle_periods):
         raise InputError(f"settle_periods must be an integer ≥ 1, got {settle_periods!r}")
     y = pm.static_state()
     for _ in range(max(1, settle_periods // pm.periods)):
-        y = pm(y, omega, ac, tangent=False)[0]
+        y = pm(y, omega, ac, tangent=False, strict=True)[0]
     return y

@@ -84,6 +84,7 @@ def period_map(
     B2,
     damped,
     apex,
+    states,
 ):
     """Advance (x, v) and the tangent vectors (rows of dX, dV) by `nsteps` steps from t₀.
 
@@ -92,8 +93,10 @@ def period_map(
     (B1 = I and B2 = ½dt M⁻¹ without damping, when B1 is not used).  The acceleration at
     the start is −M⁻¹(f + Cv), consistent with the damped kick, so the map depends on
     (x, v) alone.  The tangents go through as matrix products.  Records z(0) at every step
-    in `apex` (nsteps + 1 values).  Pass dX with no rows for the state alone.  Returns the
-    number of steps done (fewer if the state became inadmissible).
+    in `apex` (nsteps + 1 values), and x at every step in the rows of `states` if it has
+    nsteps + 1 rows (pass no rows otherwise).  Pass dX with no rows for the state alone.
+    Returns the number of steps done (fewer if the state became inadmissible: a stretch
+    ≤ 0, or the stress kernel's NaN outside the material's domain).
     """
     n = x.size
     m = dX.shape[0]
@@ -123,7 +126,10 @@ def period_map(
         dA = np.zeros((0, n))
     B1t = np.ascontiguousarray(B1.T)
     B2t = np.ascontiguousarray(B2.T)
+    keep = states.shape[0] == nsteps + 1
     apex[0] = x[0]
+    if keep:
+        states[0, :] = x
     for k in range(nsteps):
         vh = v + 0.5 * dt * a
         x += dt * vh
@@ -162,4 +168,6 @@ def period_map(
             dA = (2.0 / dt) * (dVn - dVh)
             dV[:, :] = dVn
         apex[k + 1] = x[0]
+        if keep:
+            states[k + 1, :] = x
     return nsteps
