@@ -29,11 +29,32 @@ class NoEquilibriumError(InputError):
     reached : dict
         The largest load fraction reached on the way, with its pressure and
         voltage (normalised), a lower bound of the critical state.
+    pressure, voltage : float or None
+        The requested loads P = pA/(μH) and φ = Φ/(H√(μ/ε)) (normalised).
+    critical_pressure : float or None
+        The critical (peak) pressure at the requested voltage, normalised, when
+        known: the message can then be restated in SI units.
+    critical_voltage : float or None
+        The voltage at which the flat membrane loses tension, normalised, when
+        that is the reason.
     """
 
-    def __init__(self, message: str, reached: dict | None = None):
+    def __init__(
+        self,
+        message: str,
+        reached: dict | None = None,
+        *,
+        pressure: float | None = None,
+        voltage: float | None = None,
+        critical_pressure: float | None = None,
+        critical_voltage: float | None = None,
+    ):
         super().__init__(message)
         self.reached = reached or {}
+        self.pressure = pressure
+        self.voltage = voltage
+        self.critical_pressure = critical_pressure
+        self.critical_voltage = critical_voltage
 
 
 class InadmissibleStateError(InputError):

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, NumericalError
-from ..solvers.eigen import lowest_eigenpairs
+from ..solvers.eigen import lowest_eigenpairs, signed_sqrt
 from .equilibrium import Equilibrium
 
 OUT_OF_PLANE = "out-of-plane"
@@ -28,7 +28,7 @@ class Modes:
     ----------
     equilibrium : Equilibrium
     omega : ω_n ascending, units √(μ/ρ)/A; a negative value −√|ω²| marks
-        an unstable mode (ω² < 0).
+        an unstable mode (ω² < 0); a zero is +0.0, never −0.0.
     omega_squared : ω_n².
     kind : "out-of-plane" or "in-plane", by the larger share of kinetic energy.
     out_of_plane_share : ẑᵀM ẑ / x̂ᵀM x̂ of each mode.
@@ -100,8 +100,16 @@ def natural_modes(eq: Equilibrium, count: int = 7) -> Modes:
     count : int
         Number of modes (≥ 1, < number of unknowns).
     """
+    if not isinstance(eq, Equilibrium):
+        raise InputError(
+            f"eq must be a demembrane.Equilibrium (from solve_equilibrium), got {eq!r}"
+        )
     m = eq.membrane
-    if not (isinstance(count, (int, np.integer)) and 1 <= count < m.n_dof):
+    if not (
+        isinstance(count, (int, np.integer))
+        and not isinstance(count, bool)
+        and 1 <= count < m.n_dof
+    ):
         raise InputError(f"count must be an integer from 1 to {m.n_dof - 1}, got {count!r}")
     t0 = time.perf_counter()
     u = m.bandwidth
@@ -109,10 +117,10 @@ def natural_modes(eq: Equilibrium, count: int = 7) -> Modes:
     M = m.mass()
     try:
         w2, vecs = lowest_eigenpairs(K, M, u, int(count))
-    except Exception as exc:  # ARPACK or LAPACK failure
+    except NumericalError as exc:
         raise NumericalError(
             f"eigen-solver failed at prestretch={m.prestretch:g}, pressure={eq.pressure:g}, "
-            f"voltage={eq.voltage:g} ({exc}); try a finer mesh or a load further from critical"
+            f"voltage={eq.voltage:g}: {exc}"
         ) from None
     elapsed = time.perf_counter() - t0
     nn = m.mesh.n_nodes
@@ -131,7 +139,7 @@ def natural_modes(eq: Equilibrium, count: int = 7) -> Modes:
         sign = 1.0 if big[np.argmax(np.abs(big))] >= 0 else -1.0
         r_hat[i], z_hat[i] = sign * rh / scale, sign * zh / scale
     d1, d2 = _stretch_perturbations(eq, r_hat, z_hat)
-    omega = np.sign(w2) * np.sqrt(np.abs(w2))
+    omega = signed_sqrt(w2)
     kind = [OUT_OF_PLANE if s > 0.5 else IN_PLANE for s in share]
     return Modes(
         eq,

@@ -16,12 +16,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, NumericalError
-from ..membrane import Membrane
+from ..errors import InadmissibleStateError, InputError, NumericalError, check_finite
+from ..membrane import Membrane, check_loads
 from ..solvers import banded
 from ..solvers.bordered import solve_bordered
 from ..solvers.continuation import continue_path
-from ..solvers.eigen import lowest_eigenpairs
+from ..solvers.eigen import lowest_eigenpairs, signed_sqrt
 from ..solvers.fold import refine_fold
 from .display import SummaryHTML
 from .equilibrium import build_equilibrium, solve_equilibrium
@@ -144,13 +144,64 @@ def _problem(m: Membrane, parameter: str, fixed: float):
     return fun, resid, dfun
 
 
+def _is_int(v) -> bool:
+    return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+
+
 def _check_path_inputs(m, count, ds=1.0, max_steps=1):
-    if not (isinstance(count, (int, np.integer)) and 1 <= count < m.n_dof):
+    if not isinstance(m, Membrane):
+        raise InputError(f"membrane must be a demembrane.Membrane, got {m!r}")
+    if not (_is_int(count) and 1 <= count < m.n_dof):
         raise InputError(f"count must be an integer from 1 to {m.n_dof - 1}, got {count!r}")
-    if not (np.isfinite(ds) and ds > 0):
-        raise InputError(f"step size must be a finite number > 0, got {ds!r}")
-    if not (isinstance(max_steps, (int, np.integer)) and max_steps >= 1):
-        raise InputError(f"steps must be an integer ≥ 1, got {max_steps!r}")
+    ds = check_finite("ds (the arclength step)", ds)
+    if not ds > 0:
+        raise InputError(f"ds (the arclength step) must be a finite number > 0, got {ds!r}")
+    if not (_is_int(max_steps) and max_steps >= 1):
+        raise InputError(f"max_steps must be an integer ≥ 1, got {max_steps!r}")
+
+
+def _positive(name: str, value, above: float = 0.0) -> float:
+    v = check_finite(name, value)
+    if not v > above:
+        raise InputError(f"{name} must be a finite number > {above:g}, got {value!r}")
+    return v
+
+
+def _check_trace_inputs(parameter, fixed, start, stop, ds_max, apex_limit, stretch_limit):
+    """Validate `trace_path`'s arguments (InputError naming the parameter)."""
+    if parameter not in PARAMETERS:
+        raise InputError(f"parameter must be one of {', '.join(PARAMETERS)}, got {parameter!r}")
+    if parameter == "prestretch":
+        if not (isinstance(fixed, (tuple, list)) and len(fixed) == 2):
+            raise InputError(f"fixed must be the pair (pressure, voltage), got {fixed!r}")
+        fixed = check_loads(*fixed)
+        start = check_finite("start", start)
+        if not start >= 1.0:
+            raise InputError(f"start (the prestretch) must be ≥ 1, got {start:g}")
+    else:
+        other = "voltage" if parameter == "pressure" else "pressure"
+        if isinstance(fixed, (tuple, list)):
+            raise InputError(f"fixed must be the {other} (a number), got {fixed!r}")
+        fixed = check_finite(f"fixed (the {other})", fixed)
+        if fixed < 0:
+            raise InputError(f"fixed (the {other}) must be ≥ 0, got {fixed:g}")
+        start = check_finite("start", start)
+        if start < 0:
+            raise InputError(f"start (the {parameter}) must be ≥ 0, got {start:g}")
+    if stop is not None:
+        stop = check_finite("stop", stop)
+        if not stop > start:
+            raise InputError(f"stop must be greater than start = {start:g}, got {stop:g}")
+    if ds_max is not None:
+        ds_max = _positive("ds_max", ds_max)
+    return (
+        fixed,
+        start,
+        stop,
+        ds_max,
+        _positive("apex_limit", apex_limit),
+        _positive("stretch_limit", stretch_limit, 1.0),
+    )
 
 
 def _point_data(m, x, P, phi, count):
@@ -158,7 +209,7 @@ def _point_data(m, x, P, phi, count):
     w2, _ = lowest_eigenpairs(K, m.mass(), m.bandwidth, count)
     l1, l2 = m.nodal_stretches(x)
     stable = banded.is_positive_definite(K, m.bandwidth)
-    return (m.volume(x), m.apex_height(x), float(l2[0]), np.sign(w2) * np.sqrt(np.abs(w2)), stable)
+    return (m.volume(x), m.apex_height(x), float(l2[0]), signed_sqrt(w2), stable)
 
 
 def trace_path(
@@ -200,21 +251,33 @@ def trace_path(
     """
     m = membrane
     _check_path_inputs(m, count, ds, max_steps)
+    fixed, start, stop, ds_max, apex_limit, stretch_limit = _check_trace_inputs(
+        parameter, fixed, start, stop, ds_max, apex_limit, stretch_limit
+    )
     fun, resid, dfun = _problem(m, parameter, fixed)
     if initial is None:
         m0, P0, phi0 = _setting(m, parameter, start, fixed)
         initial = solve_equilibrium(m0, P0, phi0).x
     u = m.bandwidth
 
-    seen = {"max": None, "min": False, "dir": 1.0}
+    seen = {"max": None, "min": False, "dir": 1.0, "why": ""}
 
     def stop_rule(step):
-        if abs(m.apex_height(step.x)) > apex_limit:
-            return True
-        if _apex_stretch(m, step.x) > stretch_limit:
-            return True
+        seen["why"] = _stop_reason(step)
+        return bool(seen["why"])
+
+    def _stop_reason(step):
+        h = abs(m.apex_height(step.x))
+        if h > apex_limit:
+            return f"stopped at the apex height limit: {h:.4g} > apex_limit = {apex_limit:g} (A)"
+        lam = _apex_stretch(m, step.x)
+        if lam > stretch_limit:
+            return (
+                f"stopped at the stretch limit: apex stretch {lam:.4g} > stretch_limit = "
+                f"{stretch_limit:g}; pass a larger stretch_limit to go further"
+            )
         if stop is not None and step.mu >= stop:
-            return True
+            return f"reached stop = {stop:g}"
         d = np.sign(step.tangent[-1])
         if d < 0 < seen["dir"] and seen["max"] is None:
             seen["max"] = step.mu
@@ -222,8 +285,10 @@ def trace_path(
             seen["min"] = True
         seen["dir"] = d if d != 0 else seen["dir"]
         if rise_past_max and seen["min"] and step.mu > seen["max"]:
-            return True
-        return step.mu < start - 1e-12
+            return f"the {parameter} rose past its maximum again (the snap-through is complete)"
+        if step.mu < start - 1e-12:
+            return f"the {parameter} fell back below start = {start:g}"
+        return ""
 
     steps = list(
         continue_path(
@@ -240,6 +305,14 @@ def trace_path(
     )
     if len(steps) < 2:
         raise NumericalError(f"continuation in {parameter} made no progress from {start:g}")
+    note = seen["why"]
+    if not note:
+        note = (
+            f"stopped after max_steps = {max_steps} steps"
+            if len(steps) > max_steps
+            else f"the continuation could not step further at {parameter} = {steps[-1].mu:.6g}"
+        )
+    steps, note = _admissible_steps(m, parameter, fixed, steps, note)
     limits = []
     for i in range(1, len(steps)):
         a, b = steps[i - 1].tangent[-1], steps[i].tangent[-1]
@@ -267,7 +340,20 @@ def trace_path(
     for s in steps:
         mm, P, phi = _setting(m, parameter, s.mu, fixed)
         rows.append((mm.prestretch, P, phi) + _point_data(mm, s.x, P, phi, count))
-    return _make_path(m, parameter, rows, limits, [s.x for s in steps])
+    return _make_path(m, parameter, rows, limits, [s.x for s in steps], note)
+
+
+def _admissible_steps(m, parameter, fixed, steps, note):
+    """The leading steps inside the material's domain, and the note (`check_admissible`)."""
+    for i, s in enumerate(steps):
+        mm, P, phi = _setting(m, parameter, s.mu, fixed)
+        try:
+            mm.check_admissible(s.x, phi, where=f"the path point at {parameter} = {s.mu:.6g}")
+        except InadmissibleStateError as exc:
+            if i < 2:
+                raise
+            return steps[:i], f"stopped at the material's limit: {exc}"
+    return steps, note
 
 
 def _apex_stretch(m, x):
@@ -376,6 +462,18 @@ def volume_path(
     _check_path_inputs(membrane, count)
     m = membrane
     states, pressures, note = states_at_volumes(m, volumes, voltage, stop_on_failure)
+    for i, x in enumerate(states):
+        try:
+            m.check_admissible(x, voltage, where=f"the path point at volume {volumes[i]:.6g}")
+        except InadmissibleStateError as exc:
+            if i < 2:
+                raise
+            states, pressures, note = (
+                states[:i],
+                pressures[:i],
+                f"stopped at the material's limit: {exc}",
+            )
+            break
     data = [
         (m.prestretch, P, voltage) + _point_data(m, x, P, voltage, count)
         for x, P in zip(states, pressures)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .bordered import solve_bordered
+from .newton import tangent_scale
 
 
 @dataclass
@@ -45,19 +46,26 @@ def tangent_at(K, u, Fmu, previous=None, xw=1.0):
 
 
 def corrector(fun, dfun, u, y_pred, t, *, xw=1.0, tol=1e-10, max_iter=12):
-    """Newton on [F(x, μ) = 0, t·(y − y_pred) = 0] from the predictor."""
+    """Newton on [F(x, μ) = 0, t·(y − y_pred) = 0] from the predictor.
+
+    ‖F‖∞ is tested relative to `newton.tangent_scale` (the round-off floor of
+    F grows with the tangent near a stiffening material's lock).
+    """
     y = y_pred.copy()
     for it in range(1, max_iter + 1):
         x, mu = y[:-1], y[-1]
         F, K = fun(x, mu)
-        if not np.all(np.isfinite(F)):
+        if not (np.all(np.isfinite(F)) and np.all(np.isfinite(K))):
             return None, it
         wt = _metric(t, xw)
         g = wt @ (y - y_pred)
-        if np.linalg.norm(F, np.inf) < tol and abs(g) < tol:
+        if np.linalg.norm(F, np.inf) < tol * tangent_scale(x, K) and abs(g) < tol:
             return y, it
         Fmu = dfun(x, mu)
-        dx, dmu = solve_bordered(K, u, Fmu, wt[:-1], wt[-1], -F, -g)
+        try:
+            dx, dmu = solve_bordered(K, u, Fmu, wt[:-1], wt[-1], -F, -g)
+        except np.linalg.LinAlgError:
+            return None, it
         y = y + np.append(dx, dmu)
         if np.linalg.norm(dx, np.inf) + abs(dmu) < 1e-13 * (1 + np.linalg.norm(y, np.inf)):
             return y, it

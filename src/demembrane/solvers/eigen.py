@@ -2,15 +2,34 @@
 
 Shift-invert Lanczos (ARPACK through `scipy.sparse.linalg.eigsh`) with the
 banded LU of K − σM, so the cost grows linearly with the number of unknowns.
-No physics here.
+The shift σ is moved below the whole spectrum first (K − σM positive
+definite, by banded Cholesky), so the k eigenvalues nearest σ are the k
+lowest even when K is indefinite (an unstable state, ω² < 0).  Small
+problems, and any case ARPACK cannot converge, use the dense generalised
+solver (LAPACK through `scipy.linalg.eigh`).  No physics here.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
+from scipy.sparse.linalg import ArpackError, LinearOperator, eigsh
 
+from ..errors import NumericalError
 from . import banded
+
+#: Below this many unknowns the dense solver is used outright (exact, fast).
+DENSE_SIZE = 40
+#: Largest problem the dense solver takes as a fallback (O(n³) time, O(n²) memory).
+DENSE_FALLBACK_SIZE = 3000
+
+
+def signed_sqrt(w2):
+    """ω = sign(ω²)·√|ω²|: the project's signed frequency (negative when ω² < 0, unstable).
+
+    −0.0 is returned as 0.0, so a zero frequency never prints as "-0".
+    """
+    w2 = np.asarray(w2, float)
+    return np.sign(w2) * np.sqrt(np.abs(w2)) + 0.0
 
 
 def band_matvec(band, u):
@@ -24,31 +43,66 @@ def lowest_eigenpairs(K, M, u, k, sigma=-1.0, tol=1e-13):
     Parameters
     ----------
     K, M : band matrices (2u + 1, n), symmetric; M positive definite.
-    k : number of eigenpairs.
-    sigma : shift below the wanted eigenvalues (they are the k nearest).
+    k : number of eigenpairs (clipped to n − 1).
+    sigma : first shift tried; it is moved down (σ → 4σ − 1) until K − σM
+        is positive definite, i.e. below every eigenvalue.
 
     Returns
     -------
     (values ascending, vectors as columns)
+
+    Raises
+    ------
+    NumericalError
+        K or M has non-finite entries, M is not positive definite, or the
+        problem is too large for the dense fallback after ARPACK failed.
     """
+    K = np.asarray(K, float)
+    M = np.asarray(M, float)
     n = K.shape[1]
-    k = min(k, n - 1)
-    if n <= 40:
+    k = max(1, min(int(k), n - 1))
+    # LAPACK prints to stderr (and ARPACK fails obscurely) on NaN or inf: refuse them here
+    if not (np.all(np.isfinite(K)) and np.all(np.isfinite(M))):
+        raise NumericalError(
+            "the stiffness or mass matrix has non-finite entries (the state is outside the "
+            "material's domain or the solution diverged)"
+        )
+    if not banded.is_positive_definite(M, u):
+        raise NumericalError("the mass matrix is not positive definite")
+    if n <= DENSE_SIZE:
         return _dense(K, M, u, k)
+    sigma = _shift_below_spectrum(K, M, u, float(sigma))
     try:
         return _shift_invert(K, M, u, k, sigma, tol)
-    except (ArpackNoConvergence, np.linalg.LinAlgError):
+    except (ArpackError, np.linalg.LinAlgError):
         # a highly degenerate cluster at the shift (e.g. a flat membrane that has just
         # lost tension: every transverse ω² = 0) can defeat Lanczos; dense is exact
-        if n > 4000:
-            raise
+        if n > DENSE_FALLBACK_SIZE:
+            raise NumericalError(
+                f"the eigen-solver (shift-invert Lanczos) did not converge for {n} unknowns, "
+                f"too many for the dense fallback (at most {DENSE_FALLBACK_SIZE}); "
+                "use a coarser mesh"
+            ) from None
         return _dense(K, M, u, k)
+
+
+def _shift_below_spectrum(K, M, u, sigma):
+    """A shift σ ≤ `sigma` with K − σM positive definite (below every eigenvalue)."""
+    sigma = min(sigma, -1e-3)
+    for _ in range(200):
+        if banded.is_positive_definite(K - sigma * M, u):
+            return sigma
+        sigma = 4.0 * sigma - 1.0
+    raise NumericalError("no shift below the spectrum found (the eigenvalues are unbounded)")
 
 
 def _dense(K, M, u, k):
-    from scipy.linalg import eigh
+    from scipy.linalg import LinAlgError, eigh
 
-    vals, vecs = eigh(banded.to_dense(K, u), banded.to_dense(M, u), subset_by_index=[0, k - 1])
+    try:
+        vals, vecs = eigh(banded.to_dense(K, u), banded.to_dense(M, u), subset_by_index=[0, k - 1])
+    except (LinAlgError, ValueError) as exc:
+        raise NumericalError(f"the dense eigen-solver failed ({exc})") from None
     return vals, vecs
 
 

@@ -13,6 +13,18 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def tangent_scale(x, K) -> float:
+    """max(1, 10⁻³·max|K|·max(1, ‖x‖∞)): the size of the forces for a relative test.
+
+    The residual of a state x with tangent K cannot be computed more finely
+    than about ε·max|K|·‖x‖ (ε the machine precision), so a fixed absolute
+    tolerance is never met near a stiffening material's lock, where K grows
+    without bound.  With rtol = 1e-11 this asks for ‖f‖∞ ≲ 50 ε·max|K|·‖x‖∞,
+    and for the absolute 1e-11 whenever the tangent is moderate.
+    """
+    return max(1.0, 1e-3 * float(np.abs(K).max()) * max(1.0, float(np.abs(x).max())))
+
+
 @dataclass
 class NewtonResult:
     x: np.ndarray
@@ -38,12 +50,16 @@ def newton(
     """Solve f(x) = 0 from x0.
 
     Converged when ‖dx‖∞ ≤ xtol·max(1, ‖x‖∞) and ‖f‖∞ ≤ rtol·scale, where
-    `scale` is the size of the forces (so the test is relative).  The line
-    search halves the step until ‖f‖ decreases (Armijo, c = 1e-4).
+    `scale` is the size of the forces (so the test is relative): a number,
+    or a callable ``scale(x, K)`` re-evaluated at every iterate (e.g. from
+    the size of the tangent, whose round-off floor ~ ε‖K‖‖x‖ grows without
+    bound near a stiffening material's lock).  The line search halves the
+    step until ‖f‖ decreases (Armijo, c = 1e-4).
     """
     x = np.array(x0, dtype=float)
     f, K = residual_and_tangent(x)
     fn = np.linalg.norm(f, np.inf)
+    scale_of = scale if callable(scale) else (lambda x, K, _s=float(scale): _s)
     if not np.isfinite(fn):
         return NewtonResult(x, False, 0, fn, None, "inadmissible starting point")
     for it in range(1, max_iter + 1):
@@ -71,6 +87,7 @@ def newton(
         if not np.isfinite(fn):
             return NewtonResult(x, False, it, fn, K, "inadmissible state")
         step = alpha * np.linalg.norm(dx, np.inf)
+        scale = scale_of(x, K)
         if step <= xtol * max(1.0, np.linalg.norm(x, np.inf)) and fn <= rtol * scale:
             return NewtonResult(x, True, it, fn, K)
         if fn <= 1e-3 * rtol * scale:
