@@ -56,16 +56,31 @@ def distortion_warnings(f1_hz: float, band, dc_voltage: float) -> list[str]:
 def analyze(
     case, out_dir="analysis", quick: bool = False, progress: bool = True, modes: int = 6
 ) -> dict:
-    """Analyse a case; write figures, datasets and a report into `out_dir`."""
+    """Analyse a case; write figures, datasets and a report into the folder `out_dir`.
+
+    The folder is written as a whole (`io.atomic_folder`): everything goes into a
+    temporary sibling folder that replaces `out_dir` only when the report is
+    complete, so an interrupted run leaves the previous analysis as it was.
+    matplotlib and the folder are checked before any computing.
+    """
+    from .io import atomic_folder, check_out_dir
+    from .plotting import require_matplotlib
+
+    require_matplotlib("analyze")
+    check_out_dir(out_dir, "out_dir")
+    with atomic_folder(out_dir, "out_dir") as tmp:
+        return _analyze(case, tmp, quick, progress, modes)
+
+
+def _analyze(case, out: Path, quick: bool, progress: bool, modes: int) -> dict:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from . import plotting
+    from .cases import state_flags
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     s = case.scales
     n = case.normalised()
     t0 = time.perf_counter()
@@ -184,7 +199,8 @@ def analyze(
     tongues, tongue_warnings = _parametric(case, n, ac, signal_hz, out)
     tick("parametric resonance")
 
-    warnings = distortion_warnings(f1, case.band, case.voltage) + tongue_warnings
+    warnings = state_flags(eq, case) + distortion_warnings(f1, case.band, case.voltage)
+    warnings += tongue_warnings
     summary = {
         "case": case.name,
         "prestretch": case.prestretch,
@@ -203,14 +219,6 @@ def analyze(
         "parametric_tongues": tongues,
         "elapsed_s": time.perf_counter() - t0,
     }
-    if (
-        case.breakdown_field is not None
-        and summary["max_true_field_v_per_m"] > case.breakdown_field
-    ):
-        summary["warnings"].append(
-            f"the true field {summary['max_true_field_v_per_m']:.3g} V/m exceeds the breakdown "
-            f"field {case.breakdown_field:.3g} V/m"
-        )
     (out / "report.md").write_text(_markdown(summary))
     (out / "report.html").write_text(_html(summary))
     write_result(out / "summary.json", record=summary)

@@ -36,18 +36,26 @@ class PVData:
     @staticmethod
     def read_csv(path) -> PVData:
         """Columns named volume, pressure and optionally voltage, each with its unit in
-        brackets, e.g. ``volume [ml],pressure [Pa],voltage [kV]``."""
+        brackets, e.g. ``volume [ml],pressure [Pa],voltage [kV]``.
+
+        The file must be UTF-8 text (a byte-order mark, as spreadsheets write, is
+        accepted) of at most 1 MB, every row as long as the header, volumes and
+        pressures > 0 (the fit is on the relative pressure error) and voltages ≥ 0;
+        anything else is an `InputError` naming the file and line."""
         from ..cases import _quantity
+        from ..io import read_text_input
 
         path = Path(path)
         try:
-            rows = list(csv.reader(path.read_text().splitlines()))
-        except OSError as exc:
-            raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+            rows = list(csv.reader(read_text_input(path, str(path)).splitlines()))
+        except csv.Error as exc:
+            raise InputError(f"{path}: not a CSV table ({exc})") from None
         if len(rows) < 2:
             raise InputError(f"{path}: needs a header and at least one data row")
         header = [h.strip() for h in rows[0]]
         cols, units = {}, {}
+        if len(set(h.partition("[")[0].strip().lower() for h in header)) < len(header):
+            raise InputError(f"{path}: a column is named twice in the header")
         for i, h in enumerate(header):
             name, _, unit = h.partition("[")
             name = name.strip().lower()
@@ -76,6 +84,10 @@ class PVData:
         for n, row in enumerate(rows[1:], start=2):
             if not any(c.strip() for c in row):
                 continue
+            if len(row) != len(header):
+                raise InputError(
+                    f"{path}: line {n} has {len(row)} values; the header has {len(header)}"
+                )
             for k, i in cols.items():
                 try:
                     v = float(row[i])
@@ -85,9 +97,17 @@ class PVData:
                     raise InputError(f"{path}: line {n}: {k} must be finite")
                 vals[k].append(v * factor[k])
         vol = np.array(vals["volume"])
+        if len(vol) == 0:
+            raise InputError(f"{path}: needs at least one data row")
         if np.any(vol <= 0):
             raise InputError(f"{path}: volumes must be > 0")
+        if np.any(np.array(vals["pressure"]) <= 0):
+            raise InputError(
+                f"{path}: pressures must be > 0 (the fit is on the relative pressure error)"
+            )
         volt = np.array(vals.get("voltage", np.zeros(len(vol))))
+        if np.any(volt < 0):
+            raise InputError(f"{path}: voltages must be ≥ 0")
         return PVData(vol, np.array(vals["pressure"]), volt)
 
     def write_csv(self, path):

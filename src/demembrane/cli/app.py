@@ -36,7 +36,8 @@ class _Group(click.Group):
             if debug:
                 raise
             message = exc.format_message()
-            if "--debug" in args and "no such option: --debug" in message.lower():
+            low = message.lower()
+            if "--debug" in args and "no such option" in low and "--debug" in low:
                 message = "--debug is an option of demembrane itself: demembrane --debug COMMAND …"
             fail(message, 2)
         except click.exceptions.Abort:

@@ -5,7 +5,15 @@ from __future__ import annotations
 
 import click
 
-from .app import main
+from .app import check_out_dir, in_case_units, main
+
+
+def _check_outputs(out_dir, what):
+    """matplotlib and the --out folder, before any computing."""
+    from ..plotting import require_matplotlib
+
+    require_matplotlib(what)
+    check_out_dir(out_dir, "--out")
 
 
 @main.command()
@@ -32,6 +40,7 @@ def reproduce(out_dir, quick, quiet):
     """
     from ..reproduce import reproduce as run
 
+    _check_outputs(out_dir, "reproduce")
     res = run(out_dir, quick=quick, progress=not quiet)
     bad = [r for r in res["rows"] if not r[4]]
     click.echo(
@@ -74,11 +83,16 @@ def analyze(case_spec, sets, out_dir, count, quick, quiet):
     """
     from ..analyze import analyze as run
     from ..cases import load_case
+    from ..errors import DemembraneError
 
     if count < 1:
         raise click.BadParameter(f"must be ≥ 1, got {count}", param_hint="--modes")
+    _check_outputs(out_dir, "analyze")
     case = load_case(case_spec, sets)
-    s = run(case, out_dir, quick=quick, progress=not quiet, modes=count)
+    try:
+        s = run(case, out_dir, quick=quick, progress=not quiet, modes=count)
+    except DemembraneError as exc:
+        raise in_case_units(exc, case) from None
     click.echo(
         f"wrote the analysis of {case.name} to {out_dir}/report.md (and .html), "
         f"with figures and datasets, in {s['elapsed_s']:.1f} s"

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from .figures import BUILDERS, FIG13, FOX_S7_HZ, PAPER_S4, PAPER_S7_HZ, section7_frequencies
 
 #: The paper's reading of its Fig. 11 cases (§6): Ω ≈ ω1, ω1/2, ω3, 2ω1.
@@ -171,7 +172,30 @@ NOTES = [
 
 def reproduce(out_dir="reproduce", quick: bool = False, progress: bool = True, only=None) -> dict:
     """Run every analysis of the paper; write figures (PNG + PDF), datasets (netCDF) and
-    report.md / report.html into `out_dir`.  Returns the report's rows and timings."""
+    report.md / report.html into the folder `out_dir`.  Returns the report's rows and
+    timings.
+
+    The folder is written as a whole (`io.atomic_folder`): a temporary sibling folder
+    replaces `out_dir` only when the report is complete, so an interrupted run leaves
+    the previous reproduction as it was.  matplotlib, the folder and the names in
+    `only` are checked before any computing.
+    """
+    from ..io import atomic_folder, check_out_dir
+    from ..plotting import require_matplotlib
+
+    require_matplotlib("reproduce")
+    check_out_dir(out_dir, "out_dir")
+    names = list(BUILDERS) if only is None else list(only)
+    unknown = [n for n in names if n not in BUILDERS]
+    if unknown:
+        raise InputError(f"only: unknown figure {unknown[0]!r}; figures: {', '.join(BUILDERS)}")
+    with atomic_folder(out_dir, "out_dir") as tmp:
+        res = _reproduce(tmp, quick, progress, only, names)
+    res["out"] = str(out_dir)
+    return res
+
+
+def _reproduce(out: Path, quick: bool, progress: bool, only, names) -> dict:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -179,9 +203,6 @@ def reproduce(out_dir="reproduce", quick: bool = False, progress: bool = True, o
 
     from ..io import write_result
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    names = list(BUILDERS) if only is None else list(only)
     bar = None
     if progress:
         from tqdm import tqdm
