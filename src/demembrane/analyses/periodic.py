@@ -237,12 +237,12 @@ class PeriodMap:
         )
         if done < N:
             phi = self.dc + ac * np.sin(omega * (t0 + (done + 1) * dt))
-            where = f"at t = {t0 + (done + 1) * dt:.4g} of the orbit at Ω={omega:g}, φac={ac:g}"
+            where = f"t = {t0 + (done + 1) * dt:.4g} of the period at Ω={omega:g}, φac={ac:g}"
             if strict:
                 _check_admissible(self.membrane, x, abs(phi), where)
             raise NumericalError(
                 f"the motion became inadmissible (a stretch reached 0 or the state left the "
-                f"material's domain) {where}: the membrane may snap dynamically; try smaller "
+                f"material's domain) at {where}: the membrane may snap dynamically; try smaller "
                 "loads"
             )
         out = np.concatenate([x, v])
@@ -376,7 +376,7 @@ def _orbit_from(
     pick = np.unique(np.linspace(0, apex.size - 1, min(apex.size, ORBIT_CHECKS)).astype(int))
     phis = np.abs(pm.dc + ac * np.sin(omega * t[pick]))
     for k, f in zip(pick, phis):
-        _check_admissible(pm.membrane, xs[k], f, f"on the orbit at Ω={omega:g}, φac={ac:g}")
+        _check_admissible(pm.membrane, xs[k], f, f"the orbit at Ω={omega:g}, φac={ac:g}")
     flags = motion_flags(pm.membrane, xs[pick], t[pick], phis, breakdown_field)
     return PeriodicOrbit(
         float(omega),

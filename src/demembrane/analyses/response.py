@@ -50,7 +50,7 @@ DYNAMIC_QUADRATURE = 5
 STEPS_PER_PERIOD = 256
 
 #: The memory the recorded histories of one run may take (bytes) unless told otherwise.
-DEFAULT_MEMORY_LIMIT = 2 * 2**30
+DEFAULT_MEMORY_LIMIT = 2e9
 
 #: Bytes per time step of a run, at its peak: the times, apex height and stretch kept
 #: (3 × 8 B), the loads (2 × 8 B) while stepping, and the analysis of the history (the
@@ -306,7 +306,11 @@ def _mass_factors(m: Membrane):
 
 
 def _gib(nbytes: float) -> str:
-    return f"{nbytes / 2**30:.3g} GB"
+    """A size in bytes, in GB, MB or kB (decimal)."""
+    for unit, scale in (("GB", 1e9), ("MB", 1e6)):
+        if nbytes >= scale:
+            return f"{nbytes / scale:.3g} {unit}"
+    return f"{nbytes / 1e3:.3g} kB"
 
 
 def check_memory_limit(memory_limit) -> float:
@@ -351,10 +355,11 @@ def check_run_size(nsteps: int, n_samples: int, n_dof: int, memory_limit: float,
         )
     need = run_bytes(nsteps, n_samples, n_dof)
     if need > memory_limit:
+        fewer = "sample fewer states (sample_every), " if 32 * n_samples * n_dof > need else ""
         raise InputError(
             f"{what} needs {nsteps:.3g} time steps and about {_gib(need)} for its recorded "
             f"histories, over memory_limit = {_gib(memory_limit)}: shorten duration, raise "
-            "cfl, sample fewer states (sample_every), or raise memory_limit"
+            f"cfl, {fewer}or raise memory_limit"
         )
 
 
@@ -535,11 +540,11 @@ def integrate(
         extra["internal_state"] = (xi1, xi2)
     elapsed = time.perf_counter() - t1
     if done < nsteps:
-        where = f"at t = {(done + 1) * dt:.4g} of the motion under {loads.description}"
-        _check_admissible(m, x, abs(phi[done + 1]), where)
+        when = f"t = {(done + 1) * dt:.4g} of the motion under {loads.description}"
+        _check_admissible(m, x, abs(phi[done + 1]), when)
         raise NumericalError(
             f"the motion became inadmissible (a stretch reached 0 or the state left the "
-            f"material's domain) {where}; the membrane may have lost stability (dynamic "
+            f"material's domain) at {when}; the membrane may have lost stability (dynamic "
             "snap): try smaller loads"
         )
     ns = done // sample_every + 1
@@ -547,7 +552,10 @@ def integrate(
         raise NumericalError(f"the motion under {loads.description} is not finite")
     for k in range(0, ns, max(1, ns // 200)):  # the recorded states, in the domain
         _check_admissible(
-            m, samples[k], abs(phi[k * sample_every]), f"at t = {t[k * sample_every]:.4g}"
+            m,
+            samples[k],
+            abs(phi[k * sample_every]),
+            f"t = {t[k * sample_every]:.4g} of the motion",
         )
     tr = Trajectory(
         m,

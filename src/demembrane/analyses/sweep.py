@@ -408,13 +408,13 @@ def _check_size(
     if total > MAX_SWEEP_STEPS:
         raise InputError(
             f"the sweep needs {total:.3g} time steps in all, more than the "
-            f"{MAX_SWEEP_STEPS:.0e} allowed: use fewer omegas or a shorter duration"
+            f"{MAX_SWEEP_STEPS:.0e} allowed: use fewer points (omegas) or a shorter duration"
         )
     need = concurrent * run_bytes(int(worst), 1001, m.n_dof) + BYTES_PER_POINT * omegas.size
     if need > memory_limit:
         raise InputError(
             f"the sweep needs about {_gib(need)} ({omegas.size} points, up to {worst:.3g} "
             f"time steps each, {concurrent} at once), over memory_limit = "
-            f"{_gib(memory_limit)}: use fewer omegas, a shorter duration, fewer workers, or "
-            "raise memory_limit"
+            f"{_gib(memory_limit)}: use fewer points (omegas), a shorter duration, fewer "
+            "workers, or raise memory_limit"
         )

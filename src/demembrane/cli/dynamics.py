@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
+import re
+
 import click
 
+from ..errors import InputError
 from .app import (
     _apply,
     check_out,
@@ -85,6 +89,97 @@ DAMPING_OPTIONS = [
 ]
 
 
+#: The memory budget of a run (its recorded histories, or a sweep's points at once).
+MEMORY_OPTION = click.option(
+    "--memory-limit",
+    "memory_limit",
+    default="2GB",
+    show_default=True,
+    help="Memory the run may take, e.g. 2GB or 500MB (a plain number is in GB); larger "
+    "runs are refused before they start.",
+)
+
+#: Library parameter names in messages → the options that set them.
+FLAG_NAMES = {
+    "memory_limit": "--memory-limit",
+    "steps_per_period": "--steps-per-period",
+    "omegas": "--omega",
+    "omega_start": "--omega start",
+    "omega_stop": "--omega stop",
+    "duration": "--duration",
+    "cfl": "--cfl",
+    "settle": "--settle",
+    "ac": "--ac",
+    "workers": "--workers",
+    "damping mode": "--damping-mode",
+    "damping ratio": "--damping-ratio",
+    "count": "--omega count",
+    "max_amplitude": "--max-amplitude",
+    "settle_periods": "--settle-periods",
+    "periods": "--periods",
+}
+
+
+@contextlib.contextmanager
+def option_names(names=None):
+    """Re-raise an InputError of the library with its parameter names as the CLI's options."""
+    try:
+        yield
+    except InputError as exc:
+        msg = str(exc)
+        for name, flag in (names or FLAG_NAMES).items():
+            msg = re.sub(rf"(?<![\w\-.]){re.escape(name)}(?![\w\-])", flag, msg)
+        exc.args = (msg,)
+        raise
+
+
+_UNITS = {"": 1e9, "b": 1, "kb": 1e3, "mb": 1e6, "gb": 1e9, "tb": 1e12}
+_UNITS |= {"kib": 2**10, "mib": 2**20, "gib": 2**30, "tib": 2**40}
+
+
+def parse_memory(text) -> float:
+    """'2GB', '500 MB', '1.5GiB' or a plain number (GB) → bytes (> 0)."""
+    m = re.fullmatch(r"\s*([0-9.eE+-]+)\s*([a-zA-Z]*)\s*", str(text))
+    unit = m.group(2).lower() if m else None
+    try:
+        value = float(m.group(1)) * _UNITS[unit] if m else float("nan")
+    except (KeyError, ValueError):
+        value = float("nan")
+    if not (value > 0 and value != float("inf")):
+        raise click.BadParameter(
+            f"must be a positive size such as 2GB or 500MB, got {text!r}",
+            param_hint="--memory-limit",
+        )
+    return value
+
+
+def _steps_per_period(n):
+    from ..analyses.response import STEPS_PER_PERIOD
+
+    if n is None:
+        return STEPS_PER_PERIOD
+    if n < 40:
+        raise click.BadParameter(f"must be ≥ 40, got {n}", param_hint="--steps-per-period")
+    return n
+
+
+def _breakdown(case):
+    """The case's breakdown field, normalised by √(μ/ε), or None."""
+    return case.breakdown_normalised() if case is not None else None
+
+
+def _settle_within(settle, duration, case):
+    """--settle must leave part of the run (both normalised here)."""
+    if settle is not None and not settle < duration:
+        unit = " s" if case is not None else ""
+        scale = case.scales.time if case is not None else 1.0
+        raise click.BadParameter(
+            f"must be less than the duration ({duration * scale:g}{unit}), got "
+            f"{settle * scale:g}{unit}",
+            param_hint="--settle",
+        )
+
+
 def dynamics_options(f):
     return _apply(
         f,
@@ -114,6 +209,14 @@ def dynamics_options(f):
                 show_default=True,
                 help="Time step as a fraction of the stability limit 2/ω_max.",
             ),
+            click.option(
+                "--steps-per-period",
+                type=int,
+                default=None,
+                help="Time steps per AC period 2π/Ω, at least (≥ 40; default 256, from an "
+                "accuracy study: amplitudes within 1e-3 of a 10× finer step).",
+            ),
+            MEMORY_OPTION,
         ]
         + DAMPING_OPTIONS
         + [
@@ -192,6 +295,8 @@ def respond(
     elements,
     order,
     cfl,
+    steps_per_period,
+    memory_limit,
     damping_ratio,
     damping_mode,
     damping_kind,
@@ -214,13 +319,29 @@ def respond(
 
     _check_cfl(cfl)
     check_out(out_path)
+    limit = parse_memory(memory_limit)
+    spp = _steps_per_period(steps_per_period)
     if omega is None:
         raise click.UsageError("give --omega (or a case with loads.frequency)")
-    mem = dynamic_membrane(prestretch, material_by_name(material), electrode_mass, elements, order)
-    extra = _dissipation_objects(
-        *_dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
-    )
-    r = run(mem, pressure, voltage, ac, omega, duration, cfl=cfl, **extra)
+    dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
+    _settle_within(dis[2], duration, case)
+    with option_names():
+        mem = dynamic_membrane(
+            prestretch, material_by_name(material), electrode_mass, elements, order
+        )
+        r = run(
+            mem,
+            pressure,
+            voltage,
+            ac,
+            omega,
+            duration,
+            cfl=cfl,
+            steps_per_period=spp,
+            memory_limit=limit,
+            breakdown_field=_breakdown(case),
+            **_dissipation_objects(*dis),
+        )
     d = r.to_dict()
     d["stats"] = {k: r.trajectory.stats[k] for k in ("steps", "elapsed_s", "unknowns")} | {
         "dt": r.trajectory.dt
@@ -236,6 +357,7 @@ def respond(
             "stretch_amplitude": r.stretch_amplitude,
             "dominant_frequency_hz": float(s.to_hz(r.dominant_omega)),
             "response": r.response,
+            "flags": list(r.flags),
             "normalised": r.to_dict(),
             "units": {
                 "frequency_hz": "Hz",
@@ -254,6 +376,8 @@ def respond(
     if as_json:
         echo_json(d)
         return
+    for flag in r.flags:
+        click.echo(f"warning: {flag}", err=True)
     if case is not None:
         click.echo(
             f"{d['frequency_hz']:g} Hz (excitation {d['excitation_hz']:g} Hz): "
@@ -271,11 +395,11 @@ def respond(
 
 
 @main.command()
-@with_case(*DYN_KEYS, "omega_range")
+@with_case(*DYN_KEYS, "omega", text=("omega",))
 @dynamics_options
 @click.option(
     "--omega",
-    "omega_range",
+    "omega",
     default=None,
     help="Excitation frequencies Ω: start:stop:count, a comma list or one value.",
 )
@@ -310,11 +434,13 @@ def sweep(
     elements,
     order,
     cfl,
+    steps_per_period,
+    memory_limit,
     damping_ratio,
     damping_mode,
     damping_kind,
     settle,
-    omega_range,
+    omega,
     frequency_range,
     workers,
     scheduler,
@@ -338,45 +464,54 @@ def sweep(
 
     _check_cfl(cfl)
     check_out(out_path)
+    limit = parse_memory(memory_limit)
+    spp = _steps_per_period(steps_per_period)
     if workers is not None and workers < 1:
         raise click.BadParameter(f"must be ≥ 1, got {workers}", param_hint="--workers")
+    names = dict(FLAG_NAMES)
     if case is not None:
         if frequency_range is None:
             raise click.UsageError("with --case give the AC frequencies with --frequency (Hz)")
         omegas = case.scales.to_omega_from_hz(np.array(parse_values("frequency", frequency_range)))
+        names["omegas"] = "--frequency"
     else:
         if frequency_range is not None:
             raise click.UsageError("--frequency (Hz) needs --case; without it use --omega")
-        if omega_range is None:
+        if omega is None:
             raise click.UsageError("give --omega start:stop:count")
-        omegas = parse_values("omega", omega_range)
+        omegas = parse_values("omega", omega)
     dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
-    s = run(
-        prestretch,
-        pressure,
-        voltage,
-        ac,
-        omegas,
-        duration,
-        material=material,
-        electrode_mass=electrode_mass,
-        elements=elements,
-        order=order,
-        cfl=cfl,
-        workers=workers,
-        scheduler=scheduler,
-        progress=not quiet,
-        journal=(out_path + ".journal") if out_path else None,
-        resume=resume,
-        breakdown=(
-            case.breakdown_field / case.scales.field
-            if case is not None and case.breakdown_field
-            else None
-        ),
-        damping=dis[0],
-        viscoelastic=dis[1],
-        settle=dis[2],
-    )
+    _settle_within(dis[2], duration, case)
+    with option_names(names):
+        s = run(
+            prestretch,
+            pressure,
+            voltage,
+            ac,
+            omegas,
+            duration,
+            material=material,
+            electrode_mass=electrode_mass,
+            elements=elements,
+            order=order,
+            cfl=cfl,
+            steps_per_period=spp,
+            memory_limit=limit,
+            workers=workers,
+            scheduler=scheduler,
+            progress=not quiet,
+            journal=(out_path + ".journal") if out_path else None,
+            resume=resume,
+            breakdown=_breakdown(case),
+            damping=dis[0],
+            viscoelastic=dis[1],
+            settle=dis[2],
+        )
+    _report_sweep(s, case, as_json, out_path)
+
+
+def _report_sweep(s, case, as_json, out_path):
+    """The sweep's outputs: --out, --json or the table, each with the failures and flags."""
     d = s.to_dict()
     d["stats"] = s.stats
     keys = (
@@ -386,6 +521,8 @@ def sweep(
         "dominant_omega",
         "response",
         "natural_frequencies",
+        "errors",
+        "failed",
         "flags",
         "stats",
     )
@@ -409,6 +546,8 @@ def sweep(
                 "dominant_frequency_hz": "Hz",
                 "natural_frequencies_hz": "Hz",
             },
+            "errors": d["errors"],
+            "failed": d["failed"],
             "flags": d["flags"],
             "normalised": {k: d[k] for k in keys if k != "stats"},
             "stats": s.stats,
@@ -421,6 +560,9 @@ def sweep(
 
         write_out(out_path, ds, record)
         Journal(out_path + ".journal", {}).remove()  # the output now holds every point
+    summary = s.failure_summary()
+    if summary:
+        click.echo(f"warning: {summary}", err=True)
     if as_json:
         echo_json(record)
         return
@@ -432,7 +574,7 @@ def sweep(
                 f"{record['frequency_hz'][i]:>8.3f} "
                 f"{(a or float('nan')) * 1e3:>10.4f} {s.stretch_amplitude[i]:>10.5f} "
                 f"{record['dominant_frequency_hz'][i] or float('nan'):>9.3f}  "
-                f"{s.response[i]}"
+                f"{_status(s, i)}"
             )
         click.echo(
             "natural frequencies (Hz): "
@@ -444,7 +586,20 @@ def sweep(
             click.echo(
                 f"{s.omega[i]:>8.4f} {s.amplitude[i]:>10.5f} "
                 f"{s.stretch_amplitude[i]:>10.5f} {s.dominant_omega[i]:>9.4f}  "
-                f"{s.response[i]}"
+                f"{_status(s, i)}"
             )
         click.echo("natural frequencies: " + ", ".join(f"{w:.4f}" for w in s.natural_frequencies))
-    click.echo(f"({len(s.omega)} points in {s.stats['elapsed_s']:.2f} s)")
+    flagged = sum(bool(f) for f in s.flags)
+    if flagged:
+        click.echo(
+            f"({flagged} of {len(s.omega)} points flagged: * marks a physical limit reached)"
+        )
+    failed = f", {s.failed} failed" if s.failed else ""
+    click.echo(f"({len(s.omega)} points{failed} in {s.stats['elapsed_s']:.2f} s)")
+
+
+def _status(s, i) -> str:
+    """The response class of point i, its failure reason, and its flags."""
+    if s.errors[i] is not None:
+        return f"failed: {s.errors[i]}"
+    return s.response[i] + ("".join(f" * {f}" for f in s.flags[i]) if s.flags[i] else "")
