@@ -16,7 +16,17 @@ from .app import (
     with_case,
     write_out,
 )
-from .dynamics import DAMPING_OPTIONS, MEMBRANE_OPTIONS, _dissipation, _dissipation_objects
+from .dynamics import (
+    DAMPING_OPTIONS,
+    FLAG_NAMES,
+    MEMBRANE_OPTIONS,
+    MEMORY_OPTION,
+    _breakdown,
+    _dissipation,
+    _dissipation_objects,
+    option_names,
+    parse_memory,
+)
 
 KEYS = ("prestretch", "pressure", "voltage", "ac", "material", "electrode_mass")
 
@@ -129,6 +139,7 @@ def _range(name, text, n_parts):
     show_default=True,
     help="End a branch where the apex amplitude passes this (units A).",
 )
+@MEMORY_OPTION
 @json_flag
 @out_option
 def periodic(
@@ -149,6 +160,7 @@ def periodic(
     periods,
     settle_periods,
     max_amplitude,
+    memory_limit,
     as_json,
     out_path,
     case,
@@ -161,9 +173,6 @@ def periodic(
     multipliers per point.  Without damping the system is conservative and stability is at
     best neutral (all multipliers on the unit circle).
     """
-    from ..analyses.frequency_response import frequency_response
-    from ..analyses.periodic import periodic_orbit
-
     check_out(out_path)
     check_plot(plot_path)
     text = frequency_text if case is not None else omega_text
@@ -174,6 +183,68 @@ def periodic(
     if text is None:
         raise click.UsageError("give --omega (or --frequency with --case)")
     conv = case.scales.to_omega_from_hz if case is not None else float
+    option = "--frequency" if case is not None else "--omega"
+    limit = parse_memory(memory_limit)
+    names = FLAG_NAMES | {"omega_start": f"{option} start", "omega_stop": f"{option} stop"}
+    names |= {"count": f"{option} count"}
+    if ":" in str(text):
+        lo, hi, count = _range(option, text, 3)
+        if not hi > lo:
+            raise click.BadParameter(f"stop must exceed start, got {text!r}", param_hint=option)
+        if count < 2:
+            raise click.BadParameter(f"count must be ≥ 2, got {text!r}", param_hint=option)
+    with option_names(names):
+        _periodic(
+            prestretch,
+            pressure,
+            voltage,
+            ac,
+            material,
+            electrode_mass,
+            elements,
+            order,
+            damping_ratio,
+            damping_mode,
+            damping_kind,
+            plot_path,
+            text,
+            conv,
+            periods,
+            settle_periods,
+            max_amplitude,
+            limit,
+            as_json,
+            out_path,
+            case,
+        )
+
+
+def _periodic(
+    prestretch,
+    pressure,
+    voltage,
+    ac,
+    material,
+    electrode_mass,
+    elements,
+    order,
+    damping_ratio,
+    damping_mode,
+    damping_kind,
+    plot_path,
+    text,
+    conv,
+    periods,
+    settle_periods,
+    max_amplitude,
+    limit,
+    as_json,
+    out_path,
+    case,
+):
+    from ..analyses.frequency_response import frequency_response
+    from ..analyses.periodic import periodic_orbit
+
     m = _membrane(prestretch, material, electrode_mass, elements, order)
     damping = _damping(case, damping_ratio, damping_mode, damping_kind)
     if ":" not in str(text):
@@ -188,7 +259,17 @@ def periodic(
                 f"must be ≥ 1, got {settle_periods}", param_hint="--settle-periods"
             )
         kw = {"guess": "integrate", "settle_periods": settle_periods} if settle_periods else {}
-        o = periodic_orbit(m, pressure, voltage, ac, om, periods=periods, damping=damping, **kw)
+        o = periodic_orbit(
+            m,
+            pressure,
+            voltage,
+            ac,
+            om,
+            periods=periods,
+            damping=damping,
+            breakdown_field=_breakdown(case),
+            **kw,
+        )
         d = o.to_dict(multipliers=None if out_path else 8)
         if case is not None:
             d["frequency_hz"] = float(case.scales.to_hz(om))
@@ -203,6 +284,8 @@ def periodic(
         )
         for note in o.notes:
             click.echo("note: " + note)
+        for flag in o.flags:
+            click.echo(f"warning: {flag}", err=True)
         return
     lo, hi, count = _range("--omega", text, 3)
     fr = frequency_response(
@@ -216,6 +299,8 @@ def periodic(
         damping=damping,
         periods=periods,
         max_amplitude=max_amplitude,
+        breakdown_field=_breakdown(case),
+        memory_limit=limit,
     )
     d = fr.to_dict()
     if case is not None:
@@ -239,6 +324,13 @@ def periodic(
         click.echo(f"{'omega':>9} {'amplitude':>10} {'max|mu|':>9}  stability")
         for o in fr.orbits:
             click.echo(f"{o.omega:>9.5f} {o.amplitude:>10.5f} {o.max_modulus:>9.5f}  {o.stability}")
+    flagged = [o for o in fr.orbits if o.flags]
+    if flagged:
+        click.echo(
+            f"warning: {len(flagged)} of {len(fr.orbits)} orbits reach a physical limit, "
+            f"first at Ω = {flagged[0].omega:.5g}: {flagged[0].flags[0]}",
+            err=True,
+        )
     for e in fr.events:
         click.echo(f"{e['type']} at Ω ≈ {e['omega']:.5g} (amplitude {e['amplitude']:.4g})")
     b = fr.bending()
