@@ -190,8 +190,10 @@ def dataset_from_record(record: dict):
 
 
 def _flatten(record: dict, prefix: str = "") -> dict:
-    """Nested tables become prefixed keys ("maximum" → "maximum_pressure", …), and a
-    list of flag sentences one string joined by '; ', so that nothing is dropped."""
+    """Nested tables become prefixed keys ("maximum" → "maximum_pressure", …), so that
+    nothing is dropped.  Flags (a key "flags" or "*_flags"): one state's list of
+    sentences becomes one string joined by '; '; a list of such lists (one per point)
+    becomes one string per point."""
     out = {}
     for k, v in record.items():
         key = f"{prefix}{k}"

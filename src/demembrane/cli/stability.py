@@ -323,7 +323,7 @@ def tune(
                 table[f"frequency_hz{i + 1}"] = [
                     p["frequency_hz"][i] if p["omega"] else None for p in points
                 ]
-        table["flags"] = ["; ".join(p["flags"]) for p in points]
+        table["flags"] = [p["flags"] for p in points]
         table["error"] = [p.get("error", "") for p in points]
         units = _units(case).get("units", {})
         if case is not None:
@@ -619,7 +619,7 @@ def _path_dataset(out: dict, out_path):
     rows = [
         {k: out[k][i] for k in _PATH_COLUMNS}
         | {f"omega{j + 1}": omega[i, j] for j in range(omega.shape[1])}
-        | {"stable": out["stable"][i], "flags": "; ".join(out["flags"][i]), "limit_point": ""}
+        | {"stable": out["stable"][i], "flags": out["flags"][i], "limit_point": ""}
         for i in range(n)
     ]
     if str(out_path).lower().endswith(".csv"):
@@ -631,7 +631,7 @@ def _path_dataset(out: dict, out_path):
                 at,
                 {k: lp[k] for k in _PATH_COLUMNS}
                 | {f"omega{j + 1}": None for j in range(omega.shape[1])}
-                | {"stable": None, "flags": "", "limit_point": lp["kind"]},
+                | {"stable": None, "flags": [], "limit_point": lp["kind"]},
             )
             vol = np.insert(vol, at, lp["volume"])
         table = {k: [r[k] for r in rows] for k in rows[0]} if rows else {}
@@ -643,7 +643,7 @@ def _path_dataset(out: dict, out_path):
         | {
             "omega": (("point", "mode"), omega),
             "stable": ("point", np.asarray(out["stable"], bool)),
-            "flags": ("point", np.array([r["flags"] for r in rows], dtype=str)),
+            "flags": ("point", np.array(["; ".join(f) for f in out["flags"]], dtype=str)),
         }
         | {
             f"limit_{k}": (

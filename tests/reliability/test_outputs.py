@@ -1,0 +1,245 @@
+"""Issue 13, class 5: no silent loss in outputs.  `tune --out` keeps every frequency, the
+stability, the flags and the error of every point; `path --out` keeps the limit points;
+record outputs keep nested tables; folder outputs (`analyze`, `reproduce`) are replaced
+as a whole, so an interrupted run leaves the previous folder as it was."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+from demembrane.cli import main
+from demembrane.io import atomic_folder
+
+MESH = ["--elements", "4", "--order", "4"]  # small: these tests are about what is written
+
+
+def run(*args):
+    r = CliRunner().invoke(main, [str(a) for a in args])
+    assert r.exit_code == 0, r.stderr
+    return r.stdout
+
+
+def read(path):
+    path = str(path)
+    if path.endswith(".json"):
+        return json.loads(open(path).read())
+    if path.endswith(".csv"):
+        return pd.read_csv(path, keep_default_na=False)
+    return xr.open_dataset(path, engine="h5netcdf").load()
+
+
+# -- tune ------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("ext", [".nc", ".csv", ".json"])
+@pytest.mark.parametrize("count", [1, 3])
+def test_tune_out_keeps_every_frequency_flag_and_error(tmp_path, ext, count):
+    out = tmp_path / f"tune{ext}"
+    # P = 5 lies beyond the critical pressure (0.67 at λ0 = 3): a per-point error;
+    # λ0 = 1, φ = 0.3 loses tension near the rim: a flag
+    run(
+        "tune", "--prestretch", "1,3", "--pressure", "0.05,5", "--voltage", "0.3",
+        "--count", count, *MESH, "--out", out,
+    )  # fmt: skip
+    ref = json.loads(
+        run(
+            "tune",
+            "--prestretch",
+            "1,3",
+            "--pressure",
+            "0.05,5",
+            "--voltage",
+            "0.3",
+            "--count",
+            count,
+            *MESH,
+            "--json",
+        )  # fmt: skip
+    )["points"]
+    d = read(out)
+    if ext == ".json":
+        assert d["points"] == ref
+        return
+    n = len(ref)
+    col = (lambda k: d[k].tolist()) if ext == ".csv" else (lambda k: d[k].values.tolist())
+    for i in range(count):
+        got = np.array([np.nan if v == "" else v for v in col(f"omega{i + 1}")], float)
+        want = np.array([p["omega"][i] if p["omega"] else np.nan for p in ref])
+        # written and read back as decimal text or binary doubles: exact to print precision
+        np.testing.assert_allclose(got, want, rtol=1e-12)
+    assert [bool(s) for s in col("stable")] == [p["stable"] for p in ref]
+    assert col("flags") == ["; ".join(p["flags"]) for p in ref]
+    assert col("error") == [p.get("error", "") for p in ref]
+    assert len(col("error")) == n
+    assert any("loss of tension" in f for f in col("flags"))
+    assert any("critical" in e for e in col("error"))
+
+
+# -- path ------------------------------------------------------------------------------------
+
+GENT = ["path", "--material", "gent:jm=97.2", "--prestretch", "1.2", *MESH]
+
+
+@pytest.fixture(scope="module")
+def gent_path():
+    return json.loads(run(*GENT, "--json"))
+
+
+@pytest.mark.parametrize("ext", [".nc", ".csv", ".json"])
+def test_path_out_keeps_the_limit_points(tmp_path, gent_path, ext):
+    out = tmp_path / f"path{ext}"
+    run(*GENT, "--out", out)
+    limits = gent_path["limit_points"]
+    assert [lp["kind"] for lp in limits] == ["maximum", "minimum"]  # Gent snap-through
+    d = read(out)
+    if ext == ".json":
+        assert d["limit_points"] == limits
+        return
+    if ext == ".nc":
+        assert d["limit_kind"].values.tolist() == [lp["kind"] for lp in limits]
+        got = d["limit_pressure"].values
+        assert d.sizes["point"] == len(gent_path["pressure"])
+        assert d["omega"].shape == (len(gent_path["pressure"]), 1)
+    else:
+        marked = d[d["limit_point"] != ""]
+        assert marked["limit_point"].tolist() == [lp["kind"] for lp in limits]
+        got = marked["pressure"].to_numpy(float)
+        assert len(d) == len(gent_path["pressure"]) + len(limits)
+        # each limit row sits between the two path points around it in volume
+        vol = d["volume"].to_numpy(float)
+        for i in marked.index:
+            assert min(vol[i - 1], vol[i + 1]) <= vol[i] <= max(vol[i - 1], vol[i + 1])
+    # decimal text or binary doubles read back: exact to print precision
+    np.testing.assert_allclose(got, [lp["pressure"] for lp in limits], rtol=1e-12)
+
+
+@pytest.mark.parametrize("count", [1, 2, 3])
+def test_path_out_keeps_every_frequency(tmp_path, count):
+    out = tmp_path / "p.csv"
+    args = ["path", "--prestretch", "2", "--steps", "8", "--count", count, *MESH]
+    run(*args, "--out", out)
+    ref = json.loads(run(*args, "--json"))
+    d = read(out)
+    for i in range(count):
+        # decimal text read back: exact to print precision
+        np.testing.assert_allclose(
+            d[f"omega{i + 1}"].to_numpy(float), [w[i] for w in ref["omega"]], rtol=1e-12
+        )
+
+
+# -- record outputs that used to lose nested tables --------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "args,keys",
+    [
+        (["snap-through", *MESH], ["maximum_pressure", "minimum_volume", "jump_up_volume_after"]),
+        (["critical", "--prestretch", "2", *MESH], ["pressure", "volume", "flags"]),
+        (["critical", "--prestretch", "3", "--pressure", "0.1", *MESH], ["voltage", "control"]),
+    ],
+)
+@pytest.mark.parametrize("ext", [".csv", ".nc"])
+def test_record_outputs_keep_nested_tables(tmp_path, args, keys, ext):
+    out = tmp_path / f"r{ext}"
+    run(*args, "--out", out)
+    d = read(out)
+    names = list(d.columns) if ext == ".csv" else list(d.attrs) + list(d.variables)
+    for k in keys:
+        assert k in names, (k, names)
+
+
+@pytest.mark.parametrize("ext", [".csv", ".nc"])
+def test_critical_curve_out_keeps_every_curve(tmp_path, ext):
+    out = tmp_path / f"cc{ext}"
+    run("critical-curve", "--prestretch", "2,3", "--points", "4", *MESH, "--out", out)
+    d = read(out)
+    lam = d["prestretch"].to_numpy() if ext == ".csv" else d["prestretch"].values
+    assert sorted(set(lam.tolist())) == [2.0, 3.0] and len(lam) == 8
+
+
+# -- folder outputs: replaced as a whole -------------------------------------------------------
+
+
+def _write(folder, files):
+    for name, text in files.items():
+        (folder / name).write_text(text)
+
+
+@pytest.mark.parametrize("existing", [False, True])
+def test_atomic_folder_replaces_the_folder_when_complete(tmp_path, existing):
+    target = tmp_path / "out"
+    if existing:
+        target.mkdir()
+        _write(target, {"report.md": "old", "equilibrium.nc": "old", "mine.txt": "user's"})
+    with atomic_folder(target) as tmp:
+        assert tmp.parent == target.parent and tmp != target
+        _write(tmp, {"report.md": "new", "equilibrium.nc": "new"})
+        if existing:  # the previous folder stays as it was until the block completes
+            assert (target / "report.md").read_text() == "old"
+    assert (target / "report.md").read_text() == "new"
+    assert (target / "equilibrium.nc").read_text() == "new"
+    if existing:  # a file the run does not write is carried over
+        assert (target / "mine.txt").read_text() == "user's"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # nothing left behind
+
+
+@pytest.mark.parametrize("error", [RuntimeError, KeyboardInterrupt, SystemExit])
+def test_atomic_folder_keeps_the_previous_folder_on_failure(tmp_path, error):
+    target = tmp_path / "out"
+    target.mkdir()
+    _write(target, {"report.md": "old", "equilibrium.nc": "old"})
+    with pytest.raises(error):
+        with atomic_folder(target) as tmp:
+            _write(tmp, {"equilibrium.nc": "new"})
+            raise error()
+    assert (target / "report.md").read_text() == "old"
+    assert (target / "equilibrium.nc").read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+@pytest.fixture
+def stub_reproduce(monkeypatch):
+    """`reproduce` with two tiny figures (the second may fail) and no §7 computations."""
+    import demembrane.reproduce.figures as figures
+    import demembrane.reproduce.report as report
+
+    state = {"fail": False}
+
+    def builder(tag):
+        def build(quick):
+            import matplotlib
+
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+
+            if tag == "b" and state["fail"]:
+                raise KeyboardInterrupt  # as a Ctrl-C between two figures would
+            fig, ax = plt.subplots()
+            ax.plot([0, 1], [0, 1])
+            ds = xr.Dataset({"y": ("x", np.arange(3.0) + (10 if state["fail"] else 0))})
+            return figures.FigureResult(tag, f"stub {tag}", fig, ds, {})
+
+        return build
+
+    monkeypatch.setattr(report, "BUILDERS", {"a": builder("a"), "b": builder("b")})
+    monkeypatch.setattr(report, "section7_frequencies", lambda: {"mass_effect": {}})
+    monkeypatch.setattr(report, "_fit_check", lambda quick: None)
+    return state
+
+
+def test_interrupted_reproduce_leaves_the_previous_folder(tmp_path, stub_reproduce):
+    from demembrane.reproduce import reproduce
+
+    out = tmp_path / "rep"
+    reproduce(out, quick=True, progress=False, only=["a", "b"])
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert {"a.nc", "b.nc", "a.png", "report.md"} <= set(before)
+    stub_reproduce["fail"] = True
+    with pytest.raises(KeyboardInterrupt):
+        reproduce(out, quick=True, progress=False, only=["a", "b"])
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # a.nc not replaced
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
