@@ -103,12 +103,24 @@ def _state(m, control, x, P, phi, stats):
     )
 
 
-def _first_fold(m, parameter, fixed, x0, ds=0.05):
+def _first_fold(m, parameter, fixed, x0, ds=0.05, mu0=0.0):
+    """The first maximum of `parameter` on the path from (x0, μ0), refined.
+
+    Raises `NoLimitPointError` when the path rises without a limit point up
+    to the material's limit (a strain-stiffening material), `NumericalError`
+    when the continuation cannot be followed.
+    """
     fun, resid, dfun = _problem(m, parameter, fixed)
     prev = None
+    top = {"mu": mu0, "stretch": float(m.nodal_stretches(x0)[1][0]), "steps": 0}
+    max_steps = 400
     for step in continue_path(
-        fun, dfun, m.bandwidth, x0, 0.0, ds, max_steps=400, stop=lambda s: s.mu < -1e-12
+        fun, dfun, m.bandwidth, x0, mu0, ds, max_steps=max_steps, stop=lambda s: s.mu < -1e-12
     ):
+        top["steps"] += 1
+        if step.mu >= top["mu"]:
+            top["mu"] = step.mu
+            top["stretch"] = float(m.nodal_stretches(step.x)[1][0])
         if prev is not None and prev.tangent[-1] > 0 >= step.tangent[-1]:
             j = step if abs(step.tangent[-1]) < abs(prev.tangent[-1]) else prev
             res = refine_fold(fun, resid, dfun, m.bandwidth, j.x, j.mu, j.tangent[:-1])
@@ -116,25 +128,128 @@ def _first_fold(m, parameter, fixed, x0, ds=0.05):
                 break
             return res
         prev = step
+    other = "voltage" if parameter == "pressure" else "pressure"
+    setting = f"prestretch={m.prestretch:g}, {other}={fixed:g}"
+    locked = _locking_stretch(m)
+    lim = getattr(m.material, "limit", None)
+    if np.isfinite(locked) and top["stretch"] >= 0.98 * locked:
+        raise NoLimitPointError(
+            f"no limit point in {parameter} at {setting}: {m.material.name} stiffens and holds "
+            f"every {parameter} up to {top['mu']:.6g}, where the apex (stretch "
+            f"{top['stretch']:.4g}) reaches the material's limit {lim.describe()}",
+            parameter=parameter,
+            reached=top["mu"],
+        )
+    if top["steps"] > max_steps:
+        raise NoLimitPointError(
+            f"no limit point in {parameter} at {setting}: {m.material.name} holds every "
+            f"{parameter} up to {top['mu']:.6g} (apex stretch {top['stretch']:.4g}, "
+            f"{max_steps} continuation steps) with no maximum",
+            parameter=parameter,
+            reached=top["mu"],
+        )
     raise NumericalError(
-        f"no limit point found in {parameter} at prestretch={m.prestretch:g}, "
-        f"{'voltage' if parameter == 'pressure' else 'pressure'}={fixed:g}; "
-        "try a finer mesh (--elements)"
+        f"the {parameter} path at {setting} could not be followed beyond {parameter}="
+        f"{top['mu']:.6g} (apex stretch {top['stretch']:.4g}) and no limit point was found "
+        "before it; try a finer mesh (elements, order)"
     )
 
 
+class NoLimitPointError(InputError):
+    """The path has no limit point: the load can rise up to the material's limit.
+
+    Attributes
+    ----------
+    parameter : "pressure" or "voltage".
+    reached : the largest value of the parameter reached (normalised).
+    """
+
+    def __init__(self, message: str, parameter: str = "", reached: float | None = None):
+        super().__init__(message)
+        self.parameter = parameter
+        self.reached = reached
+
+
+def _locking_stretch(m) -> float:
+    """The material's equibiaxial limit stretch (the Gent lock, …); inf if none."""
+    lam = getattr(getattr(m.material, "limit", None), "equibiaxial", None)
+    return float(lam) if lam is not None and np.isfinite(lam) else np.inf
+
+
+def _holds_tension(m, phi) -> bool:
+    """Whether some equibiaxial stretch λ ≥ λ0 keeps a positive tension s(λ, λ; φ) > 0.
+
+    The apex of an inflated membrane is stretched equibiaxially; if no such
+    stretch up to the material's limit (or 10λ0) is taut under φ, no inflated
+    state is stable and no pressure can be held.
+    """
+    top = min(_locking_stretch(m), 10.0 * m.prestretch)
+    lam = np.linspace(m.prestretch, top, 400)[:-1]
+    lam = lam[m.material.admissible(lam, lam, phi)]
+    if lam.size == 0:
+        return False
+    with np.errstate(all="ignore"):
+        s1 = m.material.evaluate(lam, lam, phi).s1
+    return bool(np.any(s1 > 0))
+
+
+def _inflated_start(m, phi):
+    """(x, P0) of a stable inflated state at voltage φ and a small pressure P0, or None.
+
+    Used where the flat state cannot start the path: an unstretched ring
+    (λ0 = 1, no transverse stiffness), or a voltage past the flat loss of
+    tension that inflation can still hold (the tension rises with stretch).
+    """
+    from ..errors import DemembraneError
+    from .equilibrium import solve_equilibrium
+
+    if not _holds_tension(m, phi):
+        return None
+    for P0 in (1e-3, 1e-2, 0.05, 0.2):
+        try:
+            eq = solve_equilibrium(m, P0, phi)
+        except DemembraneError:
+            continue
+        if eq.stable:
+            return eq.x, P0
+    return None
+
+
+def _flat_is_stiff(m) -> bool:
+    return m.prestretch > 1.0 + 1e-6
+
+
 def critical_pressure(membrane: Membrane, voltage: float = 0.0) -> CriticalState:
-    """The critical (peak) pressure at fixed voltage φ (Fig. 4)."""
+    """The critical (peak) pressure P_c at fixed voltage φ (Fig. 4), normalised.
+
+    The pressure path at fixed φ is followed from the flat state (or, for an
+    unstretched ring λ0 = 1 or a voltage past the flat loss of tension, from
+    a stable inflated state at a small pressure) to its first maximum.
+
+    Raises
+    ------
+    InputError
+        No pressure can be held at this voltage, or (`NoLimitPointError`) the
+        pressure rises without a maximum up to the material's limit.
+    """
+    if not isinstance(membrane, Membrane):
+        raise InputError(f"membrane must be a demembrane.Membrane, got {membrane!r}")
     _, phi = check_loads(0.0, voltage)
     m = membrane
     t0 = time.perf_counter()
     flat_crit = critical_voltage(m, 0.0).voltage
-    if phi >= flat_crit:
-        raise InputError(
-            f"voltage={phi:g} is at or beyond the critical voltage {flat_crit:.6g} of the flat "
-            f"membrane at prestretch={m.prestretch:g}: no pressure can be held"
-        )
-    res = _first_fold(m, "pressure", phi, m.flat_state())
+    if phi < flat_crit and _flat_is_stiff(m):
+        x0, P0 = m.flat_state(), 0.0
+    else:
+        start = _inflated_start(m, phi)
+        if start is None:
+            raise InputError(
+                f"voltage={phi:g} is at or beyond the critical voltage {flat_crit:.6g} of the "
+                f"flat membrane at prestretch={m.prestretch:g}, and no inflated state is taut "
+                "at it: no pressure can be held"
+            )
+        x0, P0 = start
+    res = _first_fold(m, "pressure", phi, x0, mu0=P0)
     return _state(
         m,
         "pressure",
@@ -152,23 +267,43 @@ def _flat_omega1_sq(m, phi):
 
 
 def critical_voltage(membrane: Membrane, pressure: float = 0.0) -> CriticalState:
-    """The critical voltage at fixed pressure; at P = 0 the flat loss of tension."""
+    """The critical voltage φ_c at fixed pressure P (normalised).
+
+    At P = 0 the membrane stays flat and φ_c is where it loses tension, the
+    zero of ω1² of the flat state (1 − λ0⁻⁶ − φ²λ0² = 0 for the neo-Hookean
+    model, DESIGN.md §2); it is 0 for an unstretched ring (λ0 = 1).  At
+    P > 0 it is the first maximum of the voltage path at fixed P.
+    """
+    if not isinstance(membrane, Membrane):
+        raise InputError(f"membrane must be a demembrane.Membrane, got {membrane!r}")
     P, _ = check_loads(pressure, 0.0)
     m = membrane
     t0 = time.perf_counter()
     if P == 0.0:
+        if not _flat_is_stiff(m) or _flat_omega1_sq(m, 0.0) <= 0.0:
+            # an unstretched ring has no tension to lose: any voltage slackens it
+            return _state(
+                m, "voltage", m.flat_state(), 0.0, 0.0, {"elapsed_s": time.perf_counter() - t0}
+            )
         # ω1²(φ²) of the flat state is linear for an ideal dielectric, so a secant step is
         # exact; it is never evaluated at its root, where every transverse ω² is 0 (a
         # degenerate cluster), but just short of it, and iterated for other materials.
         a = 0.0
         b = 0.3 * (1 - m.prestretch**-6) / m.prestretch**2
         fa, fb = _flat_omega1_sq(m, a), _flat_omega1_sq(m, b**0.5)
+        if fb == fa:
+            raise NumericalError(
+                f"the flat membrane at prestretch={m.prestretch:g} has no critical voltage "
+                "(its lowest frequency does not change with the voltage)"
+            )
         c = b - fb * (b - a) / (fb - fa)
         for _ in range(30):
             if not c > 0:
                 raise NumericalError("the flat membrane has no critical voltage")
             d = c * (1 - 1e-3)
             a, fa, b, fb = b, fb, d, _flat_omega1_sq(m, d**0.5)
+            if fb == fa:
+                break
             c_new = b - fb * (b - a) / (fb - fa)
             done = abs(c_new - c) < 1e-13 * c
             c = c_new
@@ -238,7 +373,15 @@ def critical_curve(membrane: Membrane, points: int = 40) -> CriticalCurve:
     phi_end = critical_voltage(m, 0.0).voltage
     # uniform in φ: near φ = 0 the curve is P ≈ P0 − cφ², vertical in the (P, φ) plane.
     # The last point, the flat end (a bifurcation of the flat state), is appended exactly.
-    phis = np.linspace(0.0, phi_end, points)[:-1]
+    # Where inflation holds more voltage than the flat state (tension rising with the
+    # stretch, small λ0), the fold goes on past φ_flat: it is followed at the same spacing
+    # until it ends, and no flat end is appended.
+    past_flat = _holds_tension(m, phi_end * (1 + 1e-3) + 1e-6)
+    if past_flat:
+        h = max(phi_end, 0.05) / (points - 1)
+        phis = h * np.arange(0, 40 * points)
+    else:
+        phis = np.linspace(0.0, phi_end, points)[:-1]
     P_list, phi_list = [start.pressure], [0.0]
     # state of the continuation: the last fold (φ, x, P) and the one before it
     cur = (0.0, start.x, start.pressure)
@@ -272,13 +415,24 @@ def critical_curve(membrane: Membrane, points: int = 40) -> CriticalCurve:
             break
         P_list.append(cur[2])
         phi_list.append(phi)
-    P_list.append(0.0)
-    phi_list.append(phi_end)
+    if not past_flat:
+        P_list.append(0.0)
+        phi_list.append(phi_end)
     return CriticalCurve(
         m.prestretch,
         np.array(P_list),
         np.array(phi_list),
-        {"elapsed_s": time.perf_counter() - t0, "points": len(P_list), "complete": not stopped},
+        {
+            "elapsed_s": time.perf_counter() - t0,
+            "points": len(P_list),
+            "complete": not stopped,
+            "end": (
+                f"the fold continues past the flat loss of tension (voltage={phi_end:.6g}) "
+                f"and was followed to voltage={phi_list[-1]:.6g}, where it ends"
+                if past_flat
+                else f"the flat membrane's loss of tension at voltage={phi_end:.6g}"
+            ),
+        },
     )
 
 
@@ -369,7 +523,7 @@ def snap_through(
         raise InputError(
             f"the pressure path at prestretch={m.prestretch:g}, voltage={phi:g} with "
             f"{m.material!r} has no maximum followed by a minimum: no snap-through "
-            "(a neo-Hookean membrane has only the maximum; see `critical`)"
+            "(a neo-Hookean membrane has only the maximum, its critical pressure)"
         )
     mx, mn = maxima[0], minima[0]
 
@@ -388,8 +542,8 @@ def snap_through(
                     break
         if best is None:
             raise NumericalError(
-                f"no stable branch found at pressure={P:g} for the jump; "
-                "trace further with a larger stop_pressure"
+                f"no stable branch found at pressure={P:g} for the jump: the traced path "
+                f"ends at pressure={path.pressure[-1]:.6g} ({path.note or 'no reason given'})"
             )
         return solve_equilibrium(m, P, phi, initial=best)
 

@@ -110,12 +110,21 @@ def continue_path(
         while True:
             y_new, its = corrector(fun, dfun, u, y + ds * t, t, xw=xw)
             if y_new is not None:
-                break
+                F, K = fun(y_new[:-1], y_new[-1])
+                # orient the new tangent along the step actually taken (the secant), and
+                # refuse a step over which the tangent turns by more than ~60°: at a sharp
+                # fold a long step can land on the path behind and retrace it
+                secant = y_new - y
+                try:
+                    t_new = tangent_at(K, u, dfun(y_new[:-1], y_new[-1]), secant, xw)
+                except np.linalg.LinAlgError:
+                    t_new = None
+                if t_new is not None and t_new @ _metric(t, xw) > 0.5:
+                    break
             ds *= 0.5
             if ds < ds_min:
                 return
-        F, K = fun(y_new[:-1], y_new[-1])
-        t = tangent_at(K, u, dfun(y_new[:-1], y_new[-1]), t, xw)
+        t = t_new
         y = y_new
         step = ContinuationStep(y[:-1].copy(), float(y[-1]), t, its)
         yield step
