@@ -2,8 +2,10 @@
 
 The points are the Cartesian product of the given prestretches, pressures and
 voltages.  Consecutive points reuse the neighbouring solution as the initial
-guess (its r scaled to the new ring radius); a point beyond the critical state
-gets no frequencies and an error message instead of aborting the sweep.
+guess (its r scaled to the new ring radius), so a sweep follows the branch it
+is on (each point's `branch` says how its state was reached, see
+`Equilibrium.branch`); a point with no stable equilibrium gets no frequencies
+and an error message instead of aborting the sweep.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ class TuningPoint:
     stable: bool
     error: str | None = None
     flags: tuple = ()
+    branch: str = ""  # `Equilibrium.branch` of the point's state ("" without one)
 
     def to_dict(self) -> dict:
         d = {
@@ -40,6 +43,7 @@ class TuningPoint:
             "omega": self.omega,
             "stable": self.stable,
             "flags": list(self.flags),
+            "branch": self.branch,
         }
         if self.error:
             d["error"] = self.error
@@ -146,6 +150,7 @@ def tune(
                         md.omega.tolist(),
                         eq.stable,
                         flags=tuple(eq.flags(breakdown_field)),
+                        branch=eq.branch,
                     )
                 )
             except DemembraneError as exc:
