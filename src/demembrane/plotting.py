@@ -338,7 +338,9 @@ def plot_frequency_response(fr, ax=None, omega_scale=1.0, amplitude_scale=1.0, u
 
 def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1.0, units=None):
     """Arnold tongues in the (Ω, φac) plane, each filled and labelled (n, k); `marks` is a
-    list of (Ω, φac, label) excitations to mark (normalised)."""
+    list of (Ω, φac, label) excitations to mark (normalised).  A boundary segment next to
+    a point flagged `Tongue.uncertain` (not resolved) is drawn dotted, with open markers at
+    the flagged points."""
     ax = _axes(ax, figsize=(8, 4))
     colors = [
         "tab:blue",
@@ -349,6 +351,7 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
         "tab:brown",
         "tab:pink",
     ]
+    uncertain_label = "boundary not resolved (uncertain)"
     for t in chart.tongues:
         if not t.found:
             continue
@@ -359,9 +362,29 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
             b[:, 1] * ac_scale,
             color=c,
             alpha=0.35 if t.k == 1 else 0.6,
-            lw=0.8,
-            ec=c,
+            lw=0,
         )
+        x, y, u = b[:, 0] * omega_scale, b[:, 1] * ac_scale, t.uncertain
+        runs = []  # (dotted, point indices) of consecutive segments drawn alike
+        for i, j in t.segments():
+            dotted = bool(u[i] or u[j])
+            if runs and runs[-1][0] == dotted and runs[-1][1][-1] == i:
+                runs[-1][1].append(j)
+            else:
+                runs.append((dotted, [i, j]))
+        for dotted, k in runs:
+            ax.plot(
+                x[k],
+                y[k],
+                color="k" if dotted else c,
+                ls=":" if dotted else "-",
+                lw=1.4 if dotted else 0.8,
+                label=uncertain_label if dotted else None,
+            )
+            if dotted:
+                uncertain_label = None
+        if u.any():
+            ax.plot(x[u], y[u], "o", mfc="none", mec="k", ms=3, ls="none")
         ax.annotate(
             f"{t.mode},{t.k}",
             (b[np.argmax(b[:, 1]), 0] * omega_scale, chart.ac_max * ac_scale),
@@ -401,7 +424,7 @@ def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1
             fontsize="x-small",
         )
     ax.set_xlim(chart.omega_range[0] * omega_scale, chart.omega_range[1] * omega_scale)
-    if label is None or red_label is None:  # something labelled was drawn
+    if label is None or red_label is None or uncertain_label is None:  # a labelled line
         ax.legend(fontsize="x-small", loc="lower right")
     ax.set_ylim(0, chart.ac_max * ac_scale * 1.08)
     xl, yl = units or (r"$\Omega A\sqrt{\rho/\mu}$", r"$\phi_{ac}$")

@@ -29,11 +29,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import minimize_scalar
 
 from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Membrane
-from ..solvers.curve import trace_curve
+from ..solvers.curve import root_near, trace_curve
 from .display import SummaryHTML
 from .periodic import PeriodMap, excitation_period, shoot_or_ramp
 
@@ -48,7 +48,14 @@ def pair_test(mu, weight, target):
 
 
 class MembraneFloquetTest:
-    """g(Ω, φac) for tongue (n, k) of the membrane's harmonic response (see module doc)."""
+    """g(Ω, φac) for tongue (n, k) of the membrane's harmonic response (see module doc).
+
+    After each evaluation `clear` says whether the pair is unambiguous: mode n carries
+    more than half of the modal energy ω_j²|q_j|² + |q̇_j|² of the eigenvectors of exactly
+    two multipliers.  Where another mode's multipliers collide with the pair (a Krein
+    collision: a combination resonance crossing the tongue) the eigenvectors mix, the pair
+    is not defined, and neither is the boundary g = 0.
+    """
 
     def __init__(self, membrane, pressure, dc, mode, k, omega_min, damping=None):
         self.pm = PeriodMap(membrane, pressure, dc, damping=damping, omega_min=omega_min)
@@ -60,6 +67,7 @@ class MembraneFloquetTest:
         self.y = pm.static_state()
         self.a = 0.0
         self.evaluations = 0
+        self.clear = True
 
     def orbit(self, omega, a):
         y, mon, _, _ = shoot_or_ramp(self.pm, omega, a, self.y)
@@ -77,6 +85,8 @@ class MembraneFloquetTest:
         qd = self.psiM @ vec[n:]
         energy = (self.omega_n[:, None] ** 2) * np.abs(q) ** 2 + np.abs(qd) ** 2
         share = energy[self.mode - 1] / energy.sum(axis=0)
+        s = np.sort(share)[::-1]
+        self.clear = bool(s[1] > 0.5 > s[2])
         return pair_test(mu, share, self.target)
 
 
@@ -188,6 +198,11 @@ class Tongue:
 
     boundary : (m, 2) points (Ω, φac) around the region, in order, closed at the top by
     φac = φac_max (and at the tip by (tip, 0) when the tongue reaches φac = 0).
+    uncertain : (m,) bool, True where the boundary is not resolved: a point where the
+    test function's pair is ambiguous (`MembraneFloquetTest.clear`), or a place holder on
+    the chord across a stretch where no boundary point could be solved.  The segments
+    next to an uncertain point (the closing one from the last point to the first
+    included) are not a computed boundary.
     kind : 'period doubling' (odd k) or 'fold' (+1, even k).  threshold : the lowest φac
     on the boundary (0 without damping).  notes : how the traces ended.
     """
@@ -201,6 +216,14 @@ class Tongue:
     notes: list = field(default_factory=list)
     evaluations: int = 0
     elapsed_s: float = 0.0
+    uncertain: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        u = self.uncertain
+        u = np.zeros(len(self.boundary), bool) if u is None else np.asarray(u, bool)
+        if u.shape != (len(self.boundary),):
+            raise ValueError("uncertain needs one flag per boundary point")
+        object.__setattr__(self, "uncertain", u)
 
     @property
     def found(self) -> bool:
@@ -213,19 +236,50 @@ class Tongue:
 
         return bool(Path(self.boundary).contains_point((omega, ac)))
 
+    def segments(self) -> list:
+        """(i, j) index pairs of the boundary's segments, the closing one included."""
+        m = len(self.boundary)
+        return [(i, (i + 1) % m) for i in range(m if m >= 3 else m - 1)]
+
+    def cuts_at(self, ac: float) -> list:
+        """[(Ω, uncertain)] where the level φac cuts the boundary, by linear interpolation
+        between boundary points, in Ω order; uncertain if the cut segment touches an
+        uncertain point."""
+        if not self.found:
+            return []
+        b, u = self.boundary, self.uncertain
+        cuts = []
+        for i, j in self.segments():
+            (u0, v0), (u1, v1) = b[i], b[j]
+            if (v0 - ac) * (v1 - ac) <= 0 and v0 != v1:
+                cuts.append((u0 + (ac - v0) / (v1 - v0) * (u1 - u0), bool(u[i] or u[j])))
+        return sorted(cuts)
+
     def width_at(self, ac: float) -> tuple[float, float] | None:
         """(Ω_left, Ω_right) where the level φac cuts the boundary (None if it does not)."""
-        if not self.found:
-            return None
-        b = self.boundary
-        cuts = []
-        for i in range(len(b) - 1):
-            (u0, v0), (u1, v1) = b[i], b[i + 1]
-            if (v0 - ac) * (v1 - ac) <= 0 and v0 != v1:
-                cuts.append(u0 + (ac - v0) / (v1 - v0) * (u1 - u0))
+        cuts = [c for c, _ in self.cuts_at(ac)]
         if len(cuts) < 2:
             return None
         return float(min(cuts)), float(max(cuts))
+
+    def uncertain_ranges(self) -> list:
+        """[(φac_lo, φac_hi)]: the levels spanned by each run of segments that touch an
+        uncertain point (the boundary not resolved there)."""
+        b, u = self.boundary, self.uncertain
+        runs, cur = [], None
+        for i, j in self.segments():
+            if u[i] or u[j]:
+                lo, hi = sorted((b[i, 1], b[j, 1]))
+                cur = (lo, hi) if cur is None else (min(cur[0], lo), max(cur[1], hi))
+            elif cur is not None:
+                runs.append(cur)
+                cur = None
+        if cur is not None:
+            if runs and u[0]:  # the run through the closing segment continues the first
+                runs[0] = (min(runs[0][0], cur[0]), max(runs[0][1], cur[1]))
+            else:
+                runs.append(cur)
+        return [(float(lo), float(hi)) for lo, hi in runs]
 
     def to_dict(self) -> dict:
         return {
@@ -235,6 +289,8 @@ class Tongue:
             "kind": self.kind,
             "threshold": self.threshold,
             "boundary": self.boundary.tolist(),
+            "uncertain": self.uncertain.tolist(),
+            "uncertain_ac_ranges": [list(r) for r in self.uncertain_ranges()],
             "notes": self.notes,
             "evaluations": self.evaluations,
             "elapsed_s": self.elapsed_s,
@@ -244,6 +300,17 @@ class Tongue:
 #: Tongues narrower than this fraction of their tip at φac_max are reported, not traced
 #: (the k = 3 tongues of a weakly modulated membrane: their width grows as φac³).
 MIN_WIDTH = 2e-3
+
+
+#: Spacing, relative to φac_max, of the levels at which a boundary is solved at fixed φac
+#: past a stall of its trace: about the trace's own step, so that the filled stretch has
+#: the chord error of a traced one.
+FILL_STEP = 0.05
+#: How far past a stall, relative to φac_max, such levels are tried.
+FILL_DEPTH = 0.3
+#: Between two such levels solved, the midpoint is solved too, and the interval halved
+#: while the chord misses it by more than this fraction of the tip Ω.
+CHORD_TOL = 1e-5
 
 
 def trace_tongue(
@@ -271,8 +338,17 @@ def trace_tongue(
     drawn from its top points by the small-amplitude laws, untraced (`power`: the
     modulation grows as φac^power — 1, or 2 when Φdc = 0); with `damped` such a tongue
     has an unknown threshold, and only its top is drawn.  `center`: where to search at
-    φac_max (default the tip; the single-mode reduction predicts the lean).  Returns a
-    `Tongue`.
+    φac_max (default the tip; the single-mode reduction predicts the lean).
+
+    Where a trace stalls (g cannot be followed: typically another mode's multipliers
+    collide with the pair and mix it), the boundary is solved at fixed levels past the
+    stall, every `FILL_STEP`·φac_max (`root_near` in Ω from the linear prediction), the
+    stretch between the last unresolved level and the first clear solution is bisected
+    twice, the solved stretch refined to `CHORD_TOL`, and the trace goes on from the first
+    solution.  g may carry an attribute `clear`
+    (False where its last value was ambiguous, `MembraneFloquetTest.clear`): a point
+    found there, a level with no root, and a chord joining traces that did not meet are
+    flagged in `Tongue.uncertain`.  Returns a `Tongue`.
     """
     t0 = time.perf_counter()
     kind = "period doubling" if k % 2 else "fold"
@@ -280,8 +356,10 @@ def trace_tongue(
     bounds = (max(lo, c0 - width * tip), min(hi, c0 + width * tip))
     top = ac_max
     evaluations = lambda: getattr(g, "evaluations", 0)  # noqa: E731
+    clear = lambda: bool(getattr(g, "clear", True))  # noqa: E731
+    failures = (NumericalError, ArithmeticError)
 
-    def result(boundary, threshold, notes):
+    def result(boundary, threshold, notes, uncertain=None):
         return Tongue(
             mode,
             k,
@@ -292,35 +370,37 @@ def trace_tongue(
             notes,
             evaluations(),
             time.perf_counter() - t0,
+            uncertain,
         )
 
-    def root(side, c, lv):
-        """The boundary at φac = lv on `side` of the interior point Ω = c."""
-        d = 1e-5 * tip
-        edge = bounds[0] if side < 0 else bounds[1]
-        while True:
-            om = c + side * d
-            last = not (bounds[0] <= om <= bounds[1])
-            if last:
-                om = edge
-            if g(om, lv) > 0:
-                a, b = sorted((c, om))
-                return brentq(lambda u: g(u, lv), a, b, xtol=1e-10 * tip)
-            if last:
-                return None
-            d *= 2
+    def root(side, c, lv, fc):
+        """The boundary at φac = lv on `side` of the interior point Ω = c (g = fc < 0)."""
+        return root_near(
+            lambda u: g(u, lv),
+            c,
+            1e-5 * tip,
+            -side,
+            f0=fc,
+            bounds=bounds,
+            doublings=None,
+            xtol=1e-10 * tip,
+            failures=(),
+        )
+
+    def interior(lv):
+        return minimize_scalar(
+            lambda om: g(om, lv),
+            bounds=bounds,
+            method="bounded",
+            options={"xatol": 1e-7 * tip},
+        )
 
     # the interior and its two boundary points at the top; if the harmonic orbit cannot be
     # followed there (a large, near-resonant response), at a lower level
     notes, failure = [], None
     for level in (ac_max, 0.7 * ac_max, 0.5 * ac_max):
         try:
-            r = minimize_scalar(
-                lambda om, lv=level: g(om, lv),
-                bounds=bounds,
-                method="bounded",
-                options={"xatol": 1e-7 * tip},
-            )
+            r = interior(level)
             if r.fun >= 0:
                 return result(
                     np.zeros((0, 2)),
@@ -329,7 +409,7 @@ def trace_tongue(
                     + [f"no instability up to φac = {level:g} within ±{width:.0%} of the tip"],
                 )
             center = r.x
-            left, right = root(-1, center, level), root(+1, center, level)
+            left, right = root(-1, center, level, r.fun), root(+1, center, level, r.fun)
             break
         except NumericalError as e:
             failure = e
@@ -376,42 +456,156 @@ def trace_tongue(
             return "range"
         return ""
 
-    def down(om, side, lv=top):
-        """Trace down from (Ω, lv); past a stall (another instability crossing the boundary
-        mixes the multipliers) start again lower, at the interior's edge there."""
+    def trace(om, lv, heading):
+        """The boundary traced from (Ω, lv) heading down (-1) or up (+1) in φac, with
+        each point's flag (not clear)."""
+        flags = []
         pts, why = trace_curve(
             g,
             (om, lv),
-            (0.0, -1.0),
+            (0.0, float(heading)),
             scale,
             stop,
             max_points=max_points,
-            failures=(NumericalError, ArithmeticError),
+            failures=failures,
+            on_point=lambda: flags.append(not clear()),
         )
-        if why == "the trace stalled" and pts[-1, 1] > 0.2 * top:
-            lv2 = 0.8 * pts[-1, 1]
-            try:
-                r2 = minimize_scalar(
-                    lambda u: g(u, lv2),
-                    bounds=bounds,
-                    method="bounded",
-                    options={"xatol": 1e-7 * tip},
-                )
-                om2 = root(side, r2.x, lv2) if r2.fun < 0 else None
-            except (NumericalError, ArithmeticError, ValueError):
-                om2 = None
-            if om2 is not None:
-                rest, why = down(om2, side, lv2)
-                notes.append(f"a stall at φac = {pts[-1, 1]:.4g}; resumed at {lv2:.4g}")
-                pts = np.vstack([pts, rest])
-        return pts, why
+        flags += [True] * (len(pts) - len(flags))  # a start where g failed
+        return pts, flags[: len(pts)], why
 
-    down_l, why_l = down(left, -1)
+    def down(om, side, lv, heading=-1):
+        """Trace from (Ω, lv) on `side`'s boundary; past a stall, solve at fixed levels and
+        go on from the first clear solution.  Returns (points, flags, reason)."""
+        pts, flags, why = trace(om, lv, heading)
+        if why != "the trace stalled":
+            return pts, flags, why
+        # the direction at the stall: a trace that went round the bottom of a damped
+        # tongue heads up the other side
+        if len(pts) > 1 and pts[-1, 1] != pts[-2, 1]:
+            heading = 1 if pts[-1, 1] > pts[-2, 1] else -1
+        now = side if heading < 0 else -side
+        more, more_flags, resume = bridge(pts, flags, now, heading)
+        pts, flags = np.vstack([pts, more.reshape(-1, 2)]), flags + more_flags
+        if resume is None:
+            return pts, flags, why
+        rest, rest_flags, why = down(resume[0], now, resume[1], heading)
+        return np.vstack([pts, rest]), flags + rest_flags, why
+
+    def bridge(pts, flags, side, heading):
+        """Past a stall at the last of `pts` on `side`'s boundary: the boundary solved at
+        fixed levels beyond it (in the direction `heading` of φac).  Returns (the points
+        between the stall and the resume point, their flags, the resume point (Ω, φac) or
+        None); notes what it did."""
+        sv = float(pts[-1, 1])
+        ref = {float(v): float(u) for u, v in pts[-3:]}  # φac → Ω, for predictions
+        new = {}  # φac → (Ω or None, clear)
+
+        def predict(lv):
+            vs = sorted(ref)
+            if len(vs) == 1:
+                return ref[vs[0]]
+            if vs[0] <= lv <= vs[-1]:
+                return float(np.interp(lv, vs, [ref[v] for v in vs]))
+            a, b = (vs[0], vs[1]) if lv < vs[0] else (vs[-2], vs[-1])
+            return ref[b] + (lv - b) * (ref[b] - ref[a]) / (b - a)
+
+        def attempt(lv, u=None):
+            """Solve at φac = lv (or take the root u found there); True if clear."""
+            if u is None:
+                u = root_near(
+                    lambda w: g(w, lv),
+                    predict(lv),
+                    1e-3 * scale[0],
+                    -side,
+                    doublings=6,
+                    xtol=1e-9 * tip,
+                    failures=failures + (ValueError,),
+                )
+            ok = u is not None and clear()
+            new[lv] = (u, ok)
+            if u is not None:
+                ref[lv] = u
+            return ok
+
+        if heading < 0:
+            beyond = lambda v: v > max(floor, sv - FILL_DEPTH * top)  # noqa: E731
+        else:
+            beyond = lambda v: v < min(top, sv + FILL_DEPTH * top)  # noqa: E731
+        resume, upper = None, (sv if flags[-1] else None)  # upper: the last unresolved
+        lv = sv + heading * dv
+        while beyond(lv):
+            if attempt(lv):
+                resume = lv
+                break
+            upper, lv = lv, lv + heading * dv
+        last = lv - heading * dv
+        if resume is None and heading < 0 and last != sv:
+            # the predictions may have missed: look for the interior at the last level
+            try:
+                r2 = interior(last)
+                u = root(side, r2.x, last, r2.fun) if r2.fun < 0 else None
+                if u is not None and attempt(last, u):
+                    resume = last
+            except (*failures, ValueError):
+                pass
+        if resume is not None and upper is not None:
+            # narrow the unresolved stretch from the resolved side
+            lower = resume
+            for _ in range(2):
+                mid = 0.5 * (lower + upper)
+                if attempt(mid):
+                    lower = mid
+                else:
+                    upper = mid
+
+        def refine(a, b, depth=2):
+            """Halve [a, b] (clear levels) while the chord misses the boundary's midpoint."""
+            mid = 0.5 * (a + b)
+            chord = ref[a] + (mid - a) * (ref[b] - ref[a]) / (b - a)
+            if attempt(mid) and abs(ref[mid] - chord) > CHORD_TOL * tip and depth > 1:
+                refine(a, mid, depth - 1)
+                refine(mid, b, depth - 1)
+
+        done = sorted(v for v in new if new[v][1])
+        for a, b in zip(done, done[1:]):
+            refine(a, b)
+        # the points, in the order of the trace; a level with no root lies on the chord
+        # between its positioned neighbours (nothing lies past the last positioned one)
+        vs = sorted(ref)
+        known = [ref[v] for v in vs]
+        order = sorted(
+            (v for v in new if v != resume and vs[0] <= v <= vs[-1]), key=lambda v: heading * v
+        )
+        points = np.array(
+            [[new[v][0] if new[v][0] is not None else np.interp(v, vs, known), v] for v in order]
+        )
+        out_flags = [not new[v][1] for v in order]
+        solved = sorted(v for v in new if new[v][1])
+        unresolved = sorted(v for v in new if not new[v][1])
+        name = "left" if side < 0 else "right"
+        text = f"{name} boundary stalled at φac = {sv:.4g}"
+        if solved:
+            text += "; solved at fixed φac = " + ", ".join(f"{v:.4g}" for v in solved)
+        if unresolved:
+            text += (
+                "; no clear boundary at φac = "
+                + ", ".join(f"{v:.4g}" for v in unresolved)
+                + " (the pair of multipliers is mixed with another mode's, or g has no "
+                "sign change near the prediction)"
+            )
+        text += f"; traced on from φac = {resume:.4g}" if resume is not None else "; not resumed"
+        notes.append(text)
+        if resume is None:
+            return points, out_flags, None
+        return points, out_flags, (ref[resume], resume)
+
+    dv = FILL_STEP * top
+    down_l, fl_l, why_l = down(left, -1, top)
     notes.append(f"left boundary: {why_l}")
     if why_l == "top":  # round the bottom and up the other side: one closed curve
-        boundary = down_l
+        boundary, flags = down_l, fl_l
     else:
-        down_r, why_r = down(right, +1)
+        down_r, fl_r, why_r = down(right, +1, top)
         notes.append(f"right boundary: {why_r}")
         # a trace that stalls low down is where the two boundaries close in on the tip
         closes = all(
@@ -419,10 +613,30 @@ def trace_tongue(
         )
         if not closes:
             notes.append("the boundaries were not followed to the bottom of the tongue")
-        parts = ([[[tip, 0.0]]] if closes else []) + [down_l[::-1], down_r]
+        # a chord that no trace followed (to the tip, or across the bottom) carries an
+        # uncertain place holder at its middle
+        pl, pr = down_l[::-1], down_r
+        if closes:
+            t = np.array([tip, 0.0])
+            parts = [[t]] + ([[0.5 * (t + pl[0])]] if why_l != "tip" else []) + [pl, pr]
+            fparts = [[False]] + ([[True]] if why_l != "tip" else []) + [fl_l[::-1], fl_r]
+            if why_r != "tip":
+                parts.append([0.5 * (pr[-1] + t)])
+                fparts.append([True])
+        else:
+            parts = [pl, pr, [0.5 * (pr[-1] + pl[0])]]
+            fparts = [fl_l[::-1], fl_r, [True]]
         boundary = np.vstack(parts)
-    boundary = _clip_top(boundary, top)
-    return result(boundary, _threshold(boundary, floor), notes)
+        flags = [f for part in fparts for f in part]
+    boundary, flags = _clip_top(boundary, np.asarray(flags, bool), top)
+    tongue = result(boundary, _threshold(boundary, floor), notes, flags)
+    runs = tongue.uncertain_ranges()
+    if runs:
+        notes.append(
+            "boundary not resolved (uncertain, dotted in the figure) at φac "
+            + ", ".join(f"{a:.4g}–{b:.4g}" for a, b in runs)
+        )
+    return tongue
 
 
 def _threshold(b, floor):
@@ -442,19 +656,24 @@ def _threshold(b, floor):
     return low
 
 
-def _clip_top(b, top):
-    """Replace points above `top` by the crossing of the segment with φac = top."""
-    out = []
+def _clip_top(b, flags, top):
+    """Replace points above `top` by the crossing of the segment with φac = top; a
+    crossing is uncertain if either end of its segment is."""
+    out, out_flags = [], []
     for i, p in enumerate(b):
         if p[1] <= top:
             out.append(p)
+            out_flags.append(flags[i])
             continue
         for j in (i - 1, i + 1):
             if 0 <= j < len(b) and b[j][1] <= top:
                 q = b[j]
                 s = (top - q[1]) / (p[1] - q[1])
                 out.append(q + s * (p - q))
-    return np.array(out) if out else np.zeros((0, 2))
+                out_flags.append(flags[i] or flags[j])
+    if not out:
+        return np.zeros((0, 2)), np.zeros(0, bool)
+    return np.array(out), np.array(out_flags, bool)
 
 
 @dataclass(frozen=True, eq=False)
@@ -536,14 +755,17 @@ class StabilityChart(SummaryHTML):
 
         rows = [(i, *p) for i, t in enumerate(self.tongues) for p in t.boundary]
         arr = np.array(rows) if rows else np.zeros((0, 3))
-        return xr.Dataset(
+        unsure = np.concatenate([t.uncertain for t in self.tongues] + [np.zeros(0, bool)])
+        ds = xr.Dataset(
             {
                 "omega": ("point", arr[:, 1]),
                 "ac": ("point", arr[:, 2]),
                 "tongue": ("point", arr[:, 0].astype(int)),
+                "uncertain": ("point", unsure),
                 "tongue_mode": ("tongue_index", [t.mode for t in self.tongues]),
                 "tongue_k": ("tongue_index", [t.k for t in self.tongues]),
                 "tongue_tip": ("tongue_index", [t.tip for t in self.tongues]),
+                "tongue_notes": ("tongue_index", ["; ".join(t.notes) for t in self.tongues]),
             },
             attrs={
                 "pressure": self.pressure,
@@ -552,6 +774,10 @@ class StabilityChart(SummaryHTML):
                 "conservative": int(self.conservative),
             },
         )
+        ds["uncertain"].attrs["description"] = (
+            "the boundary is not resolved at this point (see Tongue.uncertain and the notes)"
+        )
+        return ds
 
     def plot(self, ax=None, marks=None, omega_scale=1.0, ac_scale=1.0, units=None):
         from ..plotting import plot_stability_chart
@@ -620,11 +846,12 @@ def _tongue(job):
 
 
 def tongue_tips(natural, dc, lo, hi, modes=7, orders=(1, 3)):
-    """[(n, k, Ω_tip)]: AC frequencies where 2ω_n/k = Ω_e lies in [lo, hi]."""
+    """[(n, k, Ω_tip)]: AC frequencies where 2ω_n/k = Ω_e lies in [lo, hi], each (n, k)
+    once (an order repeated in `orders` counts once)."""
     f = 1.0 if dc != 0.0 else 0.5  # Ω = Ω_e, or Ω_e/2 when Φdc = 0
     out = []
     for n in range(1, min(modes, len(natural)) + 1):
-        for k in orders:
+        for k in sorted(set(orders)):
             tip = 2 * natural[n - 1] / k * f
             if lo < tip < hi:
                 out.append((n, k, float(tip)))
@@ -644,18 +871,32 @@ def stability_chart(
     workers: int | None = None,
     progress: bool = False,
 ) -> StabilityChart:
-    """The period-doubling tongues of modes 1…`modes`, orders k in `orders` (odd), whose
-    tips fall in `omega_range`, up to φac = `ac_max`.  Tongues run in parallel."""
+    """The period-doubling tongues of modes 1…`modes`, orders k in `orders` (odd; each
+    order once, however often it is listed), whose tips fall in `omega_range`, up to
+    φac = `ac_max`.  Tongues run in parallel."""
     from ..parallel import map_points
 
-    lo, hi = (check_finite("omega", w) for w in omega_range)
-    ac_max = check_finite("ac", ac_max)
+    try:
+        lo, hi = (check_finite("omega_range", w) for w in omega_range)
+    except (TypeError, ValueError):
+        raise InputError(f"omega_range must be (start, stop), got {omega_range!r}") from None
+    ac_max = check_finite("ac_max", ac_max)
     if not 0 < lo < hi:
-        raise InputError(f"omega range must satisfy 0 < start < stop, got {lo:g}:{hi:g}")
+        raise InputError(f"omega_range must satisfy 0 < start < stop, got {lo:g}:{hi:g}")
     if not ac_max > 0:
-        raise InputError(f"the ac range must end above 0, got {ac_max:g}")
-    if any(k % 2 == 0 or k < 1 for k in orders):
+        raise InputError(f"ac_max must be above 0, got {ac_max:g}")
+    if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) or modes < 1:
+        raise InputError(f"modes must be an integer ≥ 1, got {modes!r}")
+    try:
+        ks = sorted(set(orders))
+    except TypeError:
+        raise InputError(f"orders must be a list of odd integers ≥ 1, got {orders!r}") from None
+    if not ks or any(
+        isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k % 2 == 0 or k < 1
+        for k in ks
+    ):
         raise InputError(f"orders must be odd integers ≥ 1 (period doubling), got {orders!r}")
+    orders = tuple(int(k) for k in ks)
     t0 = time.perf_counter()
     pm = PeriodMap(membrane, pressure, dc, damping=damping, omega_min=lo)
     tips = tongue_tips(pm.natural, dc, lo, hi, modes, orders)
@@ -676,6 +917,7 @@ def stability_chart(
         {
             "elapsed_s": time.perf_counter() - t0,
             "tongues": len(tongues),
+            "uncertain_points": int(sum(t.uncertain.sum() for t in tongues)),
             "excitation_period_at_tip": [excitation_period(t[2], dc) for t in tips],
         },
         reductions,

@@ -441,6 +441,11 @@ def stability_chart(
         raise click.BadParameter(
             f"must be integers, got {orders!r}", param_hint="--orders"
         ) from None
+    if any(k < 1 or k % 2 == 0 for k in ks):
+        raise click.BadParameter(
+            f"must be odd integers ≥ 1 (period doubling), got {orders!r}", param_hint="--orders"
+        )
+    ks = tuple(sorted(set(ks)))  # an order listed twice is one tongue per mode
     if workers is not None and workers < 1:
         raise click.BadParameter(f"must be ≥ 1, got {workers}", param_hint="--workers")
     if modes < 1:
@@ -475,6 +480,9 @@ def stability_chart(
                 [float(s.to_hz(u)), float(s.from_voltage(v)) / 1e3] for u, v in t["boundary"]
             ]
             t["tip_hz"] = float(s.to_hz(t["tip"]))
+            t["uncertain_ac_ranges_kv"] = [
+                [float(s.from_voltage(v)) / 1e3 for v in r] for r in t["uncertain_ac_ranges"]
+            ]
     kw = {}
     if case is not None:
         s = case.scales
@@ -490,8 +498,17 @@ def stability_chart(
     for t in ch.tongues:
         w = t.width_at(0.5 * ch.ac_max)
         span = f"Ω {w[0]:.4f}–{w[1]:.4f} at φac = {0.5 * ch.ac_max:.3g}" if w else "—"
+        if any(u for _, u in t.cuts_at(0.5 * ch.ac_max)):
+            span += " (uncertain)"
         click.echo(
             f"mode {t.mode}, k = {t.k}: tip Ω = {t.tip:.4f}, threshold "
             f"{t.threshold if t.threshold is not None else '—'}, {span}"
         )
+        runs = t.uncertain_ranges()
+        if runs:
+            click.echo(
+                "  boundary not resolved (uncertain) at φac "
+                + ", ".join(f"{a:.4g}–{b:.4g}" for a, b in runs)
+                + "; see the notes in --json or --out"
+            )
     click.echo(f"({len(ch.tongues)} tongues in {ch.stats['elapsed_s']:.1f} s)")

@@ -6,6 +6,9 @@ ones are secants through the last two points, and the normal derivative of g is 
 the corrector's secants, so a point costs two or three evaluations of g.  Coordinates are
 scaled by `scale` so that both directions count alike.  g may raise any of `failures` where
 it cannot be evaluated; the step is then halved.
+
+`root_near` solves g(u) = 0 in one variable (a level of the curve) from a prediction, by
+a bracket search in doubling steps and Brent's method.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from scipy.optimize import brentq
 
 
 def gradient(g, p, scale, h=1e-4, g0=None):
@@ -38,16 +42,22 @@ def trace_curve(
     min_step: float = 1e-4,
     max_points: int = 80,
     failures: tuple = (ArithmeticError,),
+    on_point: Callable | None = None,
 ) -> tuple[np.ndarray, str]:
     """Points of the curve g = 0 from `start` (on it), heading along `direction` (u, v).
 
     `stop(u, v)` returns a reason string to end the trace after that point, or "".
-    Steps are in scaled units (|Δu/scale_u, Δv/scale_v|).  Returns (points (k, 2), reason).
+    Steps are in scaled units (|Δu/scale_u, Δv/scale_v|).  `on_point()` is called once per
+    returned point, right after the evaluation of g that accepted it (at the start, and at
+    the corrector's last iterate: within 1e-7 scaled units of the point), so that it can
+    read what g recorded there.  Returns (points (k, 2), reason).
     """
     scale = np.asarray(scale, float)
     p = np.asarray(start, float)
     try:
         g0 = g(*p)
+        if on_point is not None:
+            on_point()
         grad = gradient(g, p, scale, g0=g0)
     except failures:
         return p[None, :], "the test function failed at the start"
@@ -93,9 +103,55 @@ def trace_curve(
             nrm = -nrm
         p, t = p_new, t_new
         pts.append(p.copy())
+        if on_point is not None:
+            on_point()
         why = stop(*p)
         if why:
             reason = why
             break
         h = min(max_step, h * 1.4)
     return np.array(pts), reason
+
+
+def root_near(
+    f: Callable,
+    guess: float,
+    step: float,
+    inward: int,
+    *,
+    f0: float | None = None,
+    bounds: tuple | None = None,
+    doublings: int | None = 8,
+    xtol: float = 1e-12,
+    failures: tuple = (ArithmeticError,),
+) -> float | None:
+    """A root of f near `guess`, where f < 0 on the `inward` side (±1) of the root.
+
+    From `guess` (f0 = f(guess) if known), step towards the root — inward where f > 0,
+    outward where f < 0 — by `step`, 2·`step`, 4·`step`, … (offsets from `guess`, at most
+    `doublings` + 1 of them, or without limit; within `bounds`) until f changes sign, then
+    Brent's method on the last interval (its ends are not evaluated again), to `xtol`.
+    None if no sign change was found, or f raised one of `failures`.
+    """
+    try:
+        fa = f(guess) if f0 is None else f0
+        if fa == 0:
+            return float(guess)
+        way = inward if fa > 0 else -inward
+        a, d, k = guess, step, 0
+        while doublings is None or k <= doublings:
+            b = guess + way * d
+            last = bounds is not None and not (bounds[0] <= b <= bounds[1])
+            if last:
+                b = bounds[0] if way < 0 else bounds[1]
+            fb = f(b)
+            if (fa > 0) != (fb > 0):
+                known = {a: fa, b: fb}  # brentq starts by evaluating the ends
+                lo, hi = sorted((a, b))
+                return float(brentq(lambda u, m=known: m[u] if u in m else f(u), lo, hi, xtol=xtol))
+            if last:
+                return None
+            a, fa, d, k = b, fb, 2 * d, k + 1
+    except failures:
+        return None
+    return None
