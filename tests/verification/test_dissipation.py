@@ -47,19 +47,24 @@ def test_energy_balance_over_steady_periods(case):
     Om = 0.97 * w[0]
     period = 2 * np.pi / Om
     d = Damping(0.05, kind="rayleigh", mode=2)
-    settle = 80.0
+    settle = 36 * period  # ≈ 100: whole periods, and 400 steps to each (1e-12: ceil exact)
     tr = integrate(
-        m, Loads.sinusoidal(P, PHI, 1e-3, Om), settle + 5 * period, damping=d, sample_every=1
+        m,
+        Loads.sinusoidal(P, PHI, 1e-3, Om),
+        settle + 5 * period,
+        damping=d,
+        sample_every=1,
+        dt=period / 400 * (1 + 1e-12),
     )
-    sel = tr.sample_t >= tr.sample_t[-1] - 5 * period
+    sel = tr.sample_t >= tr.sample_t[-1] - 5 * period - 0.5 * tr.dt
     tt = tr.sample_t[sel]
     work_in = np.trapezoid(tr.input_power()[sel], tt)
     dissipated = np.trapezoid(tr.damping_power()[sel], tt)
     E = tr.energy()[sel]
     stored = E[-1] - E[0]  # ~0 over whole periods of a steady state
-    # trapezoid error (Ω dt)² / 12 ~ 1e-5, leftover transient e^-(ζ ω1 80) ~ 1e-4
+    # trapezoid error (Ω dt)² / 12 ~ 2e-5, leftover transient e^-(ζ ω1 100) ~ 1e-5
     assert work_in == pytest.approx(dissipated + stored, rel=1e-3)
-    # the window is 5 periods to within one step, so a few % of a cycle's energy can remain
+    # the window is exactly 5 periods: only the leftover transient remains
     assert abs(stored) < 5e-2 * dissipated
 
 

@@ -41,13 +41,14 @@ DYNAMIC_QUADRATURE = 5
 #: times too small (issue 13).  Verlet's error in a forced amplitude is about (Ωdt)²/12,
 #: times the resonant gain ω_n²/|Ω² − ω_n²| of a nearby mode, and reading max − min from
 #: the steps adds up to (π/N)²/2.  Accuracy study (λ0 = 3, P = 0.05–0.1, Φdc = 0 and 0.1,
-#: Φac = 0.01–0.05, 20 time units, amplitude and stretch amplitude against a 10× finer
-#: step): N = 40 gives 1.4e-2 (stretch 3.8e-2) at Ω = 50, inside the mesh's spectrum (ω_max
-#: ≈ 96), and ≤ 1.7e-3 at Ω = 300 and 1000; the error falls as N⁻² (96: 5.6e-3, 128:
-#: 3.3e-3, 192: 1.6e-3), so N = 256 keeps every case within 1e-3
-#: (tests/reliability/test_forcing_resolution.py).  Below Ω ≈ 2.4 the stability limit
-#: gives more steps than this anyway.
-STEPS_PER_PERIOD = 256
+#: Φac = 0.01–0.05, 2–20 time units; the larger relative difference of the amplitude and
+#: the stretch amplitude from a 10× finer step): N = 40 gives 1.4e-2 (stretch 3.8e-2) at
+#: Ω = 50, inside the mesh's spectrum (ω_max ≈ 96), and ≤ 1.7e-3 at Ω = 300 and 1000; the
+#: difference falls as N⁻² (96: 5.6e-3, 192: 1.6e-3, 256: 1.2e-3, 320: 8.1e-4, 384:
+#: 5.6e-4, 512: 3.1e-4, worst cases at Ω = 50).  N = 384 keeps every case within 1e-3 with
+#: a margin of 2 (tests/reliability/test_forcing_resolution.py).  Below Ω ≈ 1.6 the
+#: stability limit gives more steps than this anyway.
+STEPS_PER_PERIOD = 384
 
 #: The memory the recorded histories of one run may take (bytes) unless told otherwise.
 DEFAULT_MEMORY_LIMIT = 2e9

@@ -213,7 +213,7 @@ def dynamics_options(f):
                 "--steps-per-period",
                 type=int,
                 default=None,
-                help="Time steps per AC period 2π/Ω, at least (≥ 40; default 256, from an "
+                help="Time steps per AC period 2π/Ω, at least (≥ 40; default 384, from an "
                 "accuracy study: amplitudes within 1e-3 of a 10× finer step).",
             ),
             MEMORY_OPTION,
@@ -323,6 +323,8 @@ def respond(
     spp = _steps_per_period(steps_per_period)
     if omega is None:
         raise click.UsageError("give --omega (or a case with loads.frequency)")
+    if not (omega > 0 and omega != float("inf")):
+        raise click.BadParameter(f"must be finite and > 0, got {omega:g}", param_hint="--omega")
     dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
     _settle_within(dis[2], duration, case)
     with option_names():
