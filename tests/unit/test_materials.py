@@ -102,11 +102,11 @@ def test_expression_reproduces_gent():
 
 
 def test_expression_errors():
-    with pytest.raises(InputError, match="unknown symbols"):
+    with pytest.raises(InputError, match="unknown name .k."):
         dm.Material.from_expression("l1**2 + k*l2")
     with pytest.raises(InputError, match="symmetric"):
         dm.Material.from_expression("l1**2 + 2*l2**2")
-    with pytest.raises(InputError, match="parsed"):
+    with pytest.raises(InputError, match="not a formula"):
         dm.Material.from_expression("l1**2 +* l2")
 
 

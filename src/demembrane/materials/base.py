@@ -285,17 +285,23 @@ class Material:
         ----------
         expression : str
             W(l1, l2) per reference volume in units of the reference shear
-            modulus μ, in sympy syntax, e.g. ``"(l1**2+l2**2+l1**-2*l2**-2-3)/2"``.
-            If it also uses ``phi`` (the normalised nominal field) it is taken
-            as the whole Legendre-transformed energy Ŵ; otherwise the ideal
+            modulus μ, e.g. ``"(l1**2+l2**2+l1**-2*l2**-2-3)/2"`` or
+            ``"-jm/2*log(1-(I1-3)/jm)"``.  It may use l1, l2, phi, the
+            invariants I1, I2 and l3 = 1/(l1 l2) (eqs 1–2), pi, numbers,
+            + - * / ** and the functions of `expression.FUNCTIONS`; nothing
+            else (the text is parsed under a whitelist, never evaluated).
+            If it uses ``phi`` (the normalised nominal field) it is taken as
+            the whole Legendre-transformed energy Ŵ; otherwise the ideal
             dielectric term −½φ²λ1²λ2² is added (eq 14).
         **params : float
-            Values of the other symbols in the expression.
+            Values (finite numbers) of the other names in the expression.
 
         Notes
         -----
         Derivatives are taken symbolically and compiled once (numba); the
-        compiled code is cached on disk keyed by the formula.
+        compiled code is cached on disk keyed by the formula.  The energy and
+        its derivatives must be finite and real at the unloaded state
+        λ1 = λ2 = 1; the material's domain is where they are (`domain`).
         """
         from .expression import material_from_expression
 
