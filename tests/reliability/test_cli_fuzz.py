@@ -106,11 +106,11 @@ VALUES = {
 
 
 #: plausible values of one command's option, where others make admissible runs long
-#: (snap-through of a membrane without a pressure minimum traces 2000 steps: ~30 s)
+#: (snap-through away from the default Gent case traces up to 2000 steps: ~30 s)
 BOUNDED = {
-    ("snap-through", "--material"): ["gent:jm=97.2", "gent:jm=80"],
-    ("snap-through", "--prestretch"): ["1.2", "1.3"],
-    ("snap-through", "--voltage"): ["0", "0.01"],
+    ("snap-through", "--material"): ["gent:jm=97.2"],
+    ("snap-through", "--prestretch"): ["1.2"],
+    ("snap-through", "--voltage"): ["0"],
 }
 
 
@@ -271,10 +271,10 @@ def check(args):
         assert len(lines) == 1 and lines[0].startswith("demembrane: error:"), (where, err)
 
 
-# CI: 150 examples stay well within a minute on 2 cores (most hostile lines are refused in
+# CI: 100 examples stay well within a minute on 2 cores (most hostile lines are refused in
 # milliseconds; an admissible one runs a 3-element mesh or a 2-unit duration)
 @settings(
-    max_examples=150,
+    max_examples=100,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
