@@ -306,8 +306,6 @@ MIN_WIDTH = 2e-3
 #: past a stall of its trace: about the trace's own step, so that the filled stretch has
 #: the chord error of a traced one.
 FILL_STEP = 0.05
-#: How far past a stall, relative to φac_max, such levels are tried.
-FILL_DEPTH = 0.3
 #: Between two such levels solved, the midpoint is solved too, and the interval halved
 #: while the chord misses it by more than this fraction of the tip Ω.
 CHORD_TOL = 1e-5
@@ -342,7 +340,8 @@ def trace_tongue(
 
     Where a trace stalls (g cannot be followed: typically another mode's multipliers
     collide with the pair and mix it), the boundary is solved at fixed levels past the
-    stall, every `FILL_STEP`·φac_max (`root_near` in Ω from the linear prediction), the
+    stall, every `FILL_STEP`·φac_max (`root_near` in Ω from the linear prediction; after
+    three misses, once, from the interior found at that level) until one is clear, the
     stretch between the last unresolved level and the first clear solution is bisected
     twice, the solved stretch refined to `CHORD_TOL`, and the trace goes on from the first
     solution.  g may carry an attribute `clear`
@@ -499,6 +498,7 @@ def trace_tongue(
         sv = float(pts[-1, 1])
         ref = {float(v): float(u) for u, v in pts[-3:]}  # φac → Ω, for predictions
         new = {}  # φac → (Ω or None, clear)
+        why = {}  # φac → why it is not resolved
 
         def predict(lv):
             vs = sorted(ref)
@@ -511,9 +511,18 @@ def trace_tongue(
 
         def attempt(lv, u=None):
             """Solve at φac = lv (or take the root u found there); True if clear."""
+            raised = []
+
+            def f(w):
+                try:
+                    return g(w, lv)
+                except (*failures, ValueError):
+                    raised.append(True)
+                    raise
+
             if u is None:
                 u = root_near(
-                    lambda w: g(w, lv),
+                    f,
                     predict(lv),
                     1e-3 * scale[0],
                     -side,
@@ -523,31 +532,40 @@ def trace_tongue(
                 )
             ok = u is not None and clear()
             new[lv] = (u, ok)
+            if not ok:
+                why[lv] = (
+                    "the pair of multipliers is ambiguous (mixed with another mode's)"
+                    if u is not None
+                    else "g could not be evaluated"
+                    if raised
+                    else "g has no sign change near the prediction"
+                )
             if u is not None:
                 ref[lv] = u
             return ok
 
         if heading < 0:
-            beyond = lambda v: v > max(floor, sv - FILL_DEPTH * top)  # noqa: E731
+            beyond = lambda v: v > floor  # noqa: E731
         else:
-            beyond = lambda v: v < min(top, sv + FILL_DEPTH * top)  # noqa: E731
+            beyond = lambda v: v < top  # noqa: E731
         resume, upper = None, (sv if flags[-1] else None)  # upper: the last unresolved
-        lv = sv + heading * dv
+        lv, misses = sv + heading * dv, 0
         while beyond(lv):
             if attempt(lv):
                 resume = lv
                 break
+            misses += 1
+            if misses == 3 and heading < 0 and lv > 0.2 * top:
+                # the predictions may be off: look for the interior at this level
+                try:
+                    r2 = interior(lv)
+                    u = root(side, r2.x, lv, r2.fun) if r2.fun < 0 else None
+                    if u is not None and attempt(lv, u):
+                        resume = lv
+                        break
+                except (*failures, ValueError):
+                    pass
             upper, lv = lv, lv + heading * dv
-        last = lv - heading * dv
-        if resume is None and heading < 0 and last != sv:
-            # the predictions may have missed: look for the interior at the last level
-            try:
-                r2 = interior(last)
-                u = root(side, r2.x, last, r2.fun) if r2.fun < 0 else None
-                if u is not None and attempt(last, u):
-                    resume = last
-            except (*failures, ValueError):
-                pass
         if resume is not None and upper is not None:
             # narrow the unresolved stretch from the resolved side
             lower = resume
@@ -586,12 +604,9 @@ def trace_tongue(
         text = f"{name} boundary stalled at φac = {sv:.4g}"
         if solved:
             text += "; solved at fixed φac = " + ", ".join(f"{v:.4g}" for v in solved)
-        if unresolved:
-            text += (
-                "; no clear boundary at φac = "
-                + ", ".join(f"{v:.4g}" for v in unresolved)
-                + " (the pair of multipliers is mixed with another mode's, or g has no "
-                "sign change near the prediction)"
+        for reason in dict.fromkeys(why[v] for v in unresolved):
+            text += f"; {reason} at φac = " + ", ".join(
+                f"{v:.4g}" for v in unresolved if why[v] == reason
             )
         text += f"; traced on from φac = {resume:.4g}" if resume is not None else "; not resumed"
         notes.append(text)
