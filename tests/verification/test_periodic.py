@@ -283,8 +283,10 @@ def test_backbone_against_free_vibration(mem):
     wn = b.natural_frequency
     pm = PeriodMap(mem, P, DC, omega_min=0.8 * wn)
     dt = 2 * np.pi / b.omega[0] / pm.steps
-    # small amplitude: the linear frequency, shifted by velocity Verlet's (ω dt)²/24
-    assert abs(b.omega[0] / wn - 1) < 1.5 * (wn * dt) ** 2 / 24
+    # zero amplitude (extrapolated from the first two, at modal amplitudes 0.1 and 0.2, with
+    # ω = ω0 + k a²): the linear frequency, shifted by velocity Verlet's (ω dt)²/24
+    w0 = (4 * b.omega[0] - b.omega[1]) / 3
+    assert abs(w0 / wn - 1) < 1.5 * (wn * dt) ** 2 / 24
     # the largest orbit, released and left to vibrate freely for 40 periods: its dominant
     # frequency is the backbone's (the FFT peak fit resolves ~1e-4 of 2π/duration)
     from demembrane.analyses.response import Loads, integrate
