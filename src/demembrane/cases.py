@@ -181,7 +181,6 @@ class Case:
             self.density,
         )
 
-    @property
     def breakdown_normalised(self) -> float | None:
         """The breakdown field in units of √(μ/ε), or None when the case gives none."""
         if self.breakdown_field is None:
@@ -473,7 +472,7 @@ def state_flags(state, case: Case | None = None) -> list[str]:
     case's breakdown field, and the state's branch note when it carries one (e.g. the
     upper branch reached after a snap-through).  Every command that reports states
     flags them with this one function, in every output format."""
-    out = list(state.flags(None if case is None else case.breakdown_normalised))
+    out = list(state.flags(None if case is None else case.breakdown_normalised()))
     for attr in ("branch_note", "note"):
         note = getattr(state, attr, None)
         if isinstance(note, str) and note and note not in out:

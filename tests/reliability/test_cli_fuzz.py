@@ -121,7 +121,7 @@ def _paths(tmp):
     utf16.write_bytes("volume [ml],pressure [Pa]\n10,50\n".encode("utf-16"))
     data = tmp / "data.csv"
     data.write_text("volume [ml],pressure [Pa]\n10,50\n20,60\n30,65\n")
-    missing = "/nonexistent-dir"
+    missing = tmp / "missing-dir"  # never created: --plot and --case must refuse it
     return {  # option -> (plausible, hostile)
         "--case": (
             ["vhb4905", "vhb4910"],
@@ -129,7 +129,7 @@ def _paths(tmp):
         ),
         "--out": (
             [str(tmp / "r.json"), str(tmp / "r.csv"), str(tmp / "r.nc")],
-            [str(tmp / "r.txt"), f"{missing}/r.json", "/dev/null", str(tmp)],
+            [str(tmp / "r.txt"), "/dev/null/r.json", "/dev/null", str(tmp)],
         ),
         "--plot": ([str(tmp / "p.png")], [f"{missing}/p.png", str(tmp / "p.txt")]),
         "data": (

@@ -133,12 +133,13 @@ def test_fit_csv_header_with_a_bom_is_read(tmp_path, bom):
 
 
 @pytest.mark.parametrize(
-    "plot", ["/nonexistent-dir/p.png", "/nonexistent-dir/sub/p.pdf", "{tmp}/missing/p.svg"]
+    "plot", ["{tmp}/missing/p.png", "{tmp}/missing/sub/p.pdf", "/dev/null/p.svg"]
 )
 def test_plot_into_a_missing_folder_is_refused_up_front(tmp_path, plot):
     plot = plot.format(tmp=tmp_path)
     data = _csv(tmp_path, b"volume [ml],pressure [Pa]\n10,50\n20,60\n30,65\n")
-    one_line_exit_2(["fit", data, "--case", "vhb4910", "--plot", plot], "does not exist")
+    one_line_exit_2(["fit", data, "--case", "vhb4910", "--plot", plot], "--plot")
+    assert not (tmp_path / "missing").exists()
 
 
 @pytest.mark.parametrize("command", [["reproduce", "--quick"], ["analyze", "vhb4905", "--quick"]])

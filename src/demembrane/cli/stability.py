@@ -301,7 +301,7 @@ def tune(
         electrode_mass=m0.electrode_mass,
         elements=m0.elements,
         order=m0.order,
-        breakdown_field=None if case is None else case.breakdown_normalised,
+        breakdown_field=None if case is None else case.breakdown_normalised(),
     )
     points = [p.to_dict() for p in res.points]
     if case is not None:
