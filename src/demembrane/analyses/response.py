@@ -585,9 +585,7 @@ def integrate(
 def _check_admissible(m: Membrane, x, phi: float, where: str):
     """Raise the membrane's InadmissibleStateError (naming the material limit) if the state
     x at voltage φ lies outside the material's domain."""
-    check = getattr(m, "check_admissible", None)
-    if check is not None:
-        check(x, phi, where)
+    m.check_admissible(x, phi, where)
 
 
 def _kernel_material(m: Membrane):
