@@ -352,7 +352,7 @@ def check_run_size(nsteps: int, n_samples: int, n_dof: int, memory_limit: float,
     if nsteps > MAX_STEPS:
         raise InputError(
             f"{what} needs {nsteps:.3g} time steps, more than the {MAX_STEPS:.0e} allowed: "
-            "shorten duration, or raise cfl"
+            "shorten duration, or raise cfl or lower steps_per_period (whichever sets the step)"
         )
     need = run_bytes(nsteps, n_samples, n_dof)
     if need > memory_limit:
@@ -360,7 +360,8 @@ def check_run_size(nsteps: int, n_samples: int, n_dof: int, memory_limit: float,
         raise InputError(
             f"{what} needs {nsteps:.3g} time steps and about {_gib(need)} for its recorded "
             f"histories, over memory_limit = {_gib(memory_limit)}: shorten duration, raise "
-            f"cfl, {fewer}or raise memory_limit"
+            f"cfl or lower steps_per_period (whichever sets the step), {fewer}or raise "
+            "memory_limit"
         )
 
 
