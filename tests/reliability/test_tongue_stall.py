@@ -128,6 +128,59 @@ def test_the_bad_band_is_noted_and_flagged(banded):
         assert any("stalled" in n and "solved at fixed" in n for n in t.notes), t.notes
 
 
+A0 = 0.05  # the threshold of the damped synthetic tongue
+
+
+class DampedBanded:
+    """A damped tongue: g = (Ω − TIP)²/W² − (a² − A0²), negative inside, lifting off the
+    axis at a = A0; the left trace goes round its bottom and up the right side.  A band
+    on one side fails or is ambiguous as in `BandedTongue`."""
+
+    def __init__(self, band, side, how):
+        self.band, self.side, self.how = band, side, how
+        self.evaluations, self.clear = 0, True
+
+    @staticmethod
+    def exact(om, a):
+        return (om - TIP) ** 2 / W**2 - (a * a - A0 * A0)
+
+    def __call__(self, om, a):
+        self.evaluations += 1
+        bad = self.band[0] < a < self.band[1] and self.side * (om - TIP) > 0
+        self.clear = not (bad and self.how == "mixed")
+        if bad and self.how == "fails":
+            raise NumericalError("no orbit here")
+        return self.exact(om, a) + (0.3 * (a * a - A0 * A0) if bad else 0.0)
+
+
+@pytest.mark.parametrize(
+    "band, side, how",
+    [(b, s, h) for b in [(0.08, 0.11), (0.12, 0.15)] for s in (-1, 1) for h in ("fails", "mixed")],
+)
+def test_damped_tongue_past_a_stall_on_either_side(band, side, how):
+    # on the right side the stall comes on the way up, after the bottom: the levels past
+    # it are solved upwards and the trace goes on upwards
+    g = DampedBanded(band, side, how)
+    t = trace_tongue(g, TIP, 1.0, 3.0, TOP, k=1, min_width=0.0, width=0.3, damped=True)
+    assert "left boundary: top" in t.notes  # one closed curve round the bottom
+    # the threshold is the vertex of the parabola through the three lowest traced points,
+    # here of a hyperbolic bottom (a = √(A0² + (Ω − TIP)²)) sampled at the trace's step:
+    # 1% (0.4% seen), the tolerance of the verification test of the damped tongue
+    assert abs(t.threshold - A0) < 1e-2 * A0
+    for (om, a), unsure in zip(t.boundary, t.uncertain):
+        if not unsure and a < TOP:  # (the top corners: where a step crosses φac_max)
+            # on the boundary: the corrector's 1e-7 (scaled) and Brent's 1e-9·tip, as a
+            # residual of g (|∇g| ≈ 2·0.2 here)
+            assert abs(DampedBanded.exact(om, a)) < 1e-6, (om, a)
+    runs = t.uncertain_ranges()
+    assert len(runs) == 1
+    lo, hi = runs[0]
+    # the band is covered, and no more than a trace step and a fill step beyond it
+    margin = 0.08 * TOP + FILL_STEP * TOP
+    assert lo <= band[0] + 0.25 * FILL_STEP * TOP and hi >= band[1] - 0.25 * FILL_STEP * TOP
+    assert band[0] - margin < lo and hi < band[1] + margin
+
+
 @pytest.mark.parametrize("k, zeta", [(1, 0.0), (2, 0.0), (1, 0.01)])
 def test_mathieu_tongues_have_nothing_uncertain(k, zeta):
     # no mixing, no stall: nothing may be flagged (a clean boundary stays clean)

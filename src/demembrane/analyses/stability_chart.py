@@ -1,10 +1,11 @@
 """Maps of parametric resonance: the Arnold tongues of the (Ω, φac) plane.
 
-Φ² = Φdc² + 2ΦdcΦac sin Ωt + … modulates the stiffness of the membrane, so the harmonic
-response (period T_e, `periodic`) loses stability in tongues that grow from the tips
-Ω_e ≈ 2ω_n/k (Ω_e the excitation frequency: Ω, or 2Ω when Φdc = 0): through a multiplier
-−1 (period doubling, a response at kΩ_e/2 grows) for odd k, through +1 for even k.  The
-principal tongue k = 1 is the subharmonic resonance of the paper's Fig. 11d.
+Φ = Φdc + Φac sin Ωt (eq 24), so Φ² = Φdc² + 2ΦdcΦac sin Ωt + … (eq 25) modulates the
+stiffness of the membrane, so the harmonic response (period T_e, `periodic`) loses
+stability in tongues that grow from the tips Ω_e ≈ 2ω_n/k (Ω_e the excitation frequency:
+Ω, or 2Ω when Φdc = 0): through a multiplier −1 (period doubling, a response at kΩ_e/2
+grows) for odd k, through +1 for even k.  The principal tongue k = 1 is the subharmonic
+resonance of the paper's Fig. 11d.
 
 Each tongue is traced by continuation of its boundary (`solvers.curve.trace_curve`), not by
 sampling a grid.  On the boundary g(Ω, φac) = (μ1 ∓ 1)(μ2 ∓ 1) = 0, where μ1, μ2 are the two
@@ -15,6 +16,15 @@ shooting from the previous point.  A trace starts inside the tongue: at a level 
 minimum of g over Ω near the tip is found, the boundary points on either side of it are
 bracketed, and each is continued up to φac_max and down to the tip (no damping: the tongue
 reaches φac = 0) or round the bottom of the tongue (damping: a threshold φac).
+
+Where another mode's multipliers meet the pair (a Krein collision: here the boundary of a
+tongue crosses a thin tongue of another mode, e.g. the k = 3 tongue of mode 4 on the left
+boundary of mode 1's principal tongue in the paper's case), their eigenvectors mix: the
+pair, hence g, is not defined, and the trace stalls.  Past a stall the boundary is solved
+at fixed φac (a bracket search in Ω and Brent's method) and the trace goes on from the
+first clear solution; the levels and points where the pair is ambiguous or no root is
+found are flagged `Tongue.uncertain` (dotted in the figure, a variable of the dataset,
+notes), never drawn as a computed boundary.
 
 Even-k tongues of the static state coincide, for a forced membrane, with its harmonic and
 superharmonic resonances, where the harmonic orbit itself folds; they are shown by the
@@ -344,10 +354,10 @@ def trace_tongue(
     three misses, once, from the interior found at that level) until one is clear, the
     stretch between the last unresolved level and the first clear solution is bisected
     twice, the solved stretch refined to `CHORD_TOL`, and the trace goes on from the first
-    solution.  g may carry an attribute `clear`
-    (False where its last value was ambiguous, `MembraneFloquetTest.clear`): a point
-    found there, a level with no root, and a chord joining traces that did not meet are
-    flagged in `Tongue.uncertain`.  Returns a `Tongue`.
+    solution.  g may carry an attribute `clear` (False where its last value was ambiguous:
+    `MembraneFloquetTest.clear`).  A point found where g is not clear, a level where no
+    clear root is found (placed on the chord between its neighbours) and a chord joining
+    traces that did not meet are flagged in `Tongue.uncertain`.  Returns a `Tongue`.
     """
     t0 = time.perf_counter()
     kind = "period doubling" if k % 2 else "fold"
