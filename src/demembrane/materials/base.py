@@ -191,6 +191,43 @@ class Material:
                 self._violation(a, b, float(phi), ok, where), material=self.name, where=where
             )
 
+    def limit_ratio(self, l1, l2) -> float:
+        """max over the points of `limit.value`/`limit.bound`: 1 at the edge of the domain.
+
+        0 for a material without a `limit`; non-finite points are ignored.
+        """
+        if self.limit is None:
+            return 0.0
+        with np.errstate(all="ignore"):
+            v = np.asarray(self.limit.value(np.asarray(l1, float), np.asarray(l2, float)))
+        v = v[np.isfinite(v)]
+        return float(v.max() / self.limit.bound) if v.size else 0.0
+
+    def limit_stall_error(
+        self, l1, l2, where: str, tolerance: float = 1e-2
+    ) -> InadmissibleStateError | None:
+        """The error for a solver that stalls at the edge of the domain, or None if not there.
+
+        When the last state reached has `limit_ratio` ≥ 1 − `tolerance`, the load
+        cannot be carried further inside the domain (e.g. the truncated
+        Arruda–Boyce series stays finite at the locking stretch); the message
+        names the limit and `where` (e.g. ``"load fraction 0.59 of P = 2"``).
+        """
+        ratio = self.limit_ratio(l1, l2)
+        if self.limit is None or ratio < 1.0 - tolerance:
+            return None
+        lim = self.limit
+        ends = [lim.meaning] if lim.meaning else []
+        if np.isfinite(lim.equibiaxial):
+            ends.append(f"an equibiaxial stretch of {lim.equibiaxial:.4g}")
+        return InadmissibleStateError(
+            f"{self.name}: {lim.quantity} reaches {ratio:.4g} of {lim.parameter} = {lim.bound:g} "
+            f"at {where}, and the load cannot be carried further inside the material's domain"
+            + (f" ({', '.join(ends)})" if ends else ""),
+            material=self.name,
+            where=where,
+        )
+
     def _violation(self, a, b, phi, ok, where) -> str:
         """The one-line message for the worst inadmissible point."""
         bad = ~ok

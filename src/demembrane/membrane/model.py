@@ -210,6 +210,17 @@ class Membrane:
         if not g.valid:
             self.material.check_admissible(g.l1, g.l2, phi, where=where)
 
+    def limit_stall_error(self, x: np.ndarray, where: str, tolerance: float = 1e-2):
+        """`Material.limit_stall_error` at the Gauss points of state `x` (or None).
+
+        For a solver that stalls: if `x`, the last state reached, lies within
+        `tolerance` (relative) of the material's limit (the Gent lock, the
+        Arruda–Boyce locking stretch), the `InadmissibleStateError` to raise
+        instead of a numerical failure; None otherwise.
+        """
+        g = self.gauss_state(np.asarray(x, dtype=float), 0.0)
+        return self.material.limit_stall_error(g.l1, g.l2, where, tolerance)
+
     # -- sizes -------------------------------------------------------------------
     @property
     def n_dof(self) -> int:
