@@ -327,7 +327,7 @@ def test_chart_computes_each_tongue_once(monkeypatch, orders):
     m = dynamic_membrane(3.0, elements=3, order=4)
     ch = stability_chart(m, P, DC, (4.0, 5.0), 0.05, modes=4, orders=orders)
     keys = [(j[4], j[5]) for j in counted.jobs]
-    assert len(keys) == len(set(keys)) == len(ch.tongues)
+    assert len(keys) == len(set(keys)) == len(ch.tongues) == len(set(orders))
     assert {k for _, k in keys} <= set(orders)
 
 
@@ -338,11 +338,13 @@ def test_cli_orders_listed_twice_make_one_tongue_each(monkeypatch, orders):
     counted = _Counted()
     monkeypatch.setattr(parallel, "map_points", counted)
     args = ["stability-chart", "--omega", "4:5", "--modes", "4", "--orders", orders]
-    r = CliRunner().invoke(main, args + ["--elements", "3", "--order", "4", "--json"])
+    args += ["--pressure", "0.1", "--voltage", "0.1", "--elements", "3", "--order", "4"]
+    r = CliRunner().invoke(main, args + ["--json"])
     assert r.exit_code == 0, r.output
     d = json.loads(r.stdout)
     keys = [(t["mode"], t["k"]) for t in d["tongues"]]
-    assert len(keys) == len(set(keys)) == len(counted.jobs)
+    # tips in 4…5 on this mesh: 2ω1 = 4.79 (k = 1) and 2ω4/3 = 4.68 (k = 3)
+    assert len(keys) == len(set(keys)) == len(counted.jobs) == len(set(orders.split(",")))
 
 
 @pytest.mark.parametrize(
@@ -378,3 +380,47 @@ def test_library_refuses_bad_modes_and_orders(kw, name):
     m = dynamic_membrane(3.0, elements=3, order=4)
     with pytest.raises(InputError, match=name):
         stability_chart(m, P, DC, (4.0, 5.0), 0.05, **kw)
+
+
+class _Flagged(_Counted):
+    """As `_Counted`, but each tongue has a boundary with one uncertain stretch."""
+
+    def __call__(self, fn, jobs, **kw):
+        self.jobs += list(jobs)
+        out = []
+        for j in jobs:
+            tip, top = j[6], j[9]
+            b = np.array([[tip, 0.0], [0.9 * tip, top], [1.1 * tip, top], [1.05 * tip, 0.5 * top]])
+            out.append(
+                Tongue(j[4], j[5], tip, "period doubling", b, 0.0, ["stub"], uncertain=[0, 0, 0, 1])
+            )
+        return out
+
+
+@pytest.mark.parametrize("case", [False, True])
+def test_cli_reports_the_uncertain_stretch_in_text_and_json(monkeypatch, case):
+    import demembrane.parallel as parallel
+
+    monkeypatch.setattr(parallel, "map_points", _Flagged())
+    args = ["stability-chart", "--modes", "1", "--orders", "1", "--elements", "3", "--order", "4"]
+    args += (
+        ["--case", "vhb4905", "--frequency", "40:80", "--ac", "0:1"]
+        if case
+        else ["--omega", "3:6", "--pressure", "0.1", "--voltage", "0.1"]
+    )
+    r = CliRunner().invoke(main, args)
+    assert r.exit_code == 0, r.output
+    assert "boundary not resolved (uncertain) at φac" in r.stdout
+    r = CliRunner().invoke(main, args + ["--json"])
+    t = json.loads(r.stdout)["tongues"][0]
+    assert t["uncertain"] == [False, False, False, True]
+    # the segments next to the flagged point span φac from half the top to the top and
+    # back down to the tip
+    assert len(t["uncertain_ac_ranges"]) == 1
+    lo, hi = t["uncertain_ac_ranges"][0]
+    top = json.loads(r.stdout)["ac_max"]
+    assert lo == 0.0 and hi == pytest.approx(top)
+    if case:
+        kv = t["uncertain_ac_ranges_kv"][0]
+        # the kV range is the normalised one converted: it ends at --ac's 1 kV
+        assert kv[0] == 0.0 and kv[1] == pytest.approx(1.0)
