@@ -355,6 +355,12 @@ def test_cli_orders_listed_twice_make_one_tongue_each(monkeypatch, orders):
         (["--orders", "2"], "--orders"),
         (["--orders", "1,-1"], "--orders"),
         (["--orders", "1,,3"], "--orders"),
+        (["--omega", "5:4"], "--omega"),
+        (["--omega", "nan:5"], "--omega"),
+        (["--omega", "4:1e400"], "--omega"),
+        (["--ac", "0:-1"], "--ac"),
+        (["--ac", "0:nan"], "--ac"),
+        (["--case", "vhb4905", "--frequency", "80:20"], "--frequency"),
     ],
 )
 def test_cli_refuses_bad_modes_and_orders_in_one_line(args, needle):
@@ -374,12 +380,18 @@ def test_cli_refuses_bad_modes_and_orders_in_one_line(args, needle):
         ({"modes": 0}, "modes"),
         ({"modes": True}, "modes"),
         ({"modes": 2.5}, "modes"),
+        ({"omega_range": (np.nan, 5.0)}, "omega_range start"),
+        ({"omega_range": (4.0,)}, "omega_range"),
+        ({"omega_range": (5.0, 4.0)}, "omega_range"),
+        ({"ac_max": 0.0}, "ac_max"),
+        ({"ac_max": np.inf}, "ac_max"),
     ],
 )
 def test_library_refuses_bad_modes_and_orders(kw, name):
     m = dynamic_membrane(3.0, elements=3, order=4)
+    args = {"omega_range": (4.0, 5.0), "ac_max": 0.05, **kw}
     with pytest.raises(InputError, match=name):
-        stability_chart(m, P, DC, (4.0, 5.0), 0.05, **kw)
+        stability_chart(m, P, DC, **args)
 
 
 class _Flagged(_Counted):

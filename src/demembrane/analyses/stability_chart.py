@@ -902,9 +902,10 @@ def stability_chart(
     from ..parallel import map_points
 
     try:
-        lo, hi = (check_finite("omega_range", w) for w in omega_range)
+        lo, hi = omega_range
     except (TypeError, ValueError):
         raise InputError(f"omega_range must be (start, stop), got {omega_range!r}") from None
+    lo, hi = check_finite("omega_range start", lo), check_finite("omega_range stop", hi)
     ac_max = check_finite("ac_max", ac_max)
     if not 0 < lo < hi:
         raise InputError(f"omega_range must satisfy 0 < start < stop, got {lo:g}:{hi:g}")

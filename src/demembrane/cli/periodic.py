@@ -424,6 +424,8 @@ def stability_chart(
     continuation of its boundary, not by sampling a grid.  Inside the principal tongue
     (k = 1) a subharmonic response grows (the paper's Fig. 11d).
     """
+    import math
+
     from ..analyses.stability_chart import stability_chart as run
 
     check_out(out_path)
@@ -431,10 +433,17 @@ def stability_chart(
     if case is not None and frequency_text is None:
         raise click.UsageError("with --case give --frequency LO:HI in Hz")
     text = frequency_text if case is not None else omega_text
-    lo, hi = _range("--frequency" if case is not None else "--omega", text, 2)
+    flag = "--frequency" if case is not None else "--omega"
+    lo, hi = _range(flag, text, 2)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise click.BadParameter(
+            f"must be finite with 0 < start < stop, got {text!r}", param_hint=flag
+        )
     a0, a1 = _range("--ac", ac_text, 2)
     if a0 != 0:
         raise click.BadParameter(f"must start at 0, got {ac_text!r}", param_hint="--ac")
+    if not (math.isfinite(a1) and a1 > 0):
+        raise click.BadParameter(f"must end above 0 (finite), got {ac_text!r}", param_hint="--ac")
     try:
         ks = tuple(int(k) for k in orders.split(","))
     except ValueError:
