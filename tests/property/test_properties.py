@@ -41,6 +41,8 @@ def test_material_invariants(mat, l1, l2, phi):
     st.integers(0, 2**31 - 1),
 )
 def test_residual_is_gradient_and_tangent_is_hessian(mat, lam, P, phi, seed):
+    if not mat.admissible(lam, lam):
+        return  # a prestretch beyond the material's limit is refused (test_admissibility.py)
     m = dm.Membrane(lam, mat, elements=2, order=3)
     rng = np.random.default_rng(seed)
     x = m.cap_state(rng.uniform(0.0, 0.5)) + 1e-2 * rng.standard_normal(m.n_dof)
