@@ -142,18 +142,15 @@ class Material:
             text += " and " + self.limit.describe()
         return text + ", with a finite real energy"
 
-    def admissible_points(self, l1, l2, hat: np.ndarray) -> np.ndarray:
-        """Admissibility of points whose `evaluate_raw` output `hat` (n × 6) is known.
+    def admissible_points(self, hat: np.ndarray) -> np.ndarray:
+        """Admissibility of the points whose `evaluate_raw` output is `hat` (n × 6).
 
-        The test of `admissible` without evaluating the energy again.
+        The test of `admissible` without evaluating the energy again: the
+        kernels mark every point outside the domain (λ ≤ 0 or not finite,
+        beyond the `limit`, a non-finite result) with Ŵ = inf and NaN
+        derivatives, so a point is admissible when its row of `hat` is finite.
         """
-        a = np.asarray(l1, dtype=float).ravel()
-        b = np.asarray(l2, dtype=float).ravel()
-        ok = np.isfinite(a) & np.isfinite(b) & (a > 0) & (b > 0)
-        if self.limit is not None:
-            with np.errstate(invalid="ignore"):
-                ok &= self.limit.value(a, b) < self.limit.bound
-        return ok & np.all(np.isfinite(hat), axis=1)
+        return np.isfinite(hat).all(axis=1)
 
     def admissible(self, l1, l2, phi: float = 0.0) -> np.ndarray:
         """True where (λ1, λ2; φ) lies inside the material's admissible `domain`.
@@ -163,7 +160,7 @@ class Material:
         a, b = np.broadcast_arrays(np.asarray(l1, float), np.asarray(l2, float))
         with np.errstate(all="ignore"):
             hat = self.evaluate_raw(a, b, phi)
-        return self.admissible_points(a, b, hat).reshape(a.shape)
+        return self.admissible_points(hat).reshape(a.shape)
 
     def check_admissible(self, l1, l2, phi: float = 0.0, where: str = "the state") -> None:
         """Raise `InadmissibleStateError` if any point lies outside the `domain`.
@@ -185,7 +182,7 @@ class Material:
         a, b = a.ravel(), b.ravel()
         with np.errstate(all="ignore"):
             hat = self.evaluate_raw(a, b, phi)
-        ok = self.admissible_points(a, b, hat)
+        ok = self.admissible_points(hat)
         if not np.all(ok):
             raise InadmissibleStateError(
                 self._violation(a, b, float(phi), ok, where), material=self.name, where=where
@@ -244,7 +241,7 @@ class Material:
         if lim is not None:
             with np.errstate(invalid="ignore"):
                 v = lim.value(a, b)
-            over = bad & ~(v < lim.bound)
+            over = bad & ~(v < lim.bound * (1 - 1e-12))  # the kernel's test, to round-off
             if np.any(over):
                 k = int(np.flatnonzero(over)[np.argmax(v[over])])
                 ends = [lim.meaning] if lim.meaning else []

@@ -270,9 +270,8 @@ class Membrane:
         m = self.mesh
         r, z = self.fields(x)
         rq, a, b, l1, l2 = kernels.gauss_state(r, z, m.Rq, m.Nq, m.dNq, m.order)
-        with np.errstate(all="ignore"):
-            hat = self.material.evaluate_raw(l1, l2, phi)
-        ok = self.material.admissible_points(l1, l2, hat)
+        hat = self.material.evaluate_raw(l1, l2, phi)
+        ok = self.material.admissible_points(hat)
         return GaussState(rq, a, b, l1, l2, hat, ok)
 
     def energy(self, x: np.ndarray, pressure: float, phi: float) -> float:
