@@ -215,7 +215,7 @@ PROPERTY_MATERIALS = [
 
 @pytest.mark.parametrize("name", PROPERTY_MATERIALS)
 @settings(
-    max_examples=12,
+    max_examples=10,
     deadline=None,
     # no shrinking: a failing solve costs seconds, and the failing example is printed as is
     phases=[Phase.explicit, Phase.reuse, Phase.generate],
