@@ -257,3 +257,26 @@ def test_stall_at_the_limit_is_named(material, prestretch, pressure):
     assert m.limit_stall_error(m.cap_state(0.01), "the start") is None
     nh = dm.Membrane(prestretch, dm.neo_hookean(), elements=4, order=4)
     assert nh.limit_stall_error(eq.x, "x") is None
+
+
+@pytest.mark.parametrize(
+    "args, phrase",
+    [
+        (["equilibrium", "--material", "gent:jm=3", "--json"], "I1 − 3 = 15.0123 exceeds jm = 3"),
+        (["modes", "--material", "arruda-boyce:stretch_limit=1.5"], "exceeds stretch_limit = 1.5"),
+        (["critical", "--material", "gent:jm=2", "--prestretch", "2"], "exceeds jm = 2"),
+        (["equilibrium", "--elements", "1", "--order", "1"], "elements·order"),
+        (["critical", "--prestretch", "1e300"], "prestretch must be in [1, 1000]"),
+        (["equilibrium", "--material", "gent:jm=nan"], "finite"),
+    ],
+)
+def test_cli_refuses_in_one_line(args, phrase):
+    """The examples of issue 13: exit status 2, one line naming the limit, no output."""
+    from click.testing import CliRunner
+
+    from demembrane.cli import main
+
+    r = CliRunner().invoke(main, args)
+    assert r.exit_code == 2
+    assert phrase in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert r.stdout == ""
