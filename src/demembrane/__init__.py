@@ -6,7 +6,13 @@ prestretched membrane on a rigid ring, inflated by pressure and voltage
 """
 
 from .analyses import Equilibrium, Modes, natural_modes, solve_equilibrium
-from .errors import DemembraneError, InputError, NoEquilibriumError, NumericalError
+from .errors import (
+    DemembraneError,
+    InadmissibleStateError,
+    InputError,
+    NoEquilibriumError,
+    NumericalError,
+)
 from .materials import (
     Material,
     arruda_boyce,
@@ -22,6 +28,7 @@ __version__ = "0.1.0"
 __all__ = [
     "DemembraneError",
     "Equilibrium",
+    "InadmissibleStateError",
     "InputError",
     "Material",
     "Membrane",

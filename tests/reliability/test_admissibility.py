@@ -13,7 +13,12 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 import demembrane as dm
-from demembrane.errors import InadmissibleStateError, InputError, NoEquilibriumError
+from demembrane.errors import (
+    InadmissibleStateError,
+    InputError,
+    NoEquilibriumError,
+    NumericalError,
+)
 from demembrane.materials import kernels
 from demembrane.materials.base import first_invariant
 
@@ -280,3 +285,14 @@ def test_cli_refuses_in_one_line(args, phrase):
     assert r.exit_code == 2
     assert phrase in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert r.stdout == ""
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_state_is_a_numerical_failure(bad):
+    m = dm.Membrane(2.0, elements=2, order=2)
+    x = m.flat_state()
+    x[1] = bad
+    with pytest.raises(NumericalError, match="the orbit has non-finite"):
+        m.check_admissible(x, 0.0, where="the orbit")
+    with pytest.raises(InputError, match="entries"):
+        m.check_admissible(x[:-1], 0.0)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InadmissibleStateError, InputError, check_finite
+from ..errors import InputError, NumericalError, check_finite
 from ..materials import Material, neo_hookean
 from . import kernels
 from .mesh import Mesh
@@ -149,7 +149,6 @@ class Membrane:
         object.__setattr__(self, "elements", elements)
         object.__setattr__(self, "order", order)
         mesh = Mesh(elements, order, quadrature)
-        object.__setattr__(self, "quadrature", mesh.quadrature)
         nn = mesh.n_nodes
         dof_r = np.full(nn, -1, np.int64)
         dof_z = np.full(nn, -1, np.int64)
@@ -196,16 +195,13 @@ class Membrane:
         `Material.admissible` (λ > 0, below the material's limit such as the
         Gent lock I1 − 3 < Jm, finite Ŵ and derivatives).  The message names
         the material, the limit and `where`; the error is an `InputError`.
+        A state with NaN or infinite coordinates raises `NumericalError`.
         """
         x = np.asarray(x, dtype=float)
         if x.shape != (self.n_dof,):
             raise InputError(f"state vector must have {self.n_dof} entries, got shape {x.shape}")
         if not np.all(np.isfinite(x)):
-            raise InadmissibleStateError(
-                f"{self.material.name}: {where} has non-finite coordinates (NaN or inf)",
-                material=self.material.name,
-                where=where,
-            )
+            raise NumericalError(f"{where} has non-finite coordinates (NaN or inf)")
         g = self.gauss_state(x, phi)
         if not g.valid:
             self.material.check_admissible(g.l1, g.l2, phi, where=where)
