@@ -462,6 +462,7 @@ def _continue_to_load(m: Membrane, x0, s0, P, phi, stretch_limit, count):
         )
     reached = {"pressure": s0 * P, "voltage": s0 * phi, "fraction": s0}
     if not folds:
+        _refuse_stall(m, last.x if last is not None else x0, P, phi, reached, locked)
         raise NumericalError(
             f"could not follow the loading path to pressure={P:g}, voltage={phi:g} at "
             f"prestretch={m.prestretch:g}: stepping and continuation stalled at load "
@@ -496,6 +497,33 @@ def _continue_to_load(m: Membrane, x0, s0, P, phi, stretch_limit, count):
         critical_pressure=crit_p,
         critical_voltage=crit_v,
     )
+
+
+def _refuse_stall(m: Membrane, x, P, phi, reached, locked) -> None:
+    """Raise the input error behind a stall of the loading path, if there is one.
+
+    A path that stalls without passing a limit point either ran into the
+    material's limit (the Gent lock, Arruda–Boyce locking: `InadmissibleStateError`
+    naming it) or, for a material that does not stiffen, lies beyond the critical
+    state at this voltage (`NoEquilibriumError`, checked against an independent
+    critical-state solve).  Returns when neither holds (a genuine numerical stall).
+    """
+    err = m.limit_stall_error(x, "the loading path (load stepping and continuation stall there)")
+    if err is not None:
+        raise err
+    if np.isfinite(locked):
+        return  # a stiffening material may hold the load further on: no verdict here
+    text, crit_p, crit_v = _explain(m, P, phi)
+    if crit_v is not None or (crit_p is not None and P > crit_p):
+        raise NoEquilibriumError(
+            f"no stable equilibrium at pressure={P:g}, voltage={phi:g} for "
+            f"prestretch={m.prestretch:g}: the load is beyond the critical state" + text,
+            reached=reached,
+            pressure=P,
+            voltage=phi,
+            critical_pressure=crit_p,
+            critical_voltage=crit_v,
+        )
 
 
 def _fold_load(fun, resid, dfun, u, a, b) -> float:

@@ -218,7 +218,8 @@ class Material:
         if np.isfinite(lim.equibiaxial):
             ends.append(f"an equibiaxial stretch of {lim.equibiaxial:.4g}")
         return InadmissibleStateError(
-            f"{self.name}: {lim.quantity} reaches {ratio:.4g} of {lim.parameter} = {lim.bound:g} "
+            f"{self.name}: {lim.quantity} reaches {100 * ratio:.2f}% of {lim.parameter} = "
+            f"{lim.bound:g} "
             f"at {where}, and the load cannot be carried further inside the material's domain"
             + (f" ({', '.join(ends)})" if ends else ""),
             material=self.name,
