@@ -221,9 +221,19 @@ def test_debug_as_an_option_value_asks_for_no_traceback(args):
     assert "Traceback" not in err
 
 
-def test_debug_before_the_command_still_shows_the_traceback():
-    with pytest.raises(InputError):
-        main(["--debug", "modes", "--prestretch", "0.5"])
+@pytest.mark.parametrize(
+    "args, code",
+    [
+        (["modes", "--prestretch", "0.5"], 2),  # an input error stays exit 2 with --debug
+        (["modes", "--elements", "0", "--order", "0"], 2),
+        (["modes", "--no-such-option"], 2),  # a usage error too
+    ],
+)
+def test_debug_before_the_command_shows_the_traceback_with_the_same_status(args, code, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--debug", *args])
+    assert exc.value.code == code
+    assert "Traceback" in capsys.readouterr().err
 
 
 # -- mesh and membrane arguments: refused, never replaced by defaults ----------------------

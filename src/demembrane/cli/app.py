@@ -34,7 +34,7 @@ class _Group(click.Group):
             sys.exit(0)
         except click.UsageError as exc:
             if debug:
-                raise
+                _traceback_exit(2)
             message = exc.format_message()
             low = message.lower()
             if "--debug" in args and "no such option" in low and "--debug" in low:
@@ -44,15 +44,23 @@ class _Group(click.Group):
             fail("aborted", 130)
         except DemembraneError as exc:
             if debug:
-                raise
+                _traceback_exit(exc.exit_code)
             fail(str(exc), exc.exit_code)
         except KeyboardInterrupt:
             fail("interrupted", 130)
         except Exception as exc:  # an unexpected failure is still one line
             if debug:
-                raise
+                _traceback_exit(1)
             fail(f"internal error: {type(exc).__name__}: {exc} (rerun with --debug)", 1)
         sys.exit(rv if isinstance(rv, int) else 0)
+
+
+def _traceback_exit(code: int):
+    """With --debug: the full traceback on stderr, and the same exit status as without."""
+    import traceback
+
+    traceback.print_exc()
+    sys.exit(code)
 
 
 def _global_debug(args) -> bool:
