@@ -35,10 +35,12 @@ from __future__ import annotations
 
 import difflib
 import os
+import re
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
 import tomllib
 
 from .errors import InputError
@@ -112,6 +114,20 @@ def _did_you_mean(word, options):
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
+#: an integer literal: not part of a name, a decimal or an exponent (1e-300, 2.5E+3)
+_INT_LITERAL = re.compile(r"(?<![\w.])(?<![eE][+-])(\d+)(?![\w.])")
+
+
+def _float_literals(text: str) -> str:
+    """`text` with its integer literals written as floats ("10**10**10" -> "10.0**10.0**10.0").
+
+    pint evaluates powers of integers exactly: "10**10**10 Pa" would compute a number of ten
+    billion digits (a hang) and "2**99999999" one that no float holds.  In floats the same
+    text overflows at once, which is refused as an unreadable quantity.
+    """
+    return _INT_LITERAL.sub(r"\1.0", text)
+
+
 def _quantity(key: str, value, dim: str, unit: str) -> float:
     """The value of `key` in `unit`, checked against dimension `dim`."""
     ureg = _ureg()
@@ -120,7 +136,11 @@ def _quantity(key: str, value, dim: str, unit: str) -> float:
     if isinstance(value, bool):
         raise InputError(f"{key} must be a number or a quantity string, got {value!r}")
     try:
-        q = ureg.Quantity(value) if isinstance(value, str) else ureg.Quantity(float(value))
+        q = (
+            ureg.Quantity(_float_literals(value))
+            if isinstance(value, str)
+            else ureg.Quantity(float(value))
+        )
     except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
         raise InputError(f"{key}: cannot read {value!r} as a quantity ({exc})") from None
     except Exception as exc:  # pint's parser raises assorted errors on junk
@@ -394,6 +414,7 @@ def _build(name: str, v: dict, source: dict) -> Case:
         band = (_positive("operation.band_low", v["band_low"]), v["band_high"])
         if band[1] <= band[0]:
             raise InputError("operation.band_high must exceed operation.band_low")
+    _check_scales(name, A, H, mu, er, rho)
     return Case(
         name,
         A,
@@ -416,6 +437,28 @@ def _build(name: str, v: dict, source: dict) -> Case:
         _viscoelastic(v, model),
         source,
     )
+
+
+def _check_scales(name, A, H, mu, er, rho) -> None:
+    """Refuse a case whose reference scales (pressure, voltage, field, time) are not finite
+    and positive in floating point: the normalised loads and every SI result would be
+    inf, 0 or NaN (e.g. shear_modulus = "1e300 Pa" overflows √(μ/ε))."""
+    s = Scales(A, H, mu, er * EPSILON_0, rho)
+    with np.errstate(all="ignore"):
+        scales = {
+            "pressure μH/A": s.pressure,
+            "voltage H√(μ/ε)": s.voltage,
+            "field √(μ/ε)": s.field,
+            "time A√(ρ/μ)": s.time,
+            "volume A³": s.volume,
+        }
+    for what, value in scales.items():
+        if not (np.isfinite(value) and value > 0):
+            raise InputError(
+                f"case {name!r}: the reference {what} = {value:g} is not a finite positive "
+                "number; the case's radius, thickness, shear_modulus, relative_permittivity "
+                "and density are out of the range floating point can hold"
+            )
 
 
 def _damping(v):

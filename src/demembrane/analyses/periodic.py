@@ -56,6 +56,9 @@ UNIT_TOL = 1e-6
 #: The most time steps per orbit of a period map (each step also carries the 2n tangent
 #: vectors: about 1e6 steps is already minutes of CPU).
 MAX_ORBIT_STEPS = 10**6
+#: The most time steps of the settling run before a shooting (guess="integrate"): the
+#: bound on one forced run (`response.MAX_STEPS`).
+SETTLE_MAX_STEPS = 10**9
 
 
 def excitation_period(omega: float, dc: float) -> float:
@@ -521,7 +524,13 @@ def _settled_state(pm, omega, ac, settle_periods):
     itself, iterated (the same discrete dynamics and step)."""
     if not (isinstance(settle_periods, (int, np.integer)) and settle_periods >= 1):
         raise InputError(f"settle_periods must be an integer ≥ 1, got {settle_periods!r}")
+    maps = max(1, settle_periods // pm.periods)
+    if maps * pm.steps > SETTLE_MAX_STEPS:  # sized before it runs, as every other run
+        raise InputError(
+            f"settle_periods = {settle_periods} needs {maps * pm.steps:.3g} time steps, more "
+            f"than the {SETTLE_MAX_STEPS:.0e} allowed: lower settle_periods"
+        )
     y = pm.static_state()
-    for _ in range(max(1, settle_periods // pm.periods)):
+    for _ in range(maps):
         y = pm(y, omega, ac, tangent=False, strict=True)[0]
     return y

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import DemembraneError
+from ..errors import DemembraneError, InputError
 from ..materials import Material, neo_hookean
 from ..membrane import DEFAULT_ELEMENTS, DEFAULT_ORDER, Membrane
 from .display import SummaryHTML
@@ -125,6 +125,8 @@ def tune(
     true field above `breakdown_field` (normalised, units √(μ/ε)) when given.
     """
     material = material or neo_hookean()
+    if not (isinstance(count, (int, np.integer)) and not isinstance(count, bool) and count >= 1):
+        raise InputError(f"count must be an integer ≥ 1, got {count!r}")
     t0 = time.perf_counter()
     points = []
     for lam in prestretches:
@@ -136,6 +138,11 @@ def tune(
                 for P, f in itertools.product(pressures, voltages)
             ]
             continue
+        if count >= mem.n_dof:  # the mesh, not the point: an input error for the whole grid
+            raise InputError(
+                f"count must be an integer from 1 to {mem.n_dof - 1} (the modes of this mesh), "
+                f"got {count!r}"
+            )
         guess = None
         for P, phi in itertools.product(pressures, voltages):
             try:

@@ -389,6 +389,11 @@ def gent(jm: float) -> Material:
     return _builtin("gent", kernels.GENT, {"jm": jm}, [jm], limit)
 
 
+#: The largest Arruda–Boyce locking stretch accepted: its series terms N^(1−i) are then
+#: below 1e-12 of the neo-Hookean one (and N^i would overflow for λm ≳ 1e38).
+AB_MAX_STRETCH_LIMIT = 1e6
+
+
 def arruda_boyce(stretch_limit: float) -> Material:
     """Arruda–Boyce eight-chain elastomer (five-term series), ideal dielectric.
 
@@ -407,9 +412,11 @@ def arruda_boyce(stretch_limit: float) -> Material:
         Chain locking stretch λm (dimensionless, > 1).
     """
     lm = _parameter("arruda-boyce", "stretch_limit", stretch_limit)
-    if not lm > 1:
+    if not 1 < lm <= AB_MAX_STRETCH_LIMIT:
         raise InputError(
-            f"arruda-boyce stretch_limit must be a finite number > 1, got {stretch_limit!r}"
+            f"arruda-boyce stretch_limit must be a finite number in (1, "
+            f"{AB_MAX_STRETCH_LIMIT:g}], got {stretch_limit!r} (beyond it the series is "
+            "neo-Hookean to rounding: use neo-hookean)"
         )
     n = lm**2
     factor = sum(2 * (i + 1) * c * 3.0**i / n**i for i, c in enumerate(kernels.AB_C))

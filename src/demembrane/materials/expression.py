@@ -168,7 +168,7 @@ import numba as nb
 import numpy as np
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def hat_points(params, l1v, l2v, phi, out):
 {unpack}    for k in range(l1v.size):
         l1 = l1v[k]
@@ -186,7 +186,7 @@ def hat_points(params, l1v, l2v, phi, out):
                 break
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def displacement(params, l1v, l2v, phi, out):
 {unpack}    for k in range(l1v.size):
         l1 = l1v[k]
@@ -482,6 +482,13 @@ def _function_depth(tree: ast.AST) -> int:
 
 
 # -- code generation ------------------------------------------------------------------------
+def _float_powers(code: str) -> str:
+    """Negative integer exponents written as floats: numba raises ZeroDivisionError for
+    0.0**(-3) under any error model, while 0.0**(-3.0) gives inf (the state is then marked
+    outside the domain, as every other non-finite value is)."""
+    return re.sub(r"\*\*\(-(\d+)\)", r"**(-\1.0)", code)
+
+
 def _generate(expr_text: str, names: list[str]):
     import sympy as sp
     from sympy.printing.pycode import PythonCodePrinter
@@ -518,8 +525,8 @@ def _generate(expr_text: str, names: list[str]):
                 f"its derivatives are too large to compile ({ops} operations, "
                 f"at most {MAX_OPERATIONS})",
             )
-        lines = [f"{s} = {printer.doprint(e)}" for s, e in subs]
-        lines += [target(j, printer.doprint(e)) for j, e in enumerate(reduced)]
+        lines = [f"{s} = {_float_powers(printer.doprint(e))}" for s, e in subs]
+        lines += [target(j, _float_powers(printer.doprint(e))) for j, e in enumerate(reduced)]
         return lines
 
     canonical = " ".join(str(W.subs(dict(zip(psyms, map(sp.Symbol, names))))).split())
