@@ -18,7 +18,7 @@ FORMATS = (".nc", ".csv", ".json")
 
 
 def jsonable(obj):
-    """A JSON-ready copy: arrays to lists, non-finite floats to None."""
+    """A JSON-ready copy: arrays to lists, non-finite floats to None, −0.0 to 0.0."""
     if isinstance(obj, dict):
         return {k: jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -26,7 +26,7 @@ def jsonable(obj):
     if isinstance(obj, np.ndarray):
         return jsonable(obj.tolist())
     if isinstance(obj, (np.floating, float)):
-        return float(obj) if np.isfinite(obj) else None
+        return float(obj) + 0.0 if np.isfinite(obj) else None  # + 0.0: no "-0.0" printed
     if isinstance(obj, np.integer):
         return int(obj)
     if isinstance(obj, np.bool_):
@@ -235,6 +235,8 @@ def write_result(path, dataset=None, record: dict | None = None):
         _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
     else:
         df = _table(ds)
+        floats = df.select_dtypes("float").columns
+        df[floats] = df[floats] + 0.0  # no "-0.0" in the table
         _atomic_write(path, lambda tmp: df.to_csv(tmp, index=bool(ds.sizes)))
 
 
