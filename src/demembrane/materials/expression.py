@@ -606,18 +606,52 @@ def material_from_expression(expression: str, params: dict):
 
     mat = Material("expression", {n: values[n] for n in names}, evaluate_into, displacement_fn)
     object.__setattr__(mat, "expression", expression)
-    _check_reference_state(mat, expression)
     _check_symmetric(mat, expression)
+    _check_reference_state(mat, expression)
     return mat
 
 
+#: Accepted range of the small-strain shear modulus of a formula, in units of μ.  The
+#: formula is W/μ, so a correct one has modulus 1; a factor of 1000 either way is taken
+#: as a formula written in other units (its results would not be in units of μ).
+MODULUS_RANGE = (1e-3, 1e3)
+
+
 def _check_reference_state(mat, expression: str) -> None:
-    """Ŵ and its derivatives must be finite and real at the unloaded state λ1 = λ2 = 1, φ = 0."""
-    if not np.all(np.isfinite(mat.evaluate_raw(np.ones(1), np.ones(1), 0.0))):
+    """The unloaded state λ1 = λ2 = 1, φ = 0 must be a stable, stress-free reference.
+
+    Ŵ and its derivatives finite and real there; nominal stresses zero (to 1e-8 of
+    the moduli); and the in-plane moduli positive definite with a small-strain shear
+    modulus μ_f = (c11 + c12)/6 in `MODULUS_RANGE` (for every isotropic incompressible
+    material c11 = 4μ and c12 = 2μ there: the neo-Hookean W/μ gives exactly 1).
+    """
+    out = mat.evaluate_raw(np.ones(1), np.ones(1), 0.0)[0]
+    if not np.all(np.isfinite(out)):
         raise _reject(
             expression,
             "the energy or its derivatives are not finite and real at the unloaded state "
             "l1 = l2 = 1, phi = 0",
+        )
+    _, s1, s2, c11, c12, c22 = out
+    mu = (c11 + c12) / 6.0
+    if not (c11 > abs(c12) and c22 > abs(c12) and mu > 0):
+        raise _reject(
+            expression,
+            f"its small-strain moduli at l1 = l2 = 1 are not positive definite (c11 = {c11:.6g}, "
+            f"c12 = {c12:.6g}): the unloaded membrane would have no stiffness",
+        )
+    if max(abs(s1), abs(s2)) > 1e-8 * max(c11, 1.0):
+        raise _reject(
+            expression,
+            f"the unloaded state l1 = l2 = 1 is not stress-free (s1 = {s1:.6g}): W must have "
+            "zero slope there (e.g. write I1 - 3, not I1 + l1)",
+        )
+    lo, hi = MODULUS_RANGE
+    if not lo <= mu <= hi:
+        raise _reject(
+            expression,
+            f"its small-strain shear modulus is {mu:.6g} in units of mu, outside [{lo:g}, {hi:g}]: "
+            "the formula is W/mu (modulus 1), e.g. (I1 - 3)/2 for neo-Hookean",
         )
 
 
