@@ -466,9 +466,12 @@ def _damping(v):
         return None
     from .analyses.dissipation import Damping
 
+    mode = v.get("damping.mode", 1)  # its upper bound is the modes of the dynamics mesh
+    if not (mode == int(mode) and mode >= 1):
+        raise InputError(f"damping.mode must be an integer ≥ 1, got {mode:g}")
     d = {
         "ratio": v.get("damping.ratio", 0.0),
-        "mode": int(v.get("damping.mode", 1)),
+        "mode": int(mode),
         "kind": v.get("damping.kind", "stiffness"),
     }
     Damping(**d)  # validates, naming the accepted ranges

@@ -64,6 +64,20 @@ BYTES_PER_STEP = 176
 #: the CPU time, checked before the run.
 MAX_STEPS = 10**9
 
+#: The shortest measured part of a forced run (after `settle`), in excitation periods T_e
+#: (the period of Φ², `excitation_period`): max − min over less than one cycle of the
+#: forcing is not an amplitude, so a shorter run is refused (InputError).
+MIN_MEASURED_PERIODS = 1
+
+#: The measured part of a run must span this many periods of the response's lowest
+#: frequency ω_low (the subharmonic Ω_exc/2 or the first natural frequency ω1, whichever is
+#: lower) for the dominant frequency to be resolved; a shorter run is flagged (its amplitude
+#: stands, its dominant frequency and class do not).  The Hann window's main lobe spans ±2
+#: bins of 2π/T: with 4 periods of ω_low a bin is ω_low/4 wide, so peaks at ω_low and 2ω_low
+#: (the subharmonic and the harmonic of one excitation) lie 4 bins apart, outside each
+#: other's main lobe.
+SPECTRUM_PERIODS = 4
+
 HARMONIC = "harmonic"
 SUPERHARMONIC = "superharmonic"
 SUBHARMONIC = "subharmonic"
@@ -346,23 +360,66 @@ def run_bytes(nsteps: int, n_samples: int, n_dof: int) -> float:
     return float(BYTES_PER_STEP) * (nsteps + 1) + 16.0 * n_samples * n_dof
 
 
-def check_run_size(nsteps: int, n_samples: int, n_dof: int, memory_limit: float, what: str):
+#: The kinds of the quantities a `quantity_error` names, and their units in a case.
+TIME, FREQUENCY = "time", "frequency"
+
+
+def quantity_error(template: str, **values) -> InputError:
+    """An InputError whose message names normalised quantities that a caller working in
+    physical units can restate.
+
+    `template` is a ``str.format`` template with one field per entry of `values`:
+    ``name=(kind, value)``, kind `TIME` (units A√(ρ/μ)) or `FREQUENCY` (an angular
+    frequency, units √(μ/ρ)/A).  The message shows the normalised values; the error keeps
+    ``template`` and ``values`` as attributes, so that the CLI restates them in seconds and
+    hertz for a case.
+    """
+    exc = InputError(template.format(**{k: f"{v:.6g}" for k, (_, v) in values.items()}))
+    exc.template, exc.values = template, dict(values)
+    return exc
+
+
+def check_run_size(
+    nsteps: int, n_samples: int, n_dof: int, memory_limit: float, what: str, **values
+):
     """Refuse a run of more than `MAX_STEPS` steps, or one whose recorded histories would
-    take more than `memory_limit` bytes, naming the parameters to change."""
+    take more than `memory_limit` bytes, naming the parameters to change.  `what` describes
+    the run: a `quantity_error` template with the fields in `values`."""
     if nsteps > MAX_STEPS:
-        raise InputError(
+        raise quantity_error(
             f"{what} needs {nsteps:.3g} time steps, more than the {MAX_STEPS:.0e} allowed: "
-            "shorten duration, or raise cfl or lower steps_per_period (whichever sets the step)"
+            "shorten duration, or raise cfl or lower steps_per_period (whichever sets the step)",
+            **values,
         )
     need = run_bytes(nsteps, n_samples, n_dof)
     if need > memory_limit:
         fewer = "sample fewer states (sample_every), " if 32 * n_samples * n_dof > need else ""
-        raise InputError(
+        raise quantity_error(
             f"{what} needs {nsteps:.3g} time steps and about {_gib(need)} for its recorded "
             f"histories, over memory_limit = {_gib(memory_limit)}: shorten duration, raise "
             f"cfl or lower steps_per_period (whichever sets the step), {fewer}or raise "
-            "memory_limit"
+            "memory_limit",
+            **values,
         )
+
+
+def _check_step_options(cfl, steps_per_period, memory_limit, sample_every=None):
+    """(cfl, memory_limit) checked, with steps_per_period and sample_every (InputError)."""
+    cfl = check_cfl(cfl)
+    memory_limit = check_memory_limit(memory_limit)
+    if not (
+        isinstance(steps_per_period, (int, np.integer))
+        and not isinstance(steps_per_period, bool)
+        and steps_per_period >= 40
+    ):
+        raise InputError(f"steps_per_period must be an integer ≥ 40, got {steps_per_period!r}")
+    if sample_every is not None and not (
+        isinstance(sample_every, (int, np.integer))
+        and not isinstance(sample_every, bool)
+        and sample_every >= 1
+    ):
+        raise InputError(f"sample_every must be an integer ≥ 1, got {sample_every!r}")
+    return cfl, memory_limit
 
 
 def integrate(
@@ -402,20 +459,7 @@ def integrate(
     T = check_finite("duration", duration)
     if T <= 0:
         raise InputError(f"duration must be > 0, got {T:g}")
-    cfl = check_cfl(cfl)
-    memory_limit = check_memory_limit(memory_limit)
-    if not (
-        isinstance(steps_per_period, (int, np.integer))
-        and not isinstance(steps_per_period, bool)
-        and steps_per_period >= 40
-    ):
-        raise InputError(f"steps_per_period must be an integer ≥ 40, got {steps_per_period!r}")
-    if sample_every is not None and not (
-        isinstance(sample_every, (int, np.integer))
-        and not isinstance(sample_every, bool)
-        and sample_every >= 1
-    ):
-        raise InputError(f"sample_every must be an integer ≥ 1, got {sample_every!r}")
+    cfl, memory_limit = _check_step_options(cfl, steps_per_period, memory_limit, sample_every)
     if m.material.name not in ("neo-hookean", "gent", "arruda-boyce", "mooney-rivlin"):
         raise InputError(
             f"time integration supports the built-in materials; {m.material.name!r} is not one"
@@ -452,9 +496,12 @@ def integrate(
                 f"dt must be in (0, {dt_stable / cfl:.4g}) (the stability limit 2/ω_max of "
                 f"velocity Verlet here), got {dt:g}"
             )
-    nsteps = int(min(np.ceil(T / dt), 4 * MAX_STEPS))
-    n_samples = nsteps // (sample_every or max(1, nsteps // 1000)) + 1
-    check_run_size(nsteps, n_samples, m.n_dof, memory_limit, f"a run of duration {T:g}")
+    steps = float(np.ceil(T / dt))  # (as a float: the count of an absurd run is not an int)
+    n_samples = steps // (sample_every or max(1, steps // 1000)) + 1
+    check_run_size(
+        steps, n_samples, m.n_dof, memory_limit, "a run of duration {duration}", duration=(TIME, T)
+    )
+    nsteps = int(steps)
     dt = T / nsteps
     t = np.arange(nsteps + 1) * dt
     P = np.ascontiguousarray(np.broadcast_to(loads.pressure(t), t.shape), dtype=float)
@@ -706,7 +753,9 @@ def analyse(
     `omega` is the frequency Ω of the AC voltage; the class and phase are relative to
     `excitation` (default Ω), the frequency of the actual forcing.  Everything is measured
     on t ≥ `settle` (the transient discarded).  The flags (`Trajectory.flags`) cover the
-    whole run, with breakdown checked if `breakdown_field` (normalised) is given.
+    whole run, with breakdown checked if `breakdown_field` (normalised) is given; and where
+    the measured part spans fewer than `SPECTRUM_PERIODS` periods of the response's lowest
+    frequency (`spectrum_flag`), a flag says that the dominant frequency is not resolved.
     """
     sel = traj.t >= settle
     t, z, s = traj.t[sel], traj.apex_height[sel], traj.apex_stretch[sel]
@@ -733,25 +782,95 @@ def analyse(
         float(np.hypot(a, b)),
         dissipated,
         float(settle),
-        tuple(traj.flags(breakdown_field)),
+        tuple(traj.flags(breakdown_field)) + spectrum_flag(traj, exc, float(t[-1] - t[0])),
     )
 
 
-def auto_settle(duration: float, damping=None, viscoelastic=None, omega1: float | None = None):
+def first_natural_frequency(traj: Trajectory) -> float:
+    """ω1 of the membrane about the initial state of `traj` (under the loads at t = 0)."""
+    m = traj.membrane
+    P0 = float(np.asarray(traj.loads.pressure(np.array([0.0])))[0])
+    phi0 = abs(float(np.asarray(traj.loads.voltage(np.array([0.0])))[0]))
+    _, K = m.residual_and_tangent(traj.samples[0], P0, phi0)
+    w2 = eigh(
+        banded.to_dense(K, m.bandwidth),
+        banded.to_dense(m.mass(), m.bandwidth),
+        eigvals_only=True,
+        subset_by_index=[0, 0],
+    )[0]
+    return float(np.sqrt(abs(w2)))
+
+
+def spectrum_flag(traj: Trajectory, excitation: float, measured: float) -> tuple:
+    """A flag (one message, or none) when the `measured` time spans fewer than
+    `SPECTRUM_PERIODS` periods of the response's lowest frequency: the subharmonic
+    `excitation`/2, or ω1 (`first_natural_frequency`) if lower."""
+    low = min(0.5 * excitation, first_natural_frequency(traj))
+    if not low > 0:
+        low = 0.5 * excitation
+    periods = measured * low / (2 * np.pi)
+    if periods >= SPECTRUM_PERIODS:
+        return ()
+    return (
+        f"dominant frequency not resolved: the measured run spans {periods:.3g} periods of "
+        f"the response's lowest frequency (the subharmonic or mode 1), fewer than "
+        f"{SPECTRUM_PERIODS}; the amplitude stands, the dominant frequency and the response "
+        "class do not: lengthen the run",
+    )
+
+
+def check_measured_time(duration: float, settle: float, excitation: float, what="duration"):
+    """Refuse a run whose measured part (`duration` − `settle`) is shorter than
+    `MIN_MEASURED_PERIODS` excitation periods 2π/`excitation`, naming `what` (the duration,
+    or the settle time when that is what leaves too little) and the bound."""
+    te = 2 * np.pi / excitation
+    need = MIN_MEASURED_PERIODS * te
+    if duration - settle >= need * (1 - 1e-12):  # (rounding of a duration given as k·T_e)
+        return
+    n = MIN_MEASURED_PERIODS
+    span = f"{n} excitation period{'s' if n > 1 else ''}"
+    if settle > 0:
+        raise quantity_error(
+            "duration − settle must be at least "
+            f"{span} (2π/Ω_exc = {{te}}) for an amplitude, got duration {{duration}} with "
+            "settle {settle}: lengthen duration or shorten settle",
+            te=(TIME, te),
+            duration=(TIME, duration),
+            settle=(TIME, settle),
+        )
+    raise quantity_error(
+        f"duration must be at least {{need}} ({span} 2π/Ω_exc) for an amplitude, got {{duration}}",
+        need=(TIME, need),
+        duration=(TIME, duration),
+    )
+
+
+def auto_settle(
+    duration: float,
+    damping=None,
+    viscoelastic=None,
+    omega1: float | None = None,
+    coefficients: tuple | None = None,
+    keep: float = 0.0,
+):
     """Time to discard before measuring a steady state: five decay times of mode 1
-    (1/(ζω1)) under damping, five of the shortest branch time under viscoelasticity
-    (the longer branches act quasi-statically), at most half the run; 0 without either."""
+    (1/(ζ1ω1)) under damping, five of the shortest branch time under viscoelasticity
+    (the longer branches act quasi-statically), at most half the run and at most
+    `duration` − `keep` (the measured time a run needs); 0 without either.  ζ1 is read from
+    `coefficients` (α, β of C = αM + βK₀, as `integrate` used them) when given, else it is
+    the damping's ratio (exact when that is given at mode 1, or for the Rayleigh kind)."""
     waits = []
     if damping is not None and damping.ratio > 0 and omega1:
-        z1 = (
-            float(damping.ratio_at([omega1] * 2)[0])
-            if damping.kind != "rayleigh"
-            else damping.ratio
-        )
-        waits.append(5.0 / (max(z1, 1e-12) * omega1))
+        z1 = damping.ratio  # exact for mode 1 and for the Rayleigh kind
+        if coefficients is not None:
+            a, b = coefficients
+            z1 = a / (2 * omega1) + b * omega1 / 2
+        waits.append(5.0 / (max(float(z1), 1e-12) * omega1))
     if viscoelastic is not None:
         waits.append(5.0 * min(viscoelastic.times))
-    return min(0.5 * duration, max(waits)) if waits else 0.0
+    if not waits:
+        return 0.0
+    return max(0.0, min(0.5 * duration, duration - keep, max(waits)))
 
 
 def dynamic_membrane(
@@ -794,6 +913,13 @@ def respond(
     undamped model, as in the paper).  The result's flags name the physical limits reached
     during the motion: loss of tension, and with `breakdown_field` (the true field at
     breakdown, normalised by √(μ/ε)) a field above it.
+
+    The measured part of the run (duration − settle) must span at least
+    `MIN_MEASURED_PERIODS` excitation periods 2π/Ω_exc, or the run is refused before it
+    starts (InputError naming duration and the minimum); the automatic settle time leaves
+    that much.  Where it spans fewer than `SPECTRUM_PERIODS` periods of the response's
+    lowest frequency (the subharmonic Ω_exc/2, or mode 1 if lower), the amplitude stands but
+    the dominant frequency does not: the result carries a flag that says so.
     """
     pressure = check_finite("pressure", pressure)
     voltage = check_finite("voltage", voltage)
@@ -818,6 +944,13 @@ def respond(
             )
     loads = Loads.sinusoidal(pressure, voltage, ac, omega)
     excitation = 2.0 * omega if voltage == 0.0 else omega
+    _check_step_options(  # the run's own options first, then whether it is long enough
+        kw.get("cfl", 0.5),
+        kw.get("steps_per_period", STEPS_PER_PERIOD),
+        kw.get("memory_limit", DEFAULT_MEMORY_LIMIT),
+        kw.get("sample_every"),
+    )
+    check_measured_time(duration, settle or 0.0, excitation)
     traj = integrate(membrane, loads, duration, **kw)
     if settle is None:
         w1 = None
@@ -825,5 +958,13 @@ def respond(
             from .modes import natural_modes
 
             w1 = float(natural_modes(solve_equilibrium(membrane, pressure, voltage), 1).omega[0])
-        settle = auto_settle(duration, kw.get("damping"), kw.get("viscoelastic"), w1)
+        st = traj.stats
+        settle = auto_settle(
+            duration,
+            kw.get("damping"),
+            kw.get("viscoelastic"),
+            w1,
+            (st["alpha"], st["beta"]) if "alpha" in st else None,
+            keep=MIN_MEASURED_PERIODS * 2 * np.pi / excitation,
+        )
     return analyse(traj, omega, excitation, settle, breakdown_field)

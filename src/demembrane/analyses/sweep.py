@@ -24,6 +24,7 @@ from .response import (
     STEPS_PER_PERIOD,
     _gib,
     check_cfl,
+    check_measured_time,
     check_memory_limit,
     dynamic_membrane,
     respond,
@@ -230,7 +231,10 @@ def sweep(
     point is also flagged where the membrane loses tension during the motion.
     `damping` ({ratio, mode, kind}) and `viscoelastic` ({equilibrium_factor, moduli,
     times}, normalised) add dissipation; `settle` is the time discarded before measuring
-    (default: chosen from the dissipation, see `response.auto_settle`).  A point that fails
+    (default: chosen from the dissipation, see `response.auto_settle`).  Every point's
+    measured part (duration − settle) must span `response.MIN_MEASURED_PERIODS` excitation
+    periods (checked at the lowest Ω, before any point runs); a point too short to resolve
+    its dominant frequency is flagged (`response.spectrum_flag`).  A point that fails
     (e.g. the motion leaves the admissible states) keeps its reason in `Sweep.errors`;
     if every point fails, NumericalError is raised with the first reason.
     """
@@ -274,6 +278,8 @@ def sweep(
         raise InputError("omegas must be one or more finite values > 0") from None
     if omegas.ndim != 1 or omegas.size == 0 or np.any(~np.isfinite(omegas)) or np.any(omegas <= 0):
         raise InputError("omegas must be one or more finite values > 0")
+    # the longest excitation period (the lowest Ω) must fit the measured part of every point
+    check_measured_time(duration, settle or 0.0, (1.0 if voltage else 2.0) * float(omegas.min()))
     m = dynamic_membrane(prestretch, material_by_name(material), electrode_mass, elements, order)
     eq = solve_equilibrium(m, pressure, voltage)  # fail fast, before spawning workers
     if damping:

@@ -120,13 +120,55 @@ FLAG_NAMES = {
 }
 
 
+#: With --case: the library parameters set by the case's keys (SI units), and the options
+#: that stay (--settle is in seconds there).
+CASE_NAMES = {
+    "duration": "loads.duration",
+    "omega": "loads.frequency",
+    "ac": "loads.ac_voltage",
+    "settle": "--settle",
+}
+
+#: With --case and the case's [damping] (no --damping-ratio): its keys.
+CASE_DAMPING_NAMES = {"damping mode": "damping.mode", "damping ratio": "damping.ratio"}
+
+
+def case_names(case, names=None, case_damping=False) -> dict:
+    """The names a library message is restated with: `names` (default `FLAG_NAMES`), with a
+    case its keys (`CASE_NAMES`, and `CASE_DAMPING_NAMES` when its [damping] is used)."""
+    out = dict(FLAG_NAMES if names is None else names)
+    if case is not None:
+        out |= {k: v for k, v in CASE_NAMES.items() if k not in (names or {})}
+        if case_damping:
+            out |= CASE_DAMPING_NAMES
+    return out
+
+
+def _in_units(kind, value, case) -> str:
+    """A normalised quantity of a `response.quantity_error`, in the case's units."""
+    from ..analyses.response import FREQUENCY, TIME
+
+    if kind == TIME:
+        return f"{value * case.scales.time:.6g} s"
+    if kind == FREQUENCY:
+        return f"{float(case.scales.to_hz(value)):.6g} Hz"
+    return f"{value:.6g}"
+
+
 @contextlib.contextmanager
-def option_names(names=None):
-    """Re-raise an InputError of the library with its parameter names as the CLI's options."""
+def option_names(names=None, case=None):
+    """Re-raise an InputError of the library with its parameter names as the CLI's options
+    (`names`, default `FLAG_NAMES`); with a `case`, the quantities a
+    `response.quantity_error` names are restated in seconds and hertz."""
     try:
         yield
     except InputError as exc:
         msg = str(exc)
+        values = getattr(exc, "values", None)
+        if case is not None and values:
+            msg = exc.template.format(
+                **{k: _in_units(kind, v, case) for k, (kind, v) in values.items()}
+            )
         for name, flag in (names or FLAG_NAMES).items():
             msg = re.sub(rf"(?<![\w\-.]){re.escape(name)}(?![\w\-])", flag, msg)
         exc.args = (msg,)
@@ -325,9 +367,11 @@ def respond(
         raise click.UsageError("give --omega (or a case with loads.frequency)")
     if not (omega > 0 and omega != float("inf")):
         raise click.BadParameter(f"must be finite and > 0, got {omega:g}", param_hint="--omega")
-    dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
+    names = case_names(case, case_damping=damping_ratio is None)
+    with option_names(names, case):
+        dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
     _settle_within(dis[2], duration, case)
-    with option_names():
+    with option_names(names, case):
         mem = dynamic_membrane(
             prestretch, material_by_name(material), electrode_mass, elements, order
         )
@@ -470,21 +514,22 @@ def sweep(
     spp = _steps_per_period(steps_per_period)
     if workers is not None and workers < 1:
         raise click.BadParameter(f"must be ≥ 1, got {workers}", param_hint="--workers")
-    names = dict(FLAG_NAMES)
+    names = case_names(case, case_damping=damping_ratio is None)
     if case is not None:
         if frequency_range is None:
             raise click.UsageError("with --case give the AC frequencies with --frequency (Hz)")
         omegas = case.scales.to_omega_from_hz(np.array(parse_values("frequency", frequency_range)))
-        names["omegas"] = "--frequency"
+        names["omegas"] = names["omega"] = "--frequency"
     else:
         if frequency_range is not None:
             raise click.UsageError("--frequency (Hz) needs --case; without it use --omega")
         if omega is None:
             raise click.UsageError("give --omega start:stop:count")
         omegas = parse_values("omega", omega)
-    dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
+    with option_names(names, case):
+        dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
     _settle_within(dis[2], duration, case)
-    with option_names(names):
+    with option_names(names, case):
         s = run(
             prestretch,
             pressure,
