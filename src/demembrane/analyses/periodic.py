@@ -37,11 +37,13 @@ from ..solvers import banded
 from .display import SummaryHTML
 from .equilibrium import solve_equilibrium
 from .response import (
+    FREQUENCY,
     STEPS_PER_PERIOD,
     _check_admissible,
     _kernel_material,
     check_cfl,
     motion_flags,
+    quantity_error,
     stable_time_step,
     time_step,
 )
@@ -56,6 +58,15 @@ UNIT_TOL = 1e-6
 #: The most time steps per orbit of a period map (each step also carries the 2n tangent
 #: vectors: about 1e6 steps is already minutes of CPU).
 MAX_ORBIT_STEPS = 10**6
+#: The highest Ω a period map takes, as a multiple of the mesh's highest natural frequency
+#: ω_max.  The mesh represents no mode above ω_max: far above it every modal response falls
+#: as (ω_n/Ω)², the step is set by the forcing alone, and the orbit reflects the truncation
+#: of the mesh rather than the membrane.  At 100·ω_max the modal responses are ≤ 1e-4 of
+#: their static values; beyond about 1e8·ω_max they fall below rounding and the orbit is the
+#: static state itself (amplitude 0 after 0 Newton steps), a degenerate result.  Above the
+#: bound Ω is refused.
+OMEGA_MAX_FACTOR = 100.0
+
 #: The most time steps of the settling run before a shooting (guess="integrate"): the
 #: bound on one forced run (`response.MAX_STEPS`).
 SETTLE_MAX_STEPS = 10**9
@@ -123,6 +134,7 @@ class PeriodMap:
         self.static = solve_equilibrium(m, pressure, dc)
         xs = self.static.x
         dt_stable, self.omega_max = stable_time_step(m, xs, pressure, dc, cfl)
+        self.check_omega(omega_min)
         # a whole number of steps per excitation period, so the map of one period is part of it
         Te = excitation_period(omega_min, self.dc)
         dt = time_step(dt_stable, omega_min, steps_per_period)
@@ -154,6 +166,24 @@ class PeriodMap:
         else:
             self._C = np.zeros_like(self._M)
         self._kicks = {}  # dt -> (B1, B2)
+
+    @property
+    def omega_limit(self) -> float:
+        """The highest Ω this map takes: `OMEGA_MAX_FACTOR` · ω_max of the mesh."""
+        return OMEGA_MAX_FACTOR * self.omega_max
+
+    def check_omega(self, omega: float):
+        """Refuse Ω above `omega_limit` (InputError naming omega and the range)."""
+        if not omega <= self.omega_limit:
+            raise quantity_error(
+                "omega must be in (0, {limit}] ("
+                f"{OMEGA_MAX_FACTOR:g} × the highest natural frequency of the mesh, "
+                "{wmax}), got {omega}: far above the mesh's spectrum the orbit reflects "
+                "its truncation, not the membrane",
+                limit=(FREQUENCY, self.omega_limit),
+                wmax=(FREQUENCY, self.omega_max),
+                omega=(FREQUENCY, float(omega)),
+            )
 
     @property
     def conservative(self) -> bool:
@@ -194,6 +224,7 @@ class PeriodMap:
         inadmissible raises NumericalError (so that Newton's line search can back off), or
         with `strict` the membrane's InadmissibleStateError if it left the material's domain.
         """
+        self.check_omega(omega)
         n = self.n
         x = np.array(y[:n], float)
         v = np.array(y[n:], float)
@@ -448,8 +479,15 @@ def shoot_or_ramp(pm, omega, ac, guess=None, tol=1e-10, ramp=8):
         return shoot(pm, omega, ac, guess, tol)
     except NumericalError:
         y, it = pm.static_state(), 0
-        for a in np.linspace(0.0, ac, ramp + 1)[1:]:
-            y, mon, k, res = shoot(pm, omega, a, y, tol)
+        for j, a in enumerate(np.linspace(0.0, ac, ramp + 1)[1:], 1):
+            try:
+                y, mon, k, res = shoot(pm, omega, a, y, tol)
+            except NumericalError as exc:  # named with the φac asked for, not the step's
+                raise NumericalError(
+                    f"no periodic orbit found at Ω={omega:g}, φac={ac:g}: neither shooting "
+                    f"from the static state nor the continuation in φac from 0 converged (it "
+                    f"failed at step {j} of {ramp}, φac={a:.4g}: {exc})"
+                ) from None
             it += k
         return y, mon, it, res
 

@@ -913,6 +913,11 @@ def stability_chart(
         raise InputError(f"ac_max must be above 0, got {ac_max:g}")
     if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) or modes < 1:
         raise InputError(f"modes must be an integer ≥ 1, got {modes!r}")
+    if modes > membrane.n_dof:  # a tongue per mode: the mesh has n_dof of them
+        raise InputError(
+            f"modes must be in 1…{membrane.n_dof} (the natural frequencies of this mesh, "
+            f"{membrane.mesh.elements} elements of order {membrane.order}), got {modes}"
+        )
     try:
         ks = sorted(set(orders))
     except TypeError:

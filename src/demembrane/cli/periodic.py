@@ -24,6 +24,7 @@ from .dynamics import (
     _breakdown,
     _dissipation,
     _dissipation_objects,
+    case_names,
     option_names,
     parse_memory,
 )
@@ -185,7 +186,8 @@ def periodic(
     conv = case.scales.to_omega_from_hz if case is not None else float
     option = "--frequency" if case is not None else "--omega"
     limit = parse_memory(memory_limit)
-    names = FLAG_NAMES | {"omega_start": f"{option} start", "omega_stop": f"{option} stop"}
+    names = case_names(case, FLAG_NAMES | {"omega": option}, damping_ratio is None)
+    names |= {"omega_start": f"{option} start", "omega_stop": f"{option} stop"}
     names |= {"count": f"{option} count"}
     if ":" in str(text):
         lo, hi, count = _range(option, text, 3)
@@ -193,7 +195,7 @@ def periodic(
             raise click.BadParameter(f"stop must exceed start, got {text!r}", param_hint=option)
         if count < 2:
             raise click.BadParameter(f"count must be ≥ 2, got {text!r}", param_hint=option)
-    with option_names(names):
+    with option_names(names, case):
         _periodic(
             prestretch,
             pressure,
@@ -278,8 +280,11 @@ def _periodic(
         if as_json:
             echo_json(d)
             return
+        where = f"Ω {om:g}: amplitude {o.amplitude:.6g} A"
+        if case is not None:  # the case's units, as its input
+            where = f"{d['frequency_hz']:g} Hz: amplitude {d['amplitude_m'] * 1e3:.6g} mm"
         click.echo(
-            f"Ω {om:g}: amplitude {o.amplitude:.6g} A, {o.stability}, max |μ| "
+            f"{where}, {o.stability}, max |μ| "
             f"{o.max_modulus:.6f}; {o.iterations} Newton steps in {o.elapsed_s:.3f} s"
         )
         for note in o.notes:
@@ -463,20 +468,23 @@ def stability_chart(
         s = case.scales
         lo, hi = float(s.to_omega_from_hz(lo)), float(s.to_omega_from_hz(hi))
         a1 = float(s.to_voltage(a1 * 1e3))
-    m = _membrane(prestretch, material, electrode_mass, elements, order)
-    damping = _damping(case, damping_ratio, damping_mode, damping_kind)
-    ch = run(
-        m,
-        pressure,
-        voltage,
-        (lo, hi),
-        a1,
-        damping=damping,
-        modes=modes,
-        orders=ks,
-        workers=workers,
-        progress=not quiet,
-    )
+    names = case_names(case, FLAG_NAMES | {"modes": "--modes"}, damping_ratio is None)
+    names |= {"omega": flag, "omega_range": flag, "ac_max": "--ac"}
+    with option_names(names, case):
+        m = _membrane(prestretch, material, electrode_mass, elements, order)
+        damping = _damping(case, damping_ratio, damping_mode, damping_kind)
+        ch = run(
+            m,
+            pressure,
+            voltage,
+            (lo, hi),
+            a1,
+            damping=damping,
+            modes=modes,
+            orders=ks,
+            workers=workers,
+            progress=not quiet,
+        )
     d = ch.to_dict()
     if case is not None:
         s = case.scales
