@@ -109,15 +109,16 @@ def test_resume_refuses_a_journal_of_other_settings(tmp_path):
     from demembrane.analyses.sweep import sweep
 
     j = tmp_path / "s.json.journal"
-    sweep(3.0, 0.1, 0.1, 0.01, [1.0, 2.0], 5.0, workers=1, progress=False, journal=j)
+    # 7 time units: at least one excitation period 2π at Ω = 1 (shorter runs are refused)
+    sweep(3.0, 0.1, 0.1, 0.01, [1.0, 2.0], 7.0, workers=1, progress=False, journal=j)
     with pytest.raises(dm.InputError, match="other settings"):
         sweep(
-            3.0, 0.1, 0.1, 0.02, [1.0, 2.0], 5.0, workers=1, progress=False, journal=j, resume=True
+            3.0, 0.1, 0.1, 0.02, [1.0, 2.0], 7.0, workers=1, progress=False, journal=j, resume=True
         )
     # a torn last line (a kill while writing) is ignored: that point is computed again
     j.write_text(j.read_text() + '{"k": 1, "resu')
     s = sweep(
-        3.0, 0.1, 0.1, 0.01, [1.0, 2.0], 5.0, workers=1, progress=False, journal=j, resume=True
+        3.0, 0.1, 0.1, 0.01, [1.0, 2.0], 7.0, workers=1, progress=False, journal=j, resume=True
     )
     assert s.stats["resumed"] == 2 and np.all(np.isfinite(s.amplitude))
 
