@@ -92,10 +92,10 @@ def _state(m, control, x, P, phi, stats):
     return CriticalState(
         m,
         control,
-        float(P),
-        float(phi),
-        m.volume(x),
-        m.apex_height(x),
+        float(P) + 0.0,
+        float(phi) + 0.0,
+        float(m.volume(x)) + 0.0,  # + 0.0: no negative zero (a flat state's volume)
+        float(m.apex_height(x)) + 0.0,
         float(l1[0]),
         float(l2[0]),
         x,
@@ -103,19 +103,61 @@ def _state(m, control, x, P, phi, stats):
     )
 
 
+def _search_stretch(m) -> float:
+    """Apex stretch up to which a path without a limit point is searched.
+
+    A material with a bounded domain is followed to its limit; one without
+    (neo-Hookean, Mooney–Rivlin) to max(10, 3λ0), as `solve_equilibrium`
+    searches for a return of the load: far past the neo-Hookean peak, whose
+    apex stretch is about 2λ0 for a large prestretch.
+    """
+    from .equilibrium import _default_stretch_limit
+
+    return _default_stretch_limit(m)
+
+
 def _first_fold(m, parameter, fixed, x0, ds=0.05, mu0=0.0):
     """The first maximum of `parameter` on the path from (x0, μ0), refined.
 
+    The continuation runs in λ0-invariant variables: the shape scales with
+    λ0 (the ring's radius is λ0·A) and the loads with 1/λ0 (P_c → 2/λ0,
+    φ_c ≈ 1/λ0), so the arclength is measured in x/λ0 and μ·λ0 and a path
+    takes about the same number of steps at any prestretch.
+
     Raises `NoLimitPointError` when the path rises without a limit point up
-    to the material's limit (a strain-stiffening material), `NumericalError`
-    when the continuation cannot be followed.
+    to the material's limit (a strain-stiffening material) or, for a material
+    without one, up to the apex stretch max(10, 3λ0); `NumericalError` when
+    the continuation cannot be followed or its step budget runs out first.
     """
     fun, resid, dfun = _problem(m, parameter, fixed)
     prev = None
-    top = {"mu": mu0, "stretch": float(m.nodal_stretches(x0)[1][0]), "steps": 0}
+    top = {"mu": mu0, "stretch": float(m.nodal_stretches(x0)[1][0]), "steps": 0, "why": ""}
+    locked = _locking_stretch(m)
+    cap = _search_stretch(m)
+    scale = max(1.0, m.prestretch)
     max_steps = 400
+
+    def stop(step):
+        lam = float(m.nodal_stretches(step.x)[1][0])
+        if step.mu < -1e-12:
+            top["why"] = "returned"
+        elif lam >= 0.98 * locked:
+            top["why"] = "limit"
+        elif lam > cap:
+            top["why"] = "cap"
+        return bool(top["why"])
+
     for step in continue_path(
-        fun, dfun, m.bandwidth, x0, mu0, ds, max_steps=max_steps, stop=lambda s: s.mu < -1e-12
+        fun,
+        dfun,
+        m.bandwidth,
+        x0,
+        mu0,
+        ds / scale,
+        ds_max=8 * ds / scale,
+        max_steps=max_steps,
+        stop=stop,
+        xw=1.0 / (np.sqrt(len(x0)) * scale**2),
     ):
         top["steps"] += 1
         if step.mu >= top["mu"]:
@@ -130,9 +172,8 @@ def _first_fold(m, parameter, fixed, x0, ds=0.05, mu0=0.0):
         prev = step
     other = "voltage" if parameter == "pressure" else "pressure"
     setting = f"prestretch={m.prestretch:g}, {other}={fixed:g}"
-    locked = _locking_stretch(m)
     lim = getattr(m.material, "limit", None)
-    if np.isfinite(locked) and top["stretch"] >= 0.98 * locked:
+    if top["why"] == "limit" and top["stretch"] >= 0.98 * locked:
         raise NoLimitPointError(
             f"no limit point in {parameter} at {setting}: {m.material.name} stiffens and holds "
             f"every {parameter} up to {top['mu']:.6g}, where the apex (stretch "
@@ -140,13 +181,20 @@ def _first_fold(m, parameter, fixed, x0, ds=0.05, mu0=0.0):
             parameter=parameter,
             reached=top["mu"],
         )
-    if top["steps"] > max_steps:
+    if top["why"] == "cap" and not np.isfinite(locked):
         raise NoLimitPointError(
             f"no limit point in {parameter} at {setting}: {m.material.name} holds every "
-            f"{parameter} up to {top['mu']:.6g} (apex stretch {top['stretch']:.4g}, "
-            f"{max_steps} continuation steps) with no maximum",
+            f"{parameter} up to {top['mu']:.6g}, rising all the way to apex stretch "
+            f"{top['stretch']:.4g}, beyond the searched range max(10, 3·prestretch) = {cap:.4g}",
             parameter=parameter,
             reached=top["mu"],
+        )
+    if top["steps"] > max_steps:
+        raise NumericalError(
+            f"the {parameter} path at {setting} was followed for {max_steps} continuation "
+            f"steps, up to {parameter}={top['mu']:.6g} (apex stretch {top['stretch']:.4g}), "
+            "without finding a limit point or reaching the end of the searched range; "
+            "try a finer mesh (elements, order)"
         )
     raise NumericalError(
         f"the {parameter} path at {setting} could not be followed beyond {parameter}="
@@ -436,6 +484,70 @@ def critical_curve(membrane: Membrane, points: int = 40) -> CriticalCurve:
     )
 
 
+def _never_stiffens(material) -> bool:
+    """Whether the material is neo-Hookean (built in, or Mooney–Rivlin with α = 0).
+
+    Its equibiaxial tension grows only like λ, so an inflating membrane's
+    pressure falls without bound past the maximum: no minimum, no snap-through.
+    Mooney–Rivlin with α > 0 stiffens (the I2 term) and may snap; a formula
+    may do anything, so it is traced.
+    """
+    if material.name == "neo-hookean":
+        return True
+    return material.name == "mooney-rivlin" and material.params.get("alpha") == 0.0
+
+
+def _snap_stretch_limit(m) -> float:
+    """Apex stretch at which `snap_through` ends its trace (see there)."""
+    lock = _locking_stretch(m)
+    return 0.98 * lock if np.isfinite(lock) else _search_stretch(m)
+
+
+def _material_words(material) -> str:
+    args = ", ".join(f"{k} = {v:g}" for k, v in material.params.items())
+    return f"{material.name}" + (f" ({args})" if args else "")
+
+
+def _refuse_no_snap(m, setting, path, maxima, max_steps) -> None:
+    """Raise why the traced pressure path shows no snap-through (see `snap_through`)."""
+    what = _material_words(m.material)
+    top = float(np.max(path.apex_stretch))
+    note = path.note or "no reason given"
+    if "max_steps" in note or "could not step further" in note:
+        raise NumericalError(
+            f"the pressure path at {setting} for {what} ended before it could show whether "
+            f"there is a snap-through ({note}; apex stretch {top:.4g} reached); "
+            "try a finer mesh (elements, order)"
+        )
+    if maxima:
+        found = (
+            f"has a maximum (the critical pressure {maxima[0].pressure:.6g}) but no minimum "
+            f"after it up to apex stretch {top:.4g}"
+        )
+    else:
+        found = f"rises without a maximum up to apex stretch {top:.4g}"
+    lock = _locking_stretch(m)
+    lim = m.material.limit
+    if note.startswith("stopped at the stretch limit"):
+        note = (
+            f"traced to 98% of the equibiaxial stretch at the material's limit {lim.describe()}"
+            if np.isfinite(lock)
+            else f"traced to apex stretch max(10, 3·prestretch) = {_search_stretch(m):.4g}"
+        )
+    elif note.startswith("stopped at the apex height limit"):
+        note = f"traced to an apex height of {max(50.0, 20.0 * m.prestretch):g} A"
+    if lim is not None and np.isfinite(lock) and lock > 1.5 * top:
+        why = (
+            f"; its limit {lim.describe()} lies far beyond that, so over the traced range it "
+            "behaves like a neo-Hookean membrane, whose pressure only falls past the maximum"
+        )
+    else:
+        why = ""
+    raise InputError(
+        f"no snap-through at {setting} for {what}: the pressure path {found} ({note}){why}"
+    )
+
+
 @dataclass(frozen=True, eq=False)
 class SnapThrough(SummaryHTML):
     """Snap-through of a strain-stiffening membrane at fixed voltage (paper §3).
@@ -498,13 +610,41 @@ class SnapThrough(SummaryHTML):
 def snap_through(
     membrane: Membrane, voltage: float = 0.0, *, stop_pressure=None, ds: float = 0.02
 ) -> SnapThrough:
-    """Both limit points of a snap-through and the jumps between stable branches."""
+    """Both limit points of a snap-through and the jumps between stable branches.
+
+    The pressure path is traced until it rises past its maximum again, up to
+    98% of the material's equibiaxial limit stretch (the pressure rises
+    without bound before it, so a minimum lies well inside) or, for a material
+    without one, an apex stretch of max(10, 3λ0), within 2000 steps.
+    A neo-Hookean membrane (also Mooney–Rivlin with α = 0) has no
+    snap-through: its pressure only falls past the maximum, as it inflates
+    without bound; it is refused at once, without a trace.
+
+    Raises
+    ------
+    InputError
+        No snap-through: the traced path has no maximum followed by a minimum
+        (the message says how far it was traced and why it ended).
+    NumericalError
+        The trace ended (step budget, a stalled step) before it could tell.
+    """
     from .equilibrium import solve_equilibrium
     from .path import trace_path
 
+    if not isinstance(membrane, Membrane):
+        raise InputError(f"membrane must be a demembrane.Membrane, got {membrane!r}")
     m = membrane
     _, phi = check_loads(0.0, voltage)
+    setting = f"prestretch={m.prestretch:g}, voltage={phi:g}"
+    if _never_stiffens(m.material):
+        raise InputError(
+            f"no snap-through at {setting} for {_material_words(m.material)}: it does not "
+            "stiffen, so past its maximum (the critical pressure) the pressure only falls as "
+            "the membrane inflates and no minimum follows; snap-through needs a "
+            "strain-stiffening material (e.g. gent, arruda-boyce)"
+        )
     P0 = 0.0 if m.prestretch > 1.0 + 1e-6 else 1e-3  # a slack membrane starts inflated
+    max_steps = 2000
     path = trace_path(
         m,
         "pressure",
@@ -512,19 +652,17 @@ def snap_through(
         start=P0,
         ds=ds,
         ds_max=4 * ds,
-        max_steps=2000,
-        apex_limit=50.0,
+        max_steps=max_steps,
+        apex_limit=max(50.0, 20.0 * m.prestretch),
+        stretch_limit=_snap_stretch_limit(m),
         stop=stop_pressure,
         rise_past_max=True,
     )
     maxima = [p for p in path.limit_points if p.kind == "maximum"]
-    minima = [p for p in path.limit_points if p.kind == "minimum"]
+    minima = [p for p in path.limit_points if p.kind == "minimum" and maxima]
+    minima = [p for p in minima if p.volume > maxima[0].volume]
     if not maxima or not minima:
-        raise InputError(
-            f"the pressure path at prestretch={m.prestretch:g}, voltage={phi:g} with "
-            f"{m.material!r} has no maximum followed by a minimum: no snap-through "
-            "(a neo-Hookean membrane has only the maximum, its critical pressure)"
-        )
+        _refuse_no_snap(m, setting, path, maxima, max_steps)
     mx, mn = maxima[0], minima[0]
 
     def on_branch(P, upper):
