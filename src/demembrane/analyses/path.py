@@ -174,7 +174,7 @@ def _check_trace_inputs(parameter, fixed, start, stop, ds_max, apex_limit, stret
     if parameter == "prestretch":
         if not (isinstance(fixed, (tuple, list)) and len(fixed) == 2):
             raise InputError(f"fixed must be the pair (pressure, voltage), got {fixed!r}")
-        fixed = check_loads(*fixed)
+        fixed = tuple(v + 0.0 for v in check_loads(*fixed))
         start = check_finite("start", start)
         if not start >= 1.0:
             raise InputError(f"start (the prestretch) must be ≥ 1, got {start:g}")
@@ -194,13 +194,15 @@ def _check_trace_inputs(parameter, fixed, start, stop, ds_max, apex_limit, stret
             raise InputError(f"stop must be greater than start = {start:g}, got {stop:g}")
     if ds_max is not None:
         ds_max = _positive("ds_max", ds_max)
+    if not isinstance(fixed, tuple):
+        fixed = fixed + 0.0  # a given −0.0 is 0.0 (no "-0" in outputs)
     return (
         fixed,
-        start,
+        start + 0.0,
         stop,
         ds_max,
         _positive("apex_limit", apex_limit),
-        _positive("stretch_limit", stretch_limit, 1.0),
+        None if stretch_limit is None else _positive("stretch_limit", stretch_limit, 1.0),
     )
 
 
@@ -209,7 +211,8 @@ def _point_data(m, x, P, phi, count):
     w2, _ = lowest_eigenpairs(K, m.mass(), m.bandwidth, count)
     l1, l2 = m.nodal_stretches(x)
     stable = banded.is_positive_definite(K, m.bandwidth)
-    return (m.volume(x), m.apex_height(x), float(l2[0]), signed_sqrt(w2), stable)
+    # + 0.0: no negative zero (the flat state's volume is −0.0)
+    return (m.volume(x) + 0.0, m.apex_height(x) + 0.0, float(l2[0]), signed_sqrt(w2), stable)
 
 
 def trace_path(
@@ -224,7 +227,7 @@ def trace_path(
     ds_max: float | None = None,
     count: int = 1,
     apex_limit: float = 3.0,
-    stretch_limit: float = 10.0,
+    stretch_limit: float | None = None,
     initial=None,
     rise_past_max: bool = False,
 ) -> Path:
@@ -242,7 +245,10 @@ def trace_path(
         step over a pair of limit points.
     count : number of natural frequencies per point.
     apex_limit, stretch_limit : stop when the apex height (units A) or the
-        apex stretch exceeds these.  Past the peak under voltage the apex of a
+        apex stretch exceeds these.  The default stretch limit is relative to
+        the prestretch, max(10, 3λ0) (λ0 at each point of a prestretch path),
+        as `solve_equilibrium` uses: the neo-Hookean pressure peak lies at an
+        apex stretch of about 2λ0.  Past the peak under voltage the apex of a
         neo-Hookean membrane thins without bound (electromechanical
         localisation); the path is meaningless there, and resolving it would
         need a mesh graded to the apex.
@@ -271,10 +277,16 @@ def trace_path(
         if h > apex_limit:
             return f"stopped at the apex height limit: {h:.4g} > apex_limit = {apex_limit:g} (A)"
         lam = _apex_stretch(m, step.x)
-        if lam > stretch_limit:
+        limit = stretch_limit
+        if limit is None:
+            lam0 = step.mu if parameter == "prestretch" else m.prestretch
+            limit = max(10.0, 3.0 * lam0)
+        if lam > limit:
             return (
                 f"stopped at the stretch limit: apex stretch {lam:.4g} > stretch_limit = "
-                f"{stretch_limit:g}; pass a larger stretch_limit to go further"
+                f"{limit:g}"
+                + (" (the default, max(10, 3·prestretch))" if stretch_limit is None else "")
+                + "; pass a larger stretch_limit to go further"
             )
         if stop is not None and step.mu >= stop:
             return f"reached stop = {stop:g}"

@@ -457,6 +457,12 @@ def snap_through_cmd(prestretch, voltage, material, elements, order, as_json, ou
     "--step-size", type=float, default=0.02, show_default=True, help="Initial arclength step."
 )
 @click.option(
+    "--stretch-limit",
+    type=float,
+    default=None,
+    help="Stop when the apex stretch exceeds this (default max(10, 3·prestretch)).",
+)
+@click.option(
     "--count", type=int, default=1, show_default=True, help="Natural frequencies per point."
 )
 @mesh_options
@@ -470,6 +476,7 @@ def path(
     volume,
     steps,
     step_size,
+    stretch_limit,
     count,
     material,
     electrode_mass,
@@ -485,9 +492,12 @@ def path(
     frequencies under pressure control, its stability and its flags (loss of
     tension; with --case, a true field above the breakdown field); limit points
     are refined with the extended system.  A traced load starts from 0 (the
-    prestretch from --prestretch).  An option that does not apply to the traced
-    parameter is refused (--volume, --steps and --step-size belong to one kind of
-    path; --pressure is the unknown under volume control).
+    prestretch from --prestretch).  The path stops after --steps steps, past
+    --stretch-limit (default max(10, 3·prestretch)), above an apex height of 50 A,
+    or where the material's limit is reached; the note says which.  An option that
+    does not apply to the traced parameter is refused (--volume, --steps,
+    --step-size and --stretch-limit belong to one kind of path; --pressure is the
+    unknown under volume control).
 
     --out: .json holds the --json record; .nc has the points over `point`
     (omega over `point` × `mode`) and the limit points over a second dimension
@@ -504,7 +514,7 @@ def path(
         return ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
 
     if parameter == "volume":
-        misplaced = [n for n in ("steps", "step_size", "pressure") if given(n)]
+        misplaced = [n for n in ("steps", "step_size", "stretch_limit", "pressure") if given(n)]
         if volume is None:
             raise click.UsageError("--parameter volume needs --volume start:stop:count")
     else:
@@ -512,6 +522,7 @@ def path(
     if misplaced:
         flags = ", ".join("--" + n.replace("_", "-") for n in misplaced)
         raise click.UsageError(f"{flags} does not apply to --parameter {parameter}")
+    _check_path_options(steps, step_size, stretch_limit)
     mem = make_membrane(prestretch, material, electrode_mass, elements, order)
     volumes = parse_values("volume", volume) if parameter == "volume" else None
     warm_up()
@@ -534,8 +545,10 @@ def path(
             max_steps=steps,
             ds=step_size,
             count=count,
-            apex_limit=50.0,
+            apex_limit=PATH_APEX_LIMIT,
+            stretch_limit=stretch_limit,
         )
+    p_note = _cli_note(p.note, steps)
     sp, sv, svol, sl = _si(case)
     limits = [
         {
@@ -573,7 +586,7 @@ def path(
         "stable": [bool(s) for s in p.stable],
         "flags": flags,
         "limit_points": limits,
-        "note": p.note,
+        "note": p_note,
     }
     if case is not None:
         out["frequency_hz"] = case.scales.to_hz(p.omega).tolist()
@@ -598,8 +611,44 @@ def path(
     for lp in limits:
         value = lp[lp["parameter"]] if lp["parameter"] in lp else None
         click.echo(f"limit point ({lp['kind']} of {lp['parameter']}): {fmt(value, '.10g')}")
-    if p.note:
-        click.echo(f"note: {p.note}")
+    if p_note:
+        click.echo(f"note: {p_note}")
+
+
+#: Apex height (units A) at which `path` ends a pressure, voltage or prestretch path.
+PATH_APEX_LIMIT = 50.0
+
+
+def _check_path_options(steps, step_size, stretch_limit):
+    """Refuse --steps, --step-size and --stretch-limit out of range (exit 2, naming them)."""
+    import math
+
+    if steps < 1:
+        raise click.BadParameter(f"must be an integer ≥ 1, got {steps}", param_hint="--steps")
+    if not (math.isfinite(step_size) and step_size > 0):
+        raise click.BadParameter(
+            f"must be a finite number > 0, got {step_size:g}", param_hint="--step-size"
+        )
+    if stretch_limit is not None and not (math.isfinite(stretch_limit) and stretch_limit > 1):
+        raise click.BadParameter(
+            f"must be a finite number > 1, got {stretch_limit:g}", param_hint="--stretch-limit"
+        )
+
+
+def _cli_note(note: str, steps: int) -> str:
+    """`Path.note` restated with this command's options instead of `trace_path`'s keywords."""
+    import re
+
+    note = note.replace(
+        f"stopped after max_steps = {steps} steps",
+        f"stopped after --steps {steps} continuation steps; pass a larger --steps to go further",
+    )
+    note = note.replace("stretch_limit = ", "--stretch-limit ")
+    note = note.replace("pass a larger stretch_limit", "pass a larger --stretch-limit")
+    note = re.sub(
+        r"> apex_limit = (\S+) \(A\)", r"> \1 A, where the path command ends a path", note
+    )
+    return note.replace("start = ", "its start, ")
 
 
 _PATH_COLUMNS = ("prestretch", "pressure", "voltage", "volume", "apex_height", "apex_stretch")
