@@ -256,6 +256,7 @@ def solve_equilibrium(
     if not isinstance(membrane, Membrane):
         raise InputError(f"membrane must be a demembrane.Membrane, got {membrane!r}")
     P, phi = check_loads(pressure, voltage)
+    P, phi = P + 0.0, phi + 0.0  # a given −0.0 is 0.0 (no "-0" in outputs)
     min_step = check_finite("min_step", min_step)
     if not 0.0 < min_step <= 0.5:
         raise InputError(f"min_step must be in (0, 0.5], got {min_step:g}")
@@ -470,9 +471,15 @@ def _continue_to_load(m: Membrane, x0, s0, P, phi, stretch_limit, count):
         )
     lam = found["stretch"]
     if found["why"] == "stretch" and lam_max < locked:
+        # name the keyword only when it was passed: the default is no one's option to change
+        end = (
+            f"stretch_limit = {lam_max:g}"
+            if stretch_limit is not None
+            else f"the end of the search, max(10, 3·prestretch) = {lam_max:g}"
+        )
         past = (
             f"; past it the load falls as the membrane inflates, followed to apex stretch "
-            f"{lam:.3g} (stretch_limit) without regaining the load"
+            f"{lam:.3g} ({end}) without regaining the load"
         )
     elif found["why"] == "stretch":
         past = (
@@ -512,6 +519,7 @@ def _refuse_stall(m: Membrane, x, P, phi, reached, locked) -> None:
     if err is not None:
         raise err
     if np.isfinite(locked):
+        _refuse_flat_stall(m, P, phi, reached)
         return  # a stiffening material may hold the load further on: no verdict here
     text, crit_p, crit_v = _explain(m, P, phi)
     if crit_v is not None or (crit_p is not None and P > crit_p):
@@ -524,6 +532,42 @@ def _refuse_stall(m: Membrane, x, P, phi, reached, locked) -> None:
             critical_pressure=crit_p,
             critical_voltage=crit_v,
         )
+
+
+def _refuse_flat_stall(m: Membrane, P, phi, reached) -> None:
+    """Refuse a stall of a stiffening material at the flat membrane's loss of tension.
+
+    Loading along s·(P, φ) with little pressure keeps the membrane nearly flat,
+    and it loses tension where the flat state does, at φ_flat (the zero of its
+    ω1²).  When the loading path stalls there (the voltage reached is within 1%
+    of φ_flat: load stepping resolves the fraction to `min_step`) and the
+    continuation past it never regained the load at a stable state (checked by
+    the caller), no equilibrium lies on the loading path within the material's
+    domain: `NoEquilibriumError` naming φ_flat.  Returns otherwise.
+    """
+    from ..errors import DemembraneError
+    from .critical import critical_voltage
+
+    if phi == 0.0:
+        return
+    try:
+        phi_flat = critical_voltage(m, 0.0).voltage
+    except DemembraneError:
+        return
+    if not (phi_flat > 0.0 and reached["voltage"] >= 0.99 * phi_flat):
+        return
+    raise NoEquilibriumError(
+        f"no stable equilibrium at pressure={P:g}, voltage={phi:g} for "
+        f"prestretch={m.prestretch:g}: the loading path reaches the flat membrane's loss of "
+        f"tension at voltage={phi_flat:.6g} (load fraction {reached['fraction']:.3g}, pressure "
+        f"{reached['pressure']:.3g}), and past it the continuation never regains the load at "
+        "a stable state within the material's domain (the pressure is too small to keep the "
+        "membrane taut)",
+        reached=reached,
+        pressure=P,
+        voltage=phi,
+        critical_voltage=phi_flat,
+    )
 
 
 def _fold_load(fun, resid, dfun, u, a, b) -> float:
@@ -597,6 +641,9 @@ def build_equilibrium(
     st = m.material.evaluate(l1, l2, phi)
     if stable is None:
         stable = banded.is_positive_definite(m.residual_and_tangent(x, P, phi)[1], m.bandwidth)
+    # + 0.0 turns a negative zero (the flat state's volume, −0.0) into 0.0: no "-0" in outputs
+    r, z, l1, l2 = r + 0.0, z + 0.0, l1 + 0.0, l2 + 0.0
+    s1, s2 = st.s1 + 0.0, st.s2 + 0.0
     return Equilibrium(
         membrane=m,
         pressure=P,
@@ -607,13 +654,13 @@ def build_equilibrium(
         z=z,
         stretch1=l1,
         stretch2=l2,
-        true_field=l1 * l2 * phi,
-        s1=st.s1,
-        s2=st.s2,
-        sigma1=l1 * st.s1,
-        sigma2=l2 * st.s2,
-        apex_height=m.apex_height(x),
-        volume=m.volume(x),
+        true_field=l1 * l2 * phi + 0.0,
+        s1=s1,
+        s2=s2,
+        sigma1=l1 * s1 + 0.0,
+        sigma2=l2 * s2 + 0.0,
+        apex_height=float(m.apex_height(x)) + 0.0,
+        volume=float(m.volume(x)) + 0.0,
         stable=bool(stable),
         stats=stats or {},
         branch=branch,

@@ -43,7 +43,8 @@ def _header(eq, case=None) -> str:
             f"{'stable' if eq.stable else 'UNSTABLE'}"
         )
     return (
-        f"prestretch {eq.prestretch:g}, pressure {eq.pressure:g}, voltage {eq.voltage:g}, "
+        f"prestretch {eq.prestretch:g}, pressure {fmt(eq.pressure, 'g')}, "
+        f"voltage {fmt(eq.voltage, 'g')}, "
         f"{eq.membrane.material!r}\napex height {fmt(eq.apex_height)} A, "
         f"volume {fmt(eq.volume)} A^3, apex stretch {eq.apex_stretch:.6g}, "
         f"{'stable' if eq.stable else 'UNSTABLE'}"
