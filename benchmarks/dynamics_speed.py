@@ -15,6 +15,7 @@ from scipy.linalg import cho_solve_banded
 
 import demembrane as dm
 from demembrane.analyses.response import (
+    STEPS_PER_PERIOD,
     Loads,
     dynamic_membrane,
     integrate,
@@ -129,10 +130,17 @@ def main(quick=False):
             )
 
     print("\n4. the 200-frequency sweep, T = 300, all cores (local process pool)")
-    t = time.perf_counter()
-    s = sweep(3.0, *CASE, np.linspace(0.5, 12.0, 200), 300.0, progress=False)
-    wall = time.perf_counter() - t
-    print(f"   {wall:.1f} s wall ({s.stats['elapsed_s']:.1f} s in the pool); target <= 20 s")
+    oms = np.linspace(0.5, 12.0, 200)
+    dt_stable = stable_time_step(m, dm.solve_equilibrium(m, *CASE[:2]).x, *CASE[:2])[0]
+    for spp in (STEPS_PER_PERIOD, 40):
+        t = time.perf_counter()
+        s = sweep(3.0, *CASE, oms, 300.0, progress=False, steps_per_period=spp)
+        wall = time.perf_counter() - t
+        steps = sum(int(np.ceil(300.0 / min(dt_stable, 2 * np.pi / (spp * om)))) for om in oms)
+        print(
+            f"   {spp} steps per AC period: {wall:.1f} s wall ({s.stats['elapsed_s']:.1f} s in "
+            f"the pool), {steps / 1e6:.1f} M steps; target <= 20 s"
+        )
     steps_total = 200 * int(np.ceil(300.0 / dt))
     print(
         f"   NumPy estimate for the same work on one core: {steps_total * us_np * 1e-6:.0f} s"

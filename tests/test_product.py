@@ -73,6 +73,7 @@ def test_analyze_writes_a_report(tmp_path):
     (t1,) = [t for t in s["parametric_tongues"] if t.get("mode") == 1]
     lo, hi = t1["unstable_hz_at_operating_ac"]
     assert lo < 56.0 < hi  # the paper's Fig. 13d excitation
+    assert t1["uncertain_at_operating_ac"] in (True, False)  # stated, whichever it is
     assert any("parametric" in w for w in s["warnings"])
     for f in ("equilibrium", "modes", "response", "parametric"):
         assert (tmp_path / f"{f}.png").stat().st_size > 10_000

@@ -279,14 +279,23 @@ def _parametric(case, n, ac, signal_hz, out):
     for t in ch.tongues:
         w = t.width_at(ac)
         span = [w[0] * hz, w[1] * hz] if w else None
+        # a cut through a boundary segment the tracer could not resolve is not a number to trust
+        uncertain = any(u for _, u in t.cuts_at(ac))
         rows.append(
             {
                 "mode": t.mode,
                 "tip_hz": t.tip * hz,
                 "threshold_v": None if t.threshold is None else t.threshold * kv * 1e3,
                 "unstable_hz_at_operating_ac": span,
+                "uncertain_at_operating_ac": uncertain,
             }
         )
+        if uncertain:
+            warnings.append(
+                f"the boundary of mode {t.mode}'s principal tongue at the operating AC amplitude "
+                f"{ac * kv * 1e3:.4g} V is not resolved (another mode's multipliers cross it); "
+                "its width there is uncertain"
+            )
         if span and case.band is not None and span[0] <= case.band[1] and span[1] >= case.band[0]:
             warnings.append(
                 f"subharmonic (parametric) resonance: at the operating AC amplitude "
@@ -366,6 +375,8 @@ def _lines(summary):
         if "mode" in t:
             span = t["unstable_hz_at_operating_ac"]
             where = f"{span[0]:.4g}–{span[1]:.4g} Hz" if span else "none"
+            if span and t.get("uncertain_at_operating_ac"):
+                where += " (boundary not resolved there: uncertain)"
             if t["threshold_v"] is None:
                 thr = "no instability found up to 1.5× the operating amplitude"
             elif t["threshold_v"] == 0:
