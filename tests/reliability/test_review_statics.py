@@ -187,3 +187,23 @@ def test_unloaded_equilibrium_values_are_positive_zero():
         assert not np.signbit(getattr(eq, name)), name
     for k, v in eq.table().items():
         assert not np.any(np.signbit(v) & (v == 0)), k
+
+
+# -- a path in pressure for a locking material ends near the lock, not after --steps ---------
+@pytest.mark.parametrize("material", ["gent:jm=20", "gent:jm=50", "arruda-boyce:stretch_limit=4"])
+def test_path_in_pressure_stops_near_the_material_limit(material):
+    from demembrane.analyses.path import LIMIT_FRACTION, MAX_STEPS
+
+    m = dm.Membrane(3.0, dm.material_by_name(material), elements=3, order=4)
+    p = trace_path(m, "pressure", fixed=0.0, count=1, max_steps=MAX_STEPS, apex_limit=50.0)
+    assert "material's limit" in p.note, p.note
+    g = m.gauss_state(p.states[-1], 0.0)
+    # the last state is past LIMIT_FRACTION of the limit, and inside the domain
+    assert LIMIT_FRACTION <= m.material.limit_ratio(g.l1, g.l2) < 1.0
+    assert len(p.pressure) < 2000  # ends by the limit, long before the step budget
+
+
+@pytest.mark.parametrize("steps", ["0", "100001", "10000000000"])
+def test_path_steps_out_of_range_names_the_option(steps):
+    r = CliRunner().invoke(main, ["path", "--steps", steps])
+    assert r.exit_code == 2 and "--steps" in r.output and "100000" in r.output

@@ -292,7 +292,7 @@ def test_damping_and_viscoelastic_from_the_cli():
     assert code == 0, err
     assert json.loads(out)["normalised"]["settle"] > 0
     code, _, err = run("respond", "--omega", "1", "--damping-ratio", "2")
-    assert code == 2 and "damping ratio" in err
+    assert code == 2 and "--damping-ratio" in err and "[0, 1)" in err
     code, _, err = run("respond", "--case", "vhb4905", "--set", "viscoelastic.preset=foo")
     assert code == 2 and "vhb-wang2016" in err
 

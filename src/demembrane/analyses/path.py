@@ -148,6 +148,15 @@ def _is_int(v) -> bool:
     return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
 
 
+#: The most continuation steps one path may take (each costs a few ms; 1e5 is minutes).
+MAX_STEPS = 100_000
+
+#: A path stops when a Gauss point reaches this fraction of the material's limit (the Gent
+#: lock, Arruda–Boyce locking): the load rises without bound towards it, so a path in P would
+#: otherwise crawl on for ever at an apex stretch that no longer changes.
+LIMIT_FRACTION = 0.99
+
+
 def _check_path_inputs(m, count, ds=1.0, max_steps=1):
     if not isinstance(m, Membrane):
         raise InputError(f"membrane must be a demembrane.Membrane, got {m!r}")
@@ -156,8 +165,8 @@ def _check_path_inputs(m, count, ds=1.0, max_steps=1):
     ds = check_finite("ds (the arclength step)", ds)
     if not ds > 0:
         raise InputError(f"ds (the arclength step) must be a finite number > 0, got {ds!r}")
-    if not (_is_int(max_steps) and max_steps >= 1):
-        raise InputError(f"max_steps must be an integer ≥ 1, got {max_steps!r}")
+    if not (_is_int(max_steps) and 1 <= max_steps <= MAX_STEPS):
+        raise InputError(f"max_steps must be an integer from 1 to {MAX_STEPS}, got {max_steps!r}")
 
 
 def _positive(name: str, value, above: float = 0.0) -> float:
@@ -288,6 +297,16 @@ def trace_path(
                 + (" (the default, max(10, 3·prestretch))" if stretch_limit is None else "")
                 + "; pass a larger stretch_limit to go further"
             )
+        if m.material.limit is not None:
+            g = _setting(m, parameter, step.mu, fixed)[0].gauss_state(step.x, 0.0)
+            ratio = m.material.limit_ratio(g.l1, g.l2)
+            if ratio >= LIMIT_FRACTION:
+                lim = m.material.limit
+                return (
+                    f"stopped at {100 * ratio:.1f}% of the material's limit "
+                    f"({lim.quantity} < {lim.parameter} = {lim.bound:g}): the load rises "
+                    "without bound towards it"
+                )
         if stop is not None and step.mu >= stop:
             return f"reached stop = {stop:g}"
         d = np.sign(step.tangent[-1])

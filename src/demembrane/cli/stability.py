@@ -623,8 +623,12 @@ def _check_path_options(steps, step_size, stretch_limit):
     """Refuse --steps, --step-size and --stretch-limit out of range (exit 2, naming them)."""
     import math
 
-    if steps < 1:
-        raise click.BadParameter(f"must be an integer ≥ 1, got {steps}", param_hint="--steps")
+    from ..analyses.path import MAX_STEPS
+
+    if not 1 <= steps <= MAX_STEPS:
+        raise click.BadParameter(
+            f"must be an integer from 1 to {MAX_STEPS}, got {steps}", param_hint="--steps"
+        )
     if not (math.isfinite(step_size) and step_size > 0):
         raise click.BadParameter(
             f"must be a finite number > 0, got {step_size:g}", param_hint="--step-size"
