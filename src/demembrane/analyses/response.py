@@ -590,7 +590,7 @@ def integrate(
     elapsed = time.perf_counter() - t1
     if done < nsteps:
         when = f"t = {(done + 1) * dt:.4g} of the motion under {loads.description}"
-        _check_admissible(m, x, abs(phi[done + 1]), when)
+        _check_admissible(m, x, abs(phi[done + 1]), when, (done + 1) * dt)
         raise NumericalError(
             f"the motion became inadmissible (a stretch reached 0 or the state left the "
             f"material's domain) at {when}; the membrane may have lost stability (dynamic "
@@ -605,6 +605,7 @@ def integrate(
             samples[k],
             abs(phi[k * sample_every]),
             f"t = {t[k * sample_every]:.4g} of the motion",
+            t[k * sample_every],
         )
     tr = Trajectory(
         m,
@@ -630,10 +631,23 @@ def integrate(
     return tr
 
 
-def _check_admissible(m: Membrane, x, phi: float, where: str):
+def _check_admissible(m: Membrane, x, phi: float, where: str, t: float | None = None):
     """Raise the membrane's InadmissibleStateError (naming the material limit) if the state
-    x at voltage φ lies outside the material's domain."""
-    m.check_admissible(x, phi, where)
+    x at voltage φ lies outside the material's domain.  With the time `t` of a motion, the
+    error is also a `quantity_error` template naming "t = {t} of the motion" (without the
+    normalised loads), so that a caller in physical units restates it in seconds."""
+    from ..errors import InadmissibleStateError
+
+    try:
+        m.check_admissible(x, phi, where)
+    except InadmissibleStateError as exc:
+        if t is not None:
+            msg = str(exc).replace("{", "{{").replace("}", "}}")
+            exc.template = msg.replace(
+                where.replace("{", "{{").replace("}", "}}"), "t = {t} of the motion"
+            )
+            exc.values = {"t": (TIME, float(t))}
+        raise
 
 
 def _kernel_material(m: Membrane):
@@ -887,9 +901,9 @@ def dynamic_membrane(
         prestretch,
         material or neo_hookean(),
         electrode_mass,
-        elements or DYNAMIC_ELEMENTS,
-        order or DYNAMIC_ORDER,
-        DYNAMIC_QUADRATURE if (order or DYNAMIC_ORDER) == DYNAMIC_ORDER else 0,
+        DYNAMIC_ELEMENTS if elements is None else elements,
+        DYNAMIC_ORDER if order is None else order,
+        DYNAMIC_QUADRATURE if order is None or order == DYNAMIC_ORDER else 0,
     )
 
 

@@ -334,7 +334,7 @@ def sweep(
 
         jr = Journal(journal, {"spec": spec, "omega": [it["omega"] for it in items]})
         if jr.exists() and resume:
-            done = jr.load()
+            done = _valid_journal_points(jr.load(), [it["omega"] for it in items])
         elif jr.exists():
             raise InputError(
                 f"an unfinished sweep journal exists at {jr.path}: add --resume to "
@@ -382,6 +382,38 @@ def sweep(
             f"omega = {omegas[0]:g}: {result.errors[0]}"
         )
     return result
+
+
+def _number(v, lo: float = -np.inf) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and lo <= v < np.inf
+
+
+def _valid_journal_points(done: dict, omegas: list) -> dict:
+    """The journal's points that can stand as results of this sweep: index in range,
+    the same Ω, and the fields of a finished point (finite non-negative amplitudes) or of
+    a failed one (an error message).  Any other entry (a damaged or edited journal) is
+    dropped, and that point is computed again."""
+    keep = {}
+    for k, r in done.items():
+        if not (isinstance(k, int) and 0 <= k < len(omegas) and isinstance(r, dict)):
+            continue
+        if r.get("omega") != omegas[k] or not isinstance(r.get("response"), str):
+            continue
+        flags = r.get("flags", [])
+        if not (isinstance(flags, list) and all(isinstance(f, str) for f in flags)):
+            continue
+        err = r.get("error")
+        if err is None:
+            ok = (
+                _number(r.get("amplitude"), 0.0)
+                and _number(r.get("stretch_amplitude"), 0.0)
+                and (r.get("dominant_omega") is None or _number(r["dominant_omega"], 0.0))
+            )
+        else:
+            ok = isinstance(err, str) and r["response"] == "failed"
+        if ok:
+            keep[k] = r
+    return keep
 
 
 def _check_size(

@@ -639,7 +639,7 @@ def _report_sweep(s, case, as_json, out_path):
     flagged = sum(bool(f) for f in s.flags)
     if flagged:
         click.echo(
-            f"({flagged} of {len(s.omega)} points flagged: * marks a physical limit reached)"
+            f"({flagged} of {len(s.omega)} points flagged: * marks a flag, printed after it)"
         )
     failed = f", {s.failed} failed" if s.failed else ""
     click.echo(f"({len(s.omega)} points{failed} in {s.stats['elapsed_s']:.2f} s)")

@@ -1,0 +1,116 @@
+"""Second review of issue 13 on the dynamics commands: an explicit --elements 0 /
+--order 0 refused (not the default mesh), a damaged sweep journal recomputed (not trusted
+or crashed on), and a torn-membrane refusal of a --case run with its time in seconds."""
+
+import json
+
+import pytest
+from click.testing import CliRunner
+
+from demembrane.cli import main
+
+SMALL = ["--elements", "2", "--order", "2"]  # 7 unknowns: behaviour, not accuracy
+
+
+def run(*args):
+    r = CliRunner().invoke(main, list(args))
+    return r.exit_code, r.stdout, r.stderr
+
+
+def one_line_error(rc, err, code, *words, absent=()):
+    assert rc == code, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("demembrane: error:"), err
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+    for w in absent:
+        assert w not in lines[0], (w, lines[0])
+
+
+# -- 1. --elements 0 / --order 0 were taken as "the default mesh" (0 is falsy) ---------------
+
+
+@pytest.mark.parametrize("flag, word", [("--elements", "elements"), ("--order", "order")])
+@pytest.mark.parametrize("command", ["respond", "sweep"])
+def test_a_zero_mesh_size_is_refused_not_replaced_by_the_default(command, flag, word):
+    extra = ["--quiet", "--workers", "1"] if command == "sweep" else []
+    rc, _, err = run(
+        command, "--omega", "5", "--ac", "0.01", "--pressure", "0.05", "--duration", "2",
+        flag, "0", *extra,
+    )  # fmt: skip
+    one_line_error(rc, err, 2, word, "got 0")
+
+
+# -- 2. a damaged journal: its bad entries are computed again ------------------------------
+
+GOOD = {
+    "excitation_omega": 4.0, "phase": 0.0, "harmonic_amplitude": 0.0,
+    "dissipated_per_cycle": None, "settle": 0.0, "stretch_amplitude": 0.1,
+    "dominant_omega": 2.3, "response": "other", "flags": [], "error": None,
+}  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "entry",
+    [
+        {"k": 100, "result": {"omega": 2.0}},  # index beyond the sweep (was an IndexError)
+        {"k": 0, "result": {"omega": 2.0}},  # fields missing (was a KeyError)
+        {"k": 0, "result": GOOD | {"omega": 2.0, "amplitude": None}},  # a NaN amplitude
+        {"k": 0, "result": GOOD | {"omega": 2.0, "amplitude": -1.0}},  # a negative one
+        {"k": 0, "result": GOOD | {"omega": 9.0, "amplitude": 5.0}},  # another Ω
+        {"k": 0, "result": GOOD | {"omega": 2.0, "amplitude": 5.0, "flags": "x"}},
+        {"k": 0, "result": [1, 2]},
+    ],
+)
+def test_a_damaged_journal_entry_is_computed_again(tmp_path, entry):
+    out = str(tmp_path / "s.json")
+    args = ["sweep", "--omega", "2:3:2", "--ac", "0.01", "--pressure", "0.05",
+            "--duration", "3", "--quiet", "--workers", "1", *SMALL]  # fmt: skip
+    rc, _, err = run(*args, "--json")
+    assert rc == 0, err
+    fresh = json.loads(_)
+    rc, _, err = run(*args, "--out", out)
+    assert rc == 0, err
+    # a journal of the same settings: its header, then the damaged entry
+    journal = tmp_path / "s.json.journal"
+    head = _journal_head(args, tmp_path)
+    journal.write_text(head + json.dumps(entry) + "\n", encoding="utf-8")
+    rc, _, err = run(*args, "--out", out, "--resume")
+    assert rc == 0, err
+    got = json.loads((tmp_path / "s.json").read_text())
+    # the recomputed point is the fresh one, bit for bit (the run is deterministic)
+    assert got["amplitude"] == fresh["amplitude"]
+    assert got["omega"] == fresh["omega"]
+    assert got["stats"]["resumed"] == 0
+
+
+def _journal_head(args, tmp_path) -> str:
+    """The header line a sweep with `args` writes (read from an interrupted-like start)."""
+    out = str(tmp_path / "h.json")
+    import demembrane.analyses.sweep as sw
+
+    seen = {}
+    orig = sw.map_points
+
+    def stop(*a, **kw):
+        seen["head"] = (tmp_path / "h.json.journal").read_text().splitlines()[0]
+        raise KeyboardInterrupt
+
+    sw.map_points = stop
+    try:
+        run(*args, "--out", out)
+    finally:
+        sw.map_points = orig
+    return seen["head"] + "\n"
+
+
+# -- 3. a torn membrane in a --case run: the time in seconds, not the normalised loads ---------
+
+
+@pytest.mark.parametrize("ac", ["100 kV", "30 kV"])
+def test_a_torn_membrane_of_a_case_is_reported_in_seconds(ac):
+    rc, _, err = run(
+        "respond", "--case", "vhb4905", "--set", f"loads.ac_voltage={ac}",
+        "--set", "loads.duration=0.1 s", *SMALL,
+    )  # fmt: skip
+    one_line_error(rc, err, 2, "not positive and finite", " s of the motion", absent=("phi=", "P="))
