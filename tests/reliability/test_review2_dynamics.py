@@ -114,3 +114,46 @@ def test_a_torn_membrane_of_a_case_is_reported_in_seconds(ac):
         "--set", "loads.duration=0.1 s", *SMALL,
     )  # fmt: skip
     one_line_error(rc, err, 2, "not positive and finite", " s of the motion", absent=("phi=", "P="))
+
+
+# -- 4. stability-chart's table of a --case run: Hz and kV, not the normalised Ω and φac ------
+
+
+@pytest.mark.parametrize(
+    "args, words, absent",
+    [
+        # a case: tip and threshold in the case's units (the tip of mode 1 is at ω1 ≈ 58.8 Hz)
+        (
+            ["--case", "vhb4905", "--frequency", "50:70", "--ac", "0:2",
+             "--set", "damping.ratio=0.02"],
+            ["tip 58.8", " Hz", " kV"],
+            ["Ω", "tip 1.07"],
+        ),
+        # normalised, damped, no instability up to φac = 0.05: the table says why
+        (
+            ["--omega", "2:3", "--ac", "0:0.05", "--pressure", "0.05", "--damping-ratio", "0.02"],
+            ["tip Ω 2.40", "no boundary traced: no instability"],
+            [" Hz", " kV"],
+        ),
+    ],
+)  # fmt: skip
+def test_the_stability_chart_table_is_in_the_units_of_the_run(args, words, absent):
+    rc, out, err = run("stability-chart", "--modes", "1", "--orders", "1", "--quiet",
+                       "--workers", "1", *args)  # fmt: skip
+    assert rc == 0, err
+    for w in words:
+        assert w in out, (w, out)
+    for w in absent:
+        assert w not in out, (w, out)
+
+
+# -- 5. the sweep's legend of * : a flag (a limit, or something not resolved) ---------------
+
+
+def test_the_sweep_legend_does_not_call_every_flag_a_physical_limit():
+    # a 3-long run at Ω = 2: too short to resolve the dominant frequency, so flagged
+    rc, out, err = run("sweep", "--omega", "2", "--ac", "0.01", "--pressure", "0.05",
+                       "--duration", "3", "--quiet", "--workers", "1", *SMALL)  # fmt: skip
+    assert rc == 0, err
+    assert "dominant frequency not resolved" in out
+    assert "physical limit" not in out

@@ -512,20 +512,45 @@ def stability_chart(
     if as_json:
         echo_json(d)
         return
+    if case is not None:  # the table in the case's units (Hz, kV), as its --json
+        s = case.scales
+
+        def om(w, w2=None):
+            hz = f"{float(s.to_hz(w)):.4f}"
+            return hz + (f"–{float(s.to_hz(w2)):.4f}" if w2 is not None else "") + " Hz"
+
+        def ac(v, v2=None):
+            kv = f"φac {float(s.from_voltage(v)) / 1e3:.4g}"
+            return (
+                kv + (f"–{float(s.from_voltage(v2)) / 1e3:.4g}" if v2 is not None else "") + " kV"
+            )
+    else:
+
+        def om(w, w2=None):
+            return f"Ω {w:.4f}" + (f"–{w2:.4f}" if w2 is not None else "")
+
+        def ac(v, v2=None):
+            return f"φac {v:.4g}" + (f"–{v2:.4g}" if v2 is not None else "")
+
     for t in ch.tongues:
         w = t.width_at(0.5 * ch.ac_max)
-        span = f"Ω {w[0]:.4f}–{w[1]:.4f} at φac = {0.5 * ch.ac_max:.3g}" if w else "—"
+        span = f"{om(w[0], w[1])} at {ac(0.5 * ch.ac_max)}" if w else "—"
         if any(u for _, u in t.cuts_at(0.5 * ch.ac_max)):
             span += " (uncertain)"
         click.echo(
-            f"mode {t.mode}, k = {t.k}: tip Ω = {t.tip:.4f}, threshold "
-            f"{t.threshold if t.threshold is not None else '—'}, {span}"
+            f"mode {t.mode}, k = {t.k}: tip {om(t.tip)}, threshold "
+            f"{ac(t.threshold) if t.threshold is not None else '—'}, {span}"
         )
         runs = t.uncertain_ranges()
         if runs:
             click.echo(
-                "  boundary not resolved (uncertain) at φac "
-                + ", ".join(f"{a:.4g}–{b:.4g}" for a, b in runs)
+                "  boundary not resolved (uncertain) at "
+                + ", ".join(ac(a, b) for a, b in runs)
                 + "; see the notes in --json or --out"
+            )
+        elif len(t.boundary) == 0 and t.notes:  # no tongue drawn: say why
+            click.echo(
+                "  no boundary traced: "
+                + (t.notes[0] if case is None else "see the notes in --json or --out")
             )
     click.echo(f"({len(ch.tongues)} tongues in {ch.stats['elapsed_s']:.1f} s)")
