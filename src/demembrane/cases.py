@@ -375,6 +375,12 @@ def _build(name: str, v: dict, source: dict) -> Case:
     A = v["undeformed_radius"] if "undeformed_radius" in v else v["ring_radius"] / lam
     _positive("membrane radius", A)
     H = _positive("membrane.thickness", v["thickness"])
+    if not H < A:
+        # the theory is of a thin membrane (H ≪ A); a thickness past the radius is no membrane
+        raise InputError(
+            f"membrane.thickness must be less than the reference (undeformed) radius A = {A:g} m "
+            f"of a thin membrane, got {H:g} m"
+        )
     rho = _positive("membrane.density", v["density"])
     if "electrode_mass_ratio" in v and "electrode_mass_per_area" in v:
         raise InputError(

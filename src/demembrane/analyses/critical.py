@@ -411,10 +411,21 @@ class CriticalCurve(SummaryHTML):
         return plot_critical_curves([self], ax=ax)
 
 
+# points per critical curve: ~5 ms each at the default mesh, and up to 40× as many where the
+# fold goes on past the flat loss of tension, so 2000 is minutes, not hours
+MAX_CURVE_POINTS = 2000
+
+
 def critical_curve(membrane: Membrane, points: int = 40) -> CriticalCurve:
     """Trace the fold in (P, φ) by fold continuation in φ (Fig. 5)."""
-    if not (isinstance(points, (int, np.integer)) and points >= 3):
-        raise InputError(f"points must be an integer ≥ 3, got {points!r}")
+    if not (
+        isinstance(points, (int, np.integer))
+        and not isinstance(points, bool)
+        and 3 <= points <= MAX_CURVE_POINTS
+    ):
+        raise InputError(f"points must be an integer from 3 to {MAX_CURVE_POINTS}, got {points!r}")
+    if not isinstance(membrane, Membrane):
+        raise InputError(f"membrane must be a demembrane.Membrane, got {membrane!r}")
     m = membrane
     t0 = time.perf_counter()
     start = critical_pressure(m, 0.0)
@@ -679,9 +690,12 @@ def snap_through(
                 if upper:
                     break
         if best is None:
+            # the trace's own limit is no option of snap_through: name no keyword to pass
+            why = (path.note or "no reason given").split("; pass a larger")[0]
+            why = why.replace("stretch_limit = ", "the end of the snap-through trace, ")
             raise NumericalError(
                 f"no stable branch found at pressure={P:g} for the jump: the traced path "
-                f"ends at pressure={path.pressure[-1]:.6g} ({path.note or 'no reason given'})"
+                f"ends at pressure={path.pressure[-1]:.6g} ({why})"
             )
         return solve_equilibrium(m, P, phi, initial=best)
 

@@ -242,6 +242,23 @@ def fit_pv(
         raise NumericalError(
             f"the fit did not converge ({res.message}); try another start value in the case"
         )
+    # the Jacobian (and so the intervals) is meaningless where a finite-difference step
+    # leaves the admissible range (the 1e3 penalty): the best fit sits on its edge
+    for j in range(k):
+        for sign in (1.0, -1.0):
+            theta = res.x.copy()
+            theta[j] *= 1.0 + sign * 1e-6
+            c = case.with_values(**{nm: float(v) for nm, v in zip(fit, theta * x0)})
+            try:
+                model_pressure(c, data.volume, data.voltage, elements, order)
+            except DemembraneError:
+                raise NumericalError(
+                    "the best fit lies on the edge of the model's admissible range ("
+                    + ", ".join(f"{nm} = {v:.6g}" for nm, v in zip(fit, res.x * x0))
+                    + f"; a slight change of {fit[j]} leaves no equilibrium at the data), so "
+                    "it has no confidence interval: the data are not consistent with the "
+                    "model; check their units, or fit fewer parameters"
+                ) from None
     J = res.jac
     dof = n - k
     s2 = float(res.fun @ res.fun) / dof

@@ -16,9 +16,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import DemembraneError, InputError
+from ..errors import DemembraneError, InputError, check_finite
 from ..materials import Material, neo_hookean
-from ..membrane import DEFAULT_ELEMENTS, DEFAULT_ORDER, Membrane
+from ..membrane import DEFAULT_ELEMENTS, DEFAULT_ORDER, Membrane, check_loads
+from ..membrane.model import _check_prestretch
 from .display import SummaryHTML
 from .equilibrium import solve_equilibrium
 from .modes import natural_modes
@@ -107,6 +108,20 @@ class Tuning(SummaryHTML):
         return plot_tuning(self, x=x, ax=ax)
 
 
+# grid points of one tuning: each is an equilibrium and an eigensolve (~5 ms at the
+# default mesh), so 100 000 points are minutes; more is a mistake, not a study
+MAX_POINTS = 100_000
+
+
+def _values(name: str, values) -> list:
+    """`values` as a list: a number is one value; anything else must be a sequence."""
+    if isinstance(values, (int, float, np.integer, np.floating)) and not isinstance(values, bool):
+        return [values]
+    if isinstance(values, (str, bytes)) or not np.iterable(values):
+        raise InputError(f"{name} must be a number or a sequence of numbers, got {values!r}")
+    return list(values.ravel()) if isinstance(values, np.ndarray) else list(values)
+
+
 def tune(
     prestretches,
     pressures,
@@ -124,9 +139,25 @@ def tune(
     Each point carries `Equilibrium.flags(breakdown_field)`: loss of tension, and a
     true field above `breakdown_field` (normalised, units √(μ/ε)) when given.
     """
-    material = material or neo_hookean()
+    material = neo_hookean() if material is None else material
     if not (isinstance(count, (int, np.integer)) and not isinstance(count, bool) and count >= 1):
         raise InputError(f"count must be an integer ≥ 1, got {count!r}")
+    # every value is checked before any work (as the CLI does): a bad value, or a bad
+    # argument shared by the whole grid, is an InputError, not a failed point
+    prestretches = [_check_prestretch(v) for v in _values("prestretches", prestretches)]
+    pressures = [check_loads(v, 0.0)[0] for v in _values("pressures", pressures)]
+    voltages = [check_loads(0.0, v)[1] for v in _values("voltages", voltages)]
+    n_points = len(prestretches) * len(pressures) * len(voltages)
+    if n_points > MAX_POINTS:
+        raise InputError(
+            f"the grid has {n_points} points (prestretches × pressures × voltages); "
+            f"at most {MAX_POINTS} are allowed"
+        )
+    Membrane(1.0, material, electrode_mass, elements, order)  # material, mass and mesh
+    if breakdown_field is not None:
+        breakdown_field = check_finite("breakdown_field", breakdown_field)
+        if not breakdown_field > 0.0:
+            raise InputError(f"breakdown_field must be > 0, got {breakdown_field:g}")
     t0 = time.perf_counter()
     points = []
     for lam in prestretches:

@@ -276,6 +276,7 @@ def tune(
     and error per point; .json the same record as --json.  With --case, the case's
     point (vary it with --set), in Hz.
     """
+    from ..analyses.tuning import MAX_POINTS as MAX_TUNE_POINTS
     from ..analyses.tuning import tune as run_tune
     from ..io import dataset_from_record
     from ..membrane import check_loads
@@ -285,6 +286,12 @@ def tune(
     phis = parse_values("voltage", voltage)
     if not (isinstance(count, int) and count >= 1):
         raise click.BadParameter(f"must be ≥ 1, got {count}", param_hint="--count")
+    n_points = len(lams) * len(Ps) * len(phis)
+    if n_points > MAX_TUNE_POINTS:
+        raise click.UsageError(
+            f"--prestretch × --pressure × --voltage gives {n_points} points; "
+            f"at most {MAX_TUNE_POINTS} are allowed"
+        )
     mems = [make_membrane(lam, material, electrode_mass, elements, order) for lam in lams]
     for P in Ps:
         check_loads(P, 0.0)

@@ -476,6 +476,11 @@ def material_by_name(spec: str) -> Material:
 
     Examples: ``"neo-hookean"``, ``"gent:jm=97.2"``, ``"arruda-boyce:stretch_limit=6"``.
     """
+    if not isinstance(spec, str):
+        raise InputError(
+            f"material name must be a string such as 'gent:jm=97.2', got {spec!r}; "
+            f"choose one of {', '.join(BUILTIN)}"
+        )
     name, _, rest = spec.strip().partition(":")
     name = name.strip().lower().replace("_", "-")
     if name not in BUILTIN:

@@ -637,8 +637,10 @@ def _check_reference_state(mat, expression: str) -> None:
     if not (c11 > abs(c12) and c22 > abs(c12) and mu > 0):
         raise _reject(
             expression,
-            f"its small-strain moduli at l1 = l2 = 1 are not positive definite (c11 = {c11:.6g}, "
-            f"c12 = {c12:.6g}): the unloaded membrane would have no stiffness",
+            # + 0.0: no "-0" for a zero modulus
+            f"its small-strain moduli at l1 = l2 = 1 are not positive definite (c11 = "
+            f"{c11 + 0.0:.6g}, c12 = {c12 + 0.0:.6g}): the unloaded membrane would have no "
+            "stiffness",
         )
     if max(abs(s1), abs(s2)) > 1e-8 * max(c11, 1.0):
         raise _reject(
