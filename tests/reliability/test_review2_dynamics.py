@@ -157,3 +157,21 @@ def test_the_sweep_legend_does_not_call_every_flag_a_physical_limit():
     assert rc == 0, err
     assert "dominant frequency not resolved" in out
     assert "physical limit" not in out
+
+
+# -- 6. periodic continuation of a --case run: its notes and events in Hz and mm -----------
+
+
+def test_periodic_notes_of_a_case_are_in_hz_and_name_the_option():
+    # 2.5 kV near the 2:1 resonance of mode 2 (~ 25–28 Hz): both branches pass
+    # --max-amplitude (1 A = the undeformed radius, 14.82 mm) and end with a note
+    rc, out, err = run(
+        "periodic", "--case", "vhb4905", "--frequency", "25:32:8",
+        "--set", "damping.ratio=0.01", "--set", "loads.ac_voltage=2.5 kV",
+    )  # fmt: skip
+    assert rc == 0, err
+    notes = [ln for ln in out.splitlines() if ln.startswith("note: branch")]
+    assert notes, out
+    for ln in notes:
+        assert " Hz" in ln and "--max-amplitude = 1 A (14.82 mm)" in ln, ln
+        assert "Ω =" not in ln and "max_amplitude" not in ln.replace("--max-amplitude", ""), ln

@@ -3,6 +3,8 @@ periodic orbits, Floquet stability) and stability-chart (Arnold tongues)."""
 
 from __future__ import annotations
 
+import re
+
 import click
 
 from .app import (
@@ -329,15 +331,41 @@ def _periodic(
         click.echo(f"{'omega':>9} {'amplitude':>10} {'max|mu|':>9}  stability")
         for o in fr.orbits:
             click.echo(f"{o.omega:>9.5f} {o.amplitude:>10.5f} {o.max_modulus:>9.5f}  {o.stability}")
+    if case is not None:  # events, jumps and notes in the case's units too
+
+        def at(w):
+            return f"{float(case.scales.to_hz(w)):.5g} Hz"
+
+        def amp(a):
+            return f"{a * case.scales.length * 1e3:.4g} mm"
+
+        def restate(note):
+            note = re.sub(r"Ω = ([-+0-9.eE]+)", lambda m: at(float(m.group(1))), note)
+            return re.sub(
+                r"max_amplitude = ([-+0-9.eE]+) A",
+                lambda m: f"--max-amplitude = {m.group(1)} A ({amp(float(m.group(1)))})",
+                note,
+            )
+    else:
+
+        def at(w):
+            return f"Ω = {w:.5g}"
+
+        def amp(a):
+            return f"{a:.4g}"
+
+        def restate(note):
+            return note
+
     flagged = [o for o in fr.orbits if o.flags]
     if flagged:
         click.echo(
             f"warning: {len(flagged)} of {len(fr.orbits)} orbits reach a physical limit, "
-            f"first at Ω = {flagged[0].omega:.5g}: {flagged[0].flags[0]}",
+            f"first at {at(flagged[0].omega)}: {flagged[0].flags[0]}",
             err=True,
         )
     for e in fr.events:
-        click.echo(f"{e['type']} at Ω ≈ {e['omega']:.5g} (amplitude {e['amplitude']:.4g})")
+        click.echo(f"{e['type']} at {at(e['omega'])} (amplitude {amp(e['amplitude'])})")
     b = fr.bending()
     if b:
         shift = f", Δω/ω = {b['relative_shift']:.2g} along it" if "relative_shift" in b else ""
@@ -353,14 +381,14 @@ def _periodic(
         )
     for j in fr.jumps["sweep_up"]:
         click.echo(
-            f"sweeping up: jump at Ω ≈ {j['omega']:.5g} from amplitude {j['from_amplitude']:.4g}"
+            f"sweeping up: jump at {at(j['omega'])} from amplitude {amp(j['from_amplitude'])}"
         )
     for j in fr.jumps["sweep_down"]:
         click.echo(
-            f"sweeping down: jump at Ω ≈ {j['omega']:.5g} from amplitude {j['from_amplitude']:.4g}"
+            f"sweeping down: jump at {at(j['omega'])} from amplitude {amp(j['from_amplitude'])}"
         )
     for note in fr.notes:
-        click.echo("note: " + note)
+        click.echo("note: " + restate(note))
     click.echo(f"({len(fr.orbits)} orbits in {fr.stats['elapsed_s']:.2f} s)")
 
 
