@@ -166,3 +166,22 @@ def test_degenerate_formula_message_has_no_negative_zero(expression):
     with pytest.raises(InputError, match="not positive definite") as exc:
         dm.Material.from_expression(expression)
     assert "-0," not in str(exc.value) and "-0)" not in str(exc.value), str(exc.value)
+
+
+# -- tune --case: the table in SI, errors saying their loads are normalised ----------------
+
+
+def test_tune_case_table_gives_hz_like_modes():
+    code, out, _ = run("tune", "--case", "vhb4905", "--count", "2")
+    assert code == 0 and "Hz" in out.splitlines()[0], out
+    code, mout, _ = run("modes", "--case", "vhb4905", "--count", "2")
+    hz_modes = [float(line.split()[2]) for line in mout.splitlines() if line.split()[:1] == ["1"]]
+    hz_tune = float(out.splitlines()[1].split("(")[1].split(",")[0])
+    # the same equilibrium and eigensolve; both printed to 6 significant digits: 1e-5
+    assert hz_tune == pytest.approx(hz_modes[0], rel=1e-5)
+
+
+def test_tune_case_error_says_loads_are_normalised():
+    code, out, err = run("tune", "--case", "vhb4905", "--set", "loads.pressure=1 kPa")
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert "normalised" in out and "normalised" in err, (out, err)

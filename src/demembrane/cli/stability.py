@@ -318,6 +318,8 @@ def tune(
             p["voltage"] *= s.voltage
             if p["omega"] is not None:
                 p["frequency_hz"] = [float(s.to_hz(w)) for w in p["omega"]]
+            if p.get("error"):  # the solver's words are in normalised loads: say so
+                p["error"] = f"in normalised loads P = pA/(μH), φ = Φ/(H√(μ/ε)): {p['error']}"
     record = {"points": points, "stats": res.stats} | _units(
         case, frequency_hz="Hz", omega="sqrt(mu/rho)/A"
     )
@@ -339,18 +341,23 @@ def tune(
     if as_json:
         echo_json(record)
     else:
-        _tune_table(points)
+        _tune_table(points, hz=case is not None)
     if points and all(p["omega"] is None for p in points):
         raise NoEquilibriumError(
             f"no point of the grid has an equilibrium, e.g. {points[0]['error']}"
         )
 
 
-def _tune_table(points):
-    click.echo(f"{'prestretch':>10} {'pressure':>10} {'voltage':>10}  omega")
+def _tune_table(points, hz=False):
+    # with --case the loads are in Pa and V, so the frequencies are given in Hz as well
+    click.echo(
+        f"{'prestretch':>10} {'pressure':>10} {'voltage':>10}  omega"
+        + ("  (f in Hz)" if hz else "")
+    )
     for p in points:
         w = (
             ", ".join(fmt(v, ".6f") for v in p["omega"])
+            + ("  (" + ", ".join(fmt(f, ".6g") for f in p["frequency_hz"]) + ")" if hz else "")
             if p["omega"] is not None
             else f"- ({p['error']})"
         )
