@@ -175,3 +175,32 @@ def test_periodic_notes_of_a_case_are_in_hz_and_name_the_option():
     for ln in notes:
         assert " Hz" in ln and "--max-amplitude = 1 A (14.82 mm)" in ln, ln
         assert "Ω =" not in ln and "max_amplitude" not in ln.replace("--max-amplitude", ""), ln
+
+
+# -- 7. respond --out .csv: the results of --json are in the table, not only the history ---
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--omega", "5", "--ac", "0.05", "--pressure", "0.05", "--duration", "3",
+         "--damping-ratio", "0.05"],
+        ["--case", "vhb4905", "--set", "loads.duration=0.1 s"],
+    ],
+)  # fmt: skip
+def test_respond_csv_holds_the_numbers_of_json(tmp_path, args):
+    import csv
+
+    out = tmp_path / "r.csv"
+    rc, stdout, err = run("respond", *args, *SMALL, "--json")
+    assert rc == 0, err
+    ref = json.loads(stdout)
+    rc, _, err = run("respond", *args, *SMALL, "--out", str(out))
+    assert rc == 0, err
+    rows = list(csv.DictReader(out.open()))
+    for k, v in ref.items():
+        if isinstance(v, float):
+            # repr round trip of a float64 in CSV: exact (0 relative tolerance)
+            assert float(rows[0][k]) == v, k
+        elif isinstance(v, str):
+            assert rows[-1][k] == v, k

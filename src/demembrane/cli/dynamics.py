@@ -418,6 +418,12 @@ def respond(
     if out_path:
         from .app import write_out
 
+        if out_path.lower().endswith(".csv"):  # a table of the history: the results on
+            # every row too, as in --json (the case's units with --case), not only the t
+            n = ds.sizes["t"]
+            for k, v in d.items():
+                if isinstance(v, (int, float, str)) and not isinstance(v, bool) and k not in ds:
+                    ds[k] = ("t", [v] * n)
         write_out(out_path, ds, d)
     if as_json:
         echo_json(d)
