@@ -53,6 +53,14 @@ def test_critical_curve_points_out_of_range(points):
     one_line(2, ["critical-curve", "--prestretch", "3", "--points", points], needle="points")
 
 
+@pytest.mark.parametrize(
+    "args", [["--prestretch", "1.5:3:100000"], ["--prestretch", "1.5:3:11", "--points", "2000"]]
+)
+def test_critical_curve_too_many_points_in_all(args):
+    # 100000 curves of 40 points ran for hours; refused before any work
+    one_line(2, ["critical-curve", *args], needle="at most")
+
+
 @pytest.mark.parametrize("points", [2, 10**5, 3.0, True, "40"])
 def test_critical_curve_api_points(points):
     with pytest.raises(InputError, match="points"):

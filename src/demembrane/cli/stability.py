@@ -182,9 +182,20 @@ def critical_curve_cmd(
     Each curve runs from the pure-pressure end (φ = 0) to the pure-voltage
     end (P = 0).  With --case, one curve for the case's membrane, in Pa and V.
     """
-    from ..analyses.critical import critical_curve
+    from ..analyses.critical import MAX_CURVE_POINTS, critical_curve
 
     lams = parse_values("prestretch", prestretch)
+    if isinstance(points, int) and 3 <= points <= MAX_CURVE_POINTS:
+        # ~5 ms a point: the curves together are kept to minutes (checked before any work)
+        if len(lams) * points > 10 * MAX_CURVE_POINTS:
+            raise click.UsageError(
+                f"--prestretch × --points gives {len(lams) * points} points; at most "
+                f"{10 * MAX_CURVE_POINTS} are allowed"
+            )
+    else:
+        raise click.UsageError(
+            f"--points must be an integer from 3 to {MAX_CURVE_POINTS}, got {points}"
+        )
     mems = [make_membrane(lam, material, electrode_mass, elements, order) for lam in lams]
     warm_up()
     sp, sv, _, _ = _si(case)
