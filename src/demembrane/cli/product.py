@@ -28,7 +28,7 @@ def _check_outputs(out_dir, what):
 @click.option(
     "--quick",
     is_flag=True,
-    help="Coarser sweeps and shorter runs (under a minute), the same figures.",
+    help="Coarser sweeps and shorter runs, the same figures (about 3 min on 2 busy cores).",
 )
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 def reproduce(out_dir, quick, quiet):
