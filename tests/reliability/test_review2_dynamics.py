@@ -204,3 +204,19 @@ def test_respond_csv_holds_the_numbers_of_json(tmp_path, args):
             assert float(rows[0][k]) == v, k
         elif isinstance(v, str):
             assert rows[-1][k] == v, k
+
+
+def test_periodic_csv_holds_the_numbers_of_json(tmp_path):
+    import csv
+
+    args = ["periodic", "--omega", "5", "--ac", "0.02", "--pressure", "0.05", *SMALL]
+    rc, stdout, err = run(*args, "--json")
+    assert rc == 0, err
+    ref = json.loads(stdout)
+    out = tmp_path / "p.csv"
+    rc, _, err = run(*args, "--out", str(out))
+    assert rc == 0, err
+    row = next(csv.DictReader(out.open()))
+    for k in ("amplitude", "max_modulus", "mean_apex", "omega"):
+        assert float(row[k]) == ref[k], k  # repr round trip: exact (0 tolerance)
+    assert row["stability"] == ref["stability"]

@@ -278,7 +278,12 @@ def _periodic(
         if case is not None:
             d["frequency_hz"] = float(case.scales.to_hz(om))
             d["amplitude_m"] = o.amplitude * case.scales.length
-        _outputs(out_path, plot_path, o.to_xarray(), d, lambda: o.plot()[0])
+        ds = o.to_xarray()
+        if out_path and out_path.lower().endswith(".csv"):  # the results on every row too
+            for k, v in d.items():
+                if isinstance(v, (int, float, str)) and k not in ds:
+                    ds[k] = v
+        _outputs(out_path, plot_path, ds, d, lambda: o.plot()[0])
         if as_json:
             echo_json(d)
             return
