@@ -171,8 +171,12 @@ def _analyze(case, out: Path, quick: bool, progress: bool, modes: int) -> dict:
         progress=False,
     )
     fig, ax = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
-    ax[0].semilogy(signal_hz, sw.amplitude * s.length * 1e3, "k.-", lw=0.8, ms=3)
-    ax[1].semilogy(signal_hz, sw.stretch_amplitude, "k.-", lw=0.8, ms=3)
+    for a, y in zip(ax, (sw.amplitude * s.length * 1e3, sw.stretch_amplitude)):
+        a.plot(signal_hz, y, "k.-", lw=0.8, ms=3)
+        # log scale where there is something to scale: a flat membrane under voltage alone
+        # has no apex motion (all zeros; a log axis warned "no positive values" on stderr)
+        if np.any(np.asarray(y, float) > 0):
+            a.set_yscale("log")
     for a in ax:
         for w, kind in zip(f_hz, md.kind):
             fs = w if dc else w / 2

@@ -193,3 +193,19 @@ def test_tune_case_error_says_loads_are_normalised():
     code, out, err = run("tune", "--case", "vhb4905", "--set", "loads.pressure=1 kPa")
     assert code == 2 and len(err.strip().splitlines()) == 1, err
     assert "normalised" in out and "normalised" in err, (out, err)
+
+
+# -- analyze: a flat membrane's zero apex motion is plotted without a log-scale warning ----
+
+
+def test_analyze_flat_case_plots_without_warning(tmp_path):
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out, err = run("analyze", "sylgard184", "--quick", "--quiet", "--out", tmp_path / "a")
+    assert code == 0, (out, err)
+    assert not [w for w in caught if "log-scaled" in str(w.message)], [
+        str(w.message) for w in caught
+    ]
+    assert "log-scaled" not in err, err
