@@ -220,3 +220,19 @@ def test_periodic_csv_holds_the_numbers_of_json(tmp_path):
     for k in ("amplitude", "max_modulus", "mean_apex", "omega"):
         assert float(row[k]) == ref[k], k  # repr round trip: exact (0 tolerance)
     assert row["stability"] == ref["stability"]
+
+
+# -- 8. --damping-mode / --damping-kind without --damping-ratio: refused, not dropped --------
+
+
+@pytest.mark.parametrize("flag, value", [("--damping-kind", "mass"), ("--damping-mode", "2")])
+@pytest.mark.parametrize("command", ["respond", "sweep", "periodic", "stability-chart"])
+def test_a_damping_mode_or_kind_alone_is_refused(command, flag, value):
+    extra = {
+        "respond": ["--omega", "5"],
+        "sweep": ["--omega", "5", "--quiet"],
+        "periodic": ["--omega", "5"],
+        "stability-chart": ["--modes", "1", "--quiet"],
+    }
+    rc, _, err = run(command, *extra[command], flag, value, *SMALL)  # fmt: skip
+    one_line_error(rc, err, 2, flag, "--damping-ratio")

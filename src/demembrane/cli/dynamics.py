@@ -277,6 +277,15 @@ def _dissipation(case, ratio, mode, kind, settle):
     """(damping dict | None, viscoelastic dict | None, settle) from the flags and the case."""
     damping = None
     norm = case.normalised() if case is not None else {}
+    ctx = click.get_current_context(silent=True)
+    if ratio is None and ctx is not None:  # a mode or kind alone would be silently dropped
+        from click.core import ParameterSource
+
+        for name in ("damping_mode", "damping_kind"):
+            if ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE:
+                flag = "--" + name.replace("_", "-")
+                where = " (the case's [damping] is set by --set damping.*)" if case else ""
+                raise click.UsageError(f"{flag} needs --damping-ratio (0 ≤ ζ < 1){where}")
     if ratio is not None:
         from ..analyses.dissipation import Damping
 
