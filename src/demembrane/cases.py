@@ -475,8 +475,11 @@ def _damping(v):
     mode = v.get("damping.mode", 1)  # its upper bound is the modes of the dynamics mesh
     if not (mode == int(mode) and mode >= 1):
         raise InputError(f"damping.mode must be an integer ≥ 1, got {mode:g}")
+    ratio = v.get("damping.ratio", 0.0)
+    if not (isinstance(ratio, (int, float)) and 0.0 <= ratio < 1.0):  # NaN fails too
+        raise InputError(f"damping.ratio must be a number in [0, 1), got {ratio!r}")
     d = {
-        "ratio": v.get("damping.ratio", 0.0),
+        "ratio": ratio,
         "mode": int(mode),
         "kind": v.get("damping.kind", "stiffness"),
     }

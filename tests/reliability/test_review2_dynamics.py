@@ -236,3 +236,12 @@ def test_a_damping_mode_or_kind_alone_is_refused(command, flag, value):
     }
     rc, _, err = run(command, *extra[command], flag, value, *SMALL)  # fmt: skip
     one_line_error(rc, err, 2, flag, "--damping-ratio")
+
+
+@pytest.mark.parametrize("ratio", ["2", "1", "-0.1"])
+def test_case_damping_ratio_out_of_range_names_the_case_key(ratio):
+    r = CliRunner().invoke(
+        main, ["respond", "--case", "vhb4905", "--set", f"damping.ratio={ratio}", "--json"]
+    )
+    assert r.exit_code == 2
+    assert "damping.ratio" in r.output and "[0, 1)" in r.output
