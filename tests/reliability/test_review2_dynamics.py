@@ -245,3 +245,20 @@ def test_case_damping_ratio_out_of_range_names_the_case_key(ratio):
     )
     assert r.exit_code == 2
     assert "damping.ratio" in r.output and "[0, 1)" in r.output
+
+
+@pytest.mark.parametrize("text", ["4:6:4", "4:6:3"])
+def test_a_curve_ending_short_of_the_stop_says_where(text):
+    from demembrane.analyses.dissipation import Damping
+    from demembrane.analyses.frequency_response import frequency_response
+    from demembrane.analyses.response import dynamic_membrane
+
+    lo, hi, n = (float(v) for v in text.split(":"))
+    fr = frequency_response(
+        dynamic_membrane(3.0), 0.1, 0.1, 0.01, lo, hi, int(n), damping=Damping(0.02)
+    )
+    top = max(o.omega for o in fr.orbits)
+    if top < hi * (1 - 1e-9):  # the last step passed the stop: the notes must say so
+        assert any(f"{top:.5g}" in n and "end of the range" in n for n in fr.notes), fr.notes
+    else:
+        assert not any("end of the range" in n for n in fr.notes)

@@ -366,6 +366,13 @@ def frequency_response(
             )
             branch.append(b)
             tom.append(t_om)
+    top = max((o.omega for o in orbits), default=lo)
+    if reached_top and top < hi * (1 - 1e-9):
+        # the step that left the range is dropped: say where the returned curve ends
+        notes.append(
+            f"the last orbit in the range is at Ω = {top:.5g}: the next continuation step "
+            "passed the end of the range (a larger count gives a finer curve up to it)"
+        )
     branch = np.array(branch)
     events = _events(orbits, tom, branch)
     bb = None
