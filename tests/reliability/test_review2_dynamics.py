@@ -9,22 +9,9 @@ from click.testing import CliRunner
 
 from demembrane.cli import main
 
+from ._cli import one_line_error, run
+
 SMALL = ["--elements", "2", "--order", "2"]  # 7 unknowns: behaviour, not accuracy
-
-
-def run(*args):
-    r = CliRunner().invoke(main, list(args))
-    return r.exit_code, r.stdout, r.stderr
-
-
-def one_line_error(rc, err, code, *words, absent=()):
-    assert rc == code, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("demembrane: error:"), err
-    for w in words:
-        assert w in lines[0], (w, lines[0])
-    for w in absent:
-        assert w not in lines[0], (w, lines[0])
 
 
 # -- 1. --elements 0 / --order 0 were taken as "the default mesh" (0 is falsy) ---------------

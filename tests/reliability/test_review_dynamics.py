@@ -7,7 +7,6 @@ import math
 import re
 
 import pytest
-from click.testing import CliRunner
 
 from demembrane import InputError
 from demembrane.analyses.response import (
@@ -16,7 +15,8 @@ from demembrane.analyses.response import (
     dynamic_membrane,
     respond,
 )
-from demembrane.cli import main
+
+from ._cli import one_line_error, run
 
 CASE_BODY = """[membrane]
 ring_radius = "1.75 in"
@@ -37,21 +37,6 @@ duration = "0.5 s"
 """
 
 SMALL = ["--elements", "2", "--order", "2"]  # 7 unknowns: messages, not accuracy
-
-
-def run(*args):
-    r = CliRunner().invoke(main, list(args))
-    return r.exit_code, r.stdout, r.stderr
-
-
-def one_line_error(rc, err, code, *words, absent=()):
-    assert rc == code, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("demembrane: error:"), err
-    for w in words:
-        assert w in lines[0], (w, lines[0])
-    for w in absent:
-        assert w not in lines[0], (w, lines[0])
 
 
 # -- 1. too short for an amplitude: refused; too short for the spectrum: flagged ----------
