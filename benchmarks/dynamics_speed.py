@@ -150,7 +150,7 @@ def main(quick=False):
 
 def dissipative_cost():
     """Viscoelastic (three branches) and damped steps against the elastic step, same mesh."""
-    from demembrane.analyses.dissipation import Damping, Viscoelastic
+    from demembrane.membrane.dissipation import Damping, Viscoelastic
 
     m = dynamic_membrane(3.0)
     loads = Loads.sinusoidal(CASE[0], CASE[1], CASE[2], 2.0)

@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from demembrane.analyses.dissipation import Damping
+from demembrane.membrane.dissipation import Damping
 from demembrane.analyses.frequency_response import frequency_response
 from demembrane.analyses.periodic import PeriodMap
 from demembrane.analyses.response import dynamic_membrane

@@ -14,7 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from demembrane.analyses.dissipation import Damping  # noqa: E402
+from demembrane.membrane.dissipation import Damping  # noqa: E402
 from demembrane.analyses.frequency_response import frequency_response  # noqa: E402
 from demembrane.analyses.periodic import periodic_orbit  # noqa: E402
 from demembrane.analyses.response import dynamic_membrane  # noqa: E402

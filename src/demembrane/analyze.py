@@ -239,9 +239,9 @@ def _parametric(case, n, ac, signal_hz, out):
     case gets the undamped tongues (shooting carries no internal state) and a note."""
     import matplotlib.pyplot as plt
 
-    from .analyses.dissipation import Damping
     from .analyses.response import dynamic_membrane
     from .analyses.stability_chart import stability_chart
+    from .membrane.dissipation import Damping
 
     s = case.scales
     damping = Damping(**n["damping"]) if n.get("damping") else None

@@ -240,6 +240,29 @@ class Case:
             out["material"] = ve["equilibrium_model"]  # the equilibrium network's law
         return out
 
+    def to_setup(self, mesh="static"):
+        """The normalised `Setup` of this case, its membrane on `mesh` (a name or `MeshSpec`).
+
+        Loads in P = pA/(μH), φ = Φ/(H√(μ/ε)), Ω in √(μ/ρ)/A, t in A√(ρ/μ) (docs/model.md).
+        With a viscoelastic section the membrane's material is the equilibrium network.
+        """
+        from .materials import material_by_name
+        from .membrane.dissipation import Damping, Viscoelastic
+        from .membrane.setup import Loads, Setup
+        from .membrane.spec import MembraneSpec
+
+        n = self.normalised()
+        visco = None
+        if "viscoelastic" in n:
+            ve = n["viscoelastic"]
+            visco = Viscoelastic(ve["equilibrium_factor"], tuple(ve["moduli"]), tuple(ve["times"]))
+        spec = MembraneSpec(
+            n["prestretch"], material_by_name(n["material"]), n["electrode_mass"], mesh
+        )
+        loads = Loads(n["pressure"], n["voltage"], n["ac"], n.get("omega"), n.get("duration"))
+        damping = Damping(**n["damping"]) if n.get("damping") else None
+        return Setup(spec, loads, damping, visco, self.breakdown_normalised())
+
     def with_values(self, **kw) -> Case:
         return replace(self, **kw)
 
@@ -470,7 +493,7 @@ def _check_scales(name, A, H, mu, er, rho) -> None:
 def _damping(v):
     if not any(k.startswith("damping.") for k in v):
         return None
-    from .analyses.dissipation import Damping
+    from .membrane.dissipation import Damping
 
     mode = v.get("damping.mode", 1)  # its upper bound is the modes of the dynamics mesh
     if not (mode == int(mode) and mode >= 1):
@@ -491,7 +514,7 @@ def _viscoelastic(v, model):
     keys = [k for k in v if k.startswith("viscoelastic.")]
     if not keys:
         return None
-    from .analyses.dissipation import VHB_WANG_2016
+    from .membrane.dissipation import VHB_WANG_2016
 
     preset = v.get("viscoelastic.preset")
     if preset is not None:

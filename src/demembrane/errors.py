@@ -16,9 +16,21 @@ class DemembraneError(Exception):
 
 
 class InputError(DemembraneError, ValueError):
-    """An input outside its accepted range (exit status 2)."""
+    """An input outside its accepted range (exit status 2).
+
+    Attributes
+    ----------
+    parameter : str or None
+        The Python parameter at fault (e.g. ``"elements"``), when one is.  Messages of the
+        library name Python parameters; the CLI maps `parameter` to its own flag
+        (``--elements``) in the one-line error it prints.
+    """
 
     exit_code = 2
+
+    def __init__(self, message: str = "", *args, parameter: str | None = None):
+        super().__init__(message, *args)
+        self.parameter = parameter
 
 
 class NoEquilibriumError(InputError):

@@ -10,7 +10,7 @@ import pytest
 from click.testing import CliRunner
 
 from demembrane import InputError, NumericalError
-from demembrane.analyses.dissipation import Damping
+from demembrane.membrane.dissipation import Damping
 from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.analyses.sweep import sweep
 from demembrane.cli import main

@@ -7,7 +7,7 @@ from scipy.linalg import eigh
 from scipy.optimize import brentq
 
 import demembrane as dm
-from demembrane.analyses.dissipation import Damping, Viscoelastic
+from demembrane.membrane.dissipation import Damping, Viscoelastic
 from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond
 from demembrane.solvers.banded import to_dense
 

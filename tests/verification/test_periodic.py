@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from demembrane.analyses.dissipation import Damping
+from demembrane.membrane.dissipation import Damping
 from demembrane.analyses.frequency_response import _events, frequency_response
 from demembrane.analyses.periodic import PeriodMap, classify_multipliers, periodic_orbit
 from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond

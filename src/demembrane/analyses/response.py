@@ -22,18 +22,10 @@ from scipy.linalg import eigh, lapack
 from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Membrane
 from ..membrane.dissipative import verlet
+from ..membrane.spec import DYNAMIC_ELEMENTS, DYNAMIC_ORDER, DYNAMIC_QUADRATURE
 from ..solvers import banded
 from .display import SummaryHTML
 from .equilibrium import solve_equilibrium
-
-#: Mesh for dynamics: 5 elements of order 4 with 5 Gauss points (39 unknowns).
-#: It gives the displacement amplitudes of the paper's Fig. 10 sweep to 0.3%
-#: (worst of 24 frequencies) of a converged mesh (benchmarks/dynamics_speed.py)
-#: at about 1 µs per step.  Coarser than the static default: a sweep needs ~10⁷
-#: steps.
-DYNAMIC_ELEMENTS = 5
-DYNAMIC_ORDER = 4
-DYNAMIC_QUADRATURE = 5
 
 #: Time steps per period 2π/Ω of a periodic excitation, at least.  The step must resolve
 #: the forcing as well as keep velocity Verlet stable (dt < 2/ω_max): far above ω_max the

@@ -52,7 +52,7 @@ def _point(spec: dict) -> dict:
         spec["elements"],
         spec["order"],
     )
-    from .dissipation import Damping, Viscoelastic
+    from ..membrane.dissipation import Damping, Viscoelastic
 
     extra = {}
     if spec.get("damping"):
@@ -259,11 +259,11 @@ def sweep(
     if breakdown is not None and not check_finite("breakdown", breakdown) > 0:
         raise InputError(f"breakdown must be > 0, got {breakdown!r}")
     if damping:
-        from .dissipation import Damping
+        from ..membrane.dissipation import Damping
 
         Damping(**damping)
     if viscoelastic:
-        from .dissipation import Viscoelastic
+        from ..membrane.dissipation import Viscoelastic
 
         Viscoelastic(
             viscoelastic["equilibrium_factor"],
@@ -283,7 +283,7 @@ def sweep(
     m = dynamic_membrane(prestretch, material_by_name(material), electrode_mass, elements, order)
     eq = solve_equilibrium(m, pressure, voltage)  # fail fast, before spawning workers
     if damping:
-        from .dissipation import Damping
+        from ..membrane.dissipation import Damping
 
         Damping(**damping).coefficients(np.arange(1, m.n_dof + 1))  # the mode exists
     concurrent = 1 if workers == 1 or scheduler is not None else workers or os.cpu_count() or 1

@@ -287,7 +287,7 @@ def _dissipation(case, ratio, mode, kind, settle):
                 where = " (the case's [damping] is set by --set damping.*)" if case else ""
                 raise click.UsageError(f"{flag} needs --damping-ratio (0 ≤ ζ < 1){where}")
     if ratio is not None:
-        from ..analyses.dissipation import Damping
+        from ..membrane.dissipation import Damping
 
         Damping(ratio, mode, kind)  # validate now, with a clear message
         damping = {"ratio": ratio, "mode": mode, "kind": kind}
@@ -303,7 +303,7 @@ def _dissipation(case, ratio, mode, kind, settle):
 
 
 def _dissipation_objects(damping, viscoelastic, settle):
-    from ..analyses.dissipation import Damping, Viscoelastic
+    from ..membrane.dissipation import Damping, Viscoelastic
 
     extra = {}
     if damping:

@@ -346,6 +346,34 @@ class Material:
         args = ", ".join(f"{k}={v:g}" for k, v in self.params.items())
         return f"Material({self.name}{', ' if args else ''}{args})"
 
+    # -- identity and pickling -----------------------------------------------------
+    @property
+    def key(self) -> tuple:
+        """What defines this material: its name, its formula (if any) and its parameters.
+
+        Two materials with equal keys have the same energy; `==` and `hash` use it, and a
+        material pickles as its key (its compiled kernels are rebuilt, from numba's disk
+        cache, in the process that unpickles it), so a `MembraneSpec` can be sent to
+        worker processes.
+        """
+        return (self.name, getattr(self, "expression", None), tuple(sorted(self.params.items())))
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Material) and self.key == other.key
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __reduce__(self):
+        return (_rebuild, self.key)
+
+
+def _rebuild(name: str, expression: str | None, params: tuple) -> Material:
+    """The material of `Material.key` (used by pickle)."""
+    if expression is not None:
+        return Material.from_expression(expression, **dict(params))
+    return BUILTIN[name][0](**dict(params))
+
 
 def _ideal_displacement(l1, l2, phi):
     return phi * (l1 * l2) ** 2

@@ -539,7 +539,7 @@ def build_and_save(names, out_dir=".", quick=False, dpi=110) -> dict:
 def fig13_damped(quick=False):
     """Beyond the paper: Fig. 13 again with the viscoelastic VHB set (issue 8)."""
     plt = _plt()
-    from ..analyses.dissipation import Viscoelastic
+    from ..membrane.dissipation import Viscoelastic
 
     vhb = load_case("vhb4905", ["viscoelastic.preset=vhb-wang2016"])
     n = vhb.normalised()
