@@ -21,7 +21,7 @@ LAYERS = [
     {"errors", "scaling"},
     {"materials"},
     {"membrane"},
-    {"solvers"},
+    {"solvers", "parallel"},
     {"analyses"},
     {"cases", "io", "present", "plotting", "reports", "analyze", "parallel", "presets"},
     {"reproduce"},
@@ -38,12 +38,30 @@ def _modules():
         yield ".".join(["demembrane", *parts]), path
 
 
-def _imports(name: str, path: Path) -> set[str]:
-    """Every demembrane module that `name` imports, at any depth of its body."""
+def _plot_methods(tree) -> set[int]:
+    """ids of the import nodes inside a function named ``plot`` (a result's convenience
+    method, which hands the data it holds to `demembrane.plotting`)."""
+    out = set()
+    for f in ast.walk(tree):
+        if isinstance(f, ast.FunctionDef) and f.name == "plot":
+            out |= {id(n) for n in ast.walk(f) if isinstance(n, (ast.Import, ast.ImportFrom))}
+    return out
+
+
+def _imports(name: str, path: Path, upward_plot: bool = True) -> set[str]:
+    """Every demembrane module that `name` imports, at any depth of its body.
+
+    With ``upward_plot=False`` the imports inside ``plot`` methods are left out: a result
+    may hand itself to the plotting layer above it (the cycle test still counts them, so
+    plotting itself must never import an analysis).
+    """
     tree = ast.parse(path.read_text())
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    skip = set() if upward_plot else _plot_methods(tree)
     out = set()
     for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
         if isinstance(node, ast.Import):
             out |= {a.name for a in node.names if a.name.startswith("demembrane")}
         elif isinstance(node, ast.ImportFrom):
@@ -61,11 +79,11 @@ def _imports(name: str, path: Path) -> set[str]:
     return out
 
 
-def _graph():
+def _graph(upward_plot: bool = True):
     modules = dict(_modules())
     graph = {}
     for name, path in modules.items():
-        deps = {d for d in _imports(name, path) if d in modules and d != name}
+        deps = {d for d in _imports(name, path, upward_plot) if d in modules and d != name}
         graph[name] = deps
     return graph
 
@@ -129,7 +147,7 @@ def _layer(name: str) -> int:
 
 def test_imports_flow_one_way():
     bad = []
-    for name, deps in _graph().items():
+    for name, deps in _graph(upward_plot=False).items():
         if name == "demembrane":
             continue
         for d in deps:
