@@ -88,7 +88,7 @@ def test_voltage_beyond_the_flat_loss_of_tension_is_refused(voltage):
     m = dm.Membrane(3.0, elements=6, order=6)
     with pytest.raises(dm.NoEquilibriumError, match="loses tension") as exc:
         solve_equilibrium(m, 0.0, voltage)
-    # 1 − λ0⁻⁶ − φ²λ0² = 0 (DESIGN.md §2); the numerical root is exact to round-off
+    # 1 − λ0⁻⁶ − φ²λ0² = 0 (docs/model.md, exact solutions); the numerical root is exact to round-off
     assert exc.value.critical_voltage == pytest.approx(np.sqrt((1 - 3.0**-6) / 9), rel=1e-9)
 
 

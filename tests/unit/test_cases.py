@@ -35,7 +35,7 @@ def test_unit_round_trips():
     ):
         np.testing.assert_allclose(back(to(x)), x, rtol=1e-15)
     np.testing.assert_allclose(s.to_hz(s.to_omega_from_hz(x)), x, rtol=1e-15)
-    # the groups themselves, DESIGN.md §1
+    # the groups themselves, docs/model.md, normalisation
     assert s.pressure == pytest.approx(25.1e3 * 5e-4 / 0.0148)
     assert s.voltage == pytest.approx(5e-4 * np.sqrt(25.1e3 / (4.55 * EPSILON_0)))
     assert s.to_hz(1.0) == pytest.approx(np.sqrt(25.1e3 / 960.0) / 0.0148 / (2 * np.pi))

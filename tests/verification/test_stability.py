@@ -104,7 +104,7 @@ def test_voltage_path_and_critical_voltage():
 def test_pure_voltage_critical_is_loss_of_tension(lam):
     c = critical_voltage(dm.Membrane(lam), 0.0)
     assert c.control == "voltage" and c.pressure == 0.0
-    # 1 − λ0⁻⁶ − φ²λ0² = 0 (DESIGN.md §2), exact for the flat state up to the eigen-solver
+    # 1 − λ0⁻⁶ − φ²λ0² = 0 (docs/model.md, exact solutions), exact for the flat state up to the eigen-solver
     assert c.voltage == pytest.approx(np.sqrt(1 - lam**-6) / lam, rel=1e-9)
 
 
