@@ -1,6 +1,6 @@
 """Normalised groups <-> SI units: the only module that does unit arithmetic.
 
-DESIGN.md §1: lengths by the undeformed radius A, pressure P = pA/(μH),
+docs/model.md: lengths by the undeformed radius A, pressure P = pA/(μH),
 voltage φ = Φ/(H√(μ/ε)), time by A√(ρ/μ), angular frequency by √(μ/ρ)/A,
 volume by A³, energy by 2πμHA², stresses by μ, fields by √(μ/ε).  ρ is the
 elastomer's density; the electrodes enter the model as the mass ratio mₑ.
@@ -13,6 +13,50 @@ from dataclasses import dataclass
 import numpy as np
 
 EPSILON_0 = 8.8541878128e-12  # vacuum permittivity, F/m (CODATA 2018)
+
+#: Each normalised unit a result declares (``attrs["units"]`` in its ``to_xarray()``): its
+#: SI unit and the `Scales` property that multiplies a value into it (None: factor 1).
+NORMALISED_UNITS: dict[str, tuple[str, str | None]] = {
+    "1": ("1", None),
+    "A": ("m", "length"),
+    "A^3": ("m^3", "volume"),
+    "mu": ("Pa", "stress"),
+    "mu*H/A": ("Pa", "pressure"),
+    "H*sqrt(mu/epsilon)": ("V", "voltage"),
+    "sqrt(mu/epsilon)": ("V/m", "field"),
+    "sqrt(mu/rho)/A": ("rad/s", "omega"),
+    "A*sqrt(rho/mu)": ("s", "time"),
+}
+
+#: SI units a result may already declare (measured data): left as they are.
+SI_UNITS = frozenset({"1", "m", "m^3", "Pa", "V", "V/m", "rad/s", "s", "Hz"})
+
+#: Display units of the text outputs: the SI unit each is made from, and the one operation
+#: (``"*"`` or ``"/"`` by the number) that turns the SI value into it.
+DISPLAY_UNITS: dict[str, tuple[str, str, float]] = {
+    "mm": ("m", "*", 1e3),
+    "ml": ("m^3", "*", 1e6),
+    "kV": ("V", "/", 1e3),
+    "Hz": ("rad/s", "/", 2 * np.pi),
+}
+
+
+def si_unit(unit: str) -> str:
+    """The SI unit of values declared in `unit` (a normalised or an SI unit)."""
+    if unit in NORMALISED_UNITS:
+        return NORMALISED_UNITS[unit][0]
+    if unit in SI_UNITS:
+        return unit
+    raise KeyError(f"unknown unit {unit!r}; normalised units: {', '.join(NORMALISED_UNITS)}")
+
+
+def _display(si: str, to: str | None) -> tuple[str, float] | None:
+    """(operation, number) from the SI unit `si` to the display unit `to` (None: none)."""
+    if to is None or to == si:
+        return None
+    if to not in DISPLAY_UNITS or DISPLAY_UNITS[to][0] != si:
+        raise KeyError(f"cannot show a value in {si} as {to!r}")
+    return DISPLAY_UNITS[to][1:]
 
 
 @dataclass(frozen=True)
@@ -74,7 +118,39 @@ class Scales:
         """Pa per unit of stress: μ."""
         return self.shear_modulus
 
-    # -- conversions -------------------------------------------------------
+    # -- conversions by unit ------------------------------------------------
+    def factor(self, unit: str) -> float:
+        """SI value per unit of the normalised (or SI, factor 1) `unit`."""
+        si_unit(unit)  # refuses an unknown unit
+        name = NORMALISED_UNITS.get(unit, (unit, None))[1]
+        return 1.0 if name is None else float(getattr(self, name))
+
+    def to_si(self, value, unit: str, to: str | None = None):
+        """`value` declared in `unit` (normalised) in SI, or in the display unit `to`
+        (mm, ml, kV, Hz).  The SI value is value × factor; a display unit then applies
+        one more operation (so ``to="Hz"`` is the same arithmetic as `to_hz`)."""
+        step = _display(si_unit(unit), to)
+        name = NORMALISED_UNITS.get(unit, (unit, None))[1]
+        out = np.asarray(value)
+        if name is not None:
+            out = out * getattr(self, name)
+        if step is not None:
+            op, k = step
+            out = out * k if op == "*" else out / k
+        return out
+
+    def from_si(self, value, unit: str, given: str | None = None):
+        """The inverse of `to_si`: `value` in SI (or the display unit `given`) back in
+        the normalised `unit`."""
+        out = np.asarray(value)
+        step = _display(si_unit(unit), given)
+        if step is not None:
+            op, k = step
+            out = out / k if op == "*" else out * k
+        name = NORMALISED_UNITS.get(unit, (unit, None))[1]
+        return out if name is None else out / getattr(self, name)
+
+    # -- named conversions -------------------------------------------------
     def to_pressure(self, p_pa):
         return np.asarray(p_pa) / self.pressure
 

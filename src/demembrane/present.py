@@ -1,0 +1,85 @@
+"""Presentation: a result in SI units, or left normalised, driven by its declared units.
+
+Every result's ``to_xarray()`` declares the unit of each variable and coordinate in
+``attrs["units"]`` — a normalised unit such as ``"A"``, ``"mu*H/A"`` or
+``"sqrt(mu/rho)/A"`` (docs/model.md), or an SI unit for measured data.  `to_si` rescales
+each of them with a case's `Scales` (the unit table and all arithmetic are in
+`demembrane.scaling`); `to_normalised` undoes it.  `si` converts one number or array the
+same way, for text output, optionally into a display unit (mm, ml, kV, Hz).
+
+Variables without a ``units`` attribute (flags, counts, classes) and the dataset's own
+attributes are left as they are.
+"""
+
+from __future__ import annotations
+
+from .scaling import Scales, si_unit
+
+#: The attribute that keeps a converted variable's normalised unit (for `to_normalised`).
+NORMALISED = "normalised_units"
+
+
+def si(value, unit: str, scales: Scales, to: str | None = None):
+    """`value` declared in the normalised `unit`, in SI or in the display unit `to`.
+
+    A float for a scalar, an array for an array, e.g. ``si(eq.apex_height, "A", s, "mm")``.
+    """
+    out = scales.to_si(value, unit, to)
+    return float(out) if out.ndim == 0 else out
+
+
+def normalised(value, unit: str, scales: Scales, given: str | None = None):
+    """`value` in SI (or the display unit `given`) in the normalised `unit` (the inverse
+    of `si`), e.g. ``normalised(60.0, "mu*H/A", s)`` is P of 60 Pa."""
+    out = scales.from_si(value, unit, given)
+    return float(out) if out.ndim == 0 else out
+
+
+def units_of(ds) -> dict[str, str]:
+    """The declared unit of each variable and coordinate of `ds` that has one."""
+    return {str(k): v.attrs["units"] for k, v in ds.variables.items() if "units" in v.attrs}
+
+
+def si_units(ds) -> dict[str, str]:
+    """The SI unit of each variable and coordinate of `ds` that declares a unit."""
+    return {k: si_unit(u) for k, u in units_of(ds).items()}
+
+
+def to_si(ds, scales: Scales):
+    """A copy of the dataset `ds` with every variable and coordinate that declares a
+    normalised unit in SI; its ``units`` attribute is then the SI unit and
+    ``normalised_units`` the unit it had.  An unknown unit is a `KeyError`."""
+    out = ds.copy()
+    for name, unit in units_of(ds).items():
+        var = ds.variables[name]
+        attrs = dict(var.attrs, units=si_unit(unit))
+        if si_unit(unit) != unit:
+            attrs[NORMALISED] = unit
+        out = _replace(out, name, scales.to_si(var.values, unit), attrs)
+    return out
+
+
+def to_normalised(ds, scales: Scales):
+    """The inverse of `to_si`: variables with a ``normalised_units`` attribute back in it."""
+    out = ds.copy()
+    for name, var in ds.variables.items():
+        unit = var.attrs.get(NORMALISED)
+        if unit is None:
+            continue
+        attrs = {k: v for k, v in var.attrs.items() if k != NORMALISED} | {"units": unit}
+        out = _replace(out, str(name), scales.from_si(var.values, unit), attrs)
+    return out
+
+
+def present(ds, scales: Scales | None = None):
+    """`ds` in SI with `scales` (a case's), or as it is (normalised) without."""
+    return ds if scales is None else to_si(ds, scales)
+
+
+def _replace(ds, name: str, values, attrs: dict):
+    var = ds.variables[name]
+    new = var.copy(data=values)
+    new.attrs = attrs
+    if name in ds.coords:
+        return ds.assign_coords({name: new})
+    return ds.assign({name: new})
