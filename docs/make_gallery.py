@@ -5,12 +5,8 @@ Run: python docs/make_gallery.py
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from demembrane.reproduce.figures import BUILDERS  # noqa: E402
+from demembrane.reports import save_figure
+from demembrane.reproduce.figures import BUILDERS
 
 OUT = Path(__file__).parent / "gallery"
 
@@ -18,10 +14,8 @@ OUT = Path(__file__).parent / "gallery"
 def main():
     OUT.mkdir(exist_ok=True)
     for name, build in BUILDERS.items():
-        res = build(True)
-        res.figure.savefig(OUT / f"{name}.png", dpi=60)
-        plt.close(res.figure)
-        print(name, (OUT / f"{name}.png").stat().st_size, "bytes")
+        (path,) = save_figure(build(True).figure, OUT, name, dpi=60)
+        print(name, path.stat().st_size, "bytes")
 
 
 if __name__ == "__main__":

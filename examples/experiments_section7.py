@@ -11,7 +11,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from demembrane.reproduce.figures import build_and_save, section7_frequencies
+from demembrane.reproduce.figures import build_and_save
+from demembrane.reproduce.frequencies import section7_frequencies
 
 
 def main(out_dir: str | Path = ".", quick: bool = False) -> dict:

@@ -94,7 +94,7 @@ def test_distortion_warnings():
 def test_beyond_the_paper_figure_in_full_mode():
     """The full (not --quick) run of the viscoelastic Fig. 13 completes: undamped resonances
     that run away are left out instead of stopping `reproduce`."""
-    from demembrane.reproduce.figures import fig13_damped
+    from demembrane.reproduce.experiments import fig13_damped
 
     res = fig13_damped(quick=False)
     assert len(res.numbers) >= 3

@@ -204,30 +204,27 @@ def test_atomic_folder_keeps_the_previous_folder_on_failure(tmp_path, error):
 @pytest.fixture
 def stub_reproduce(monkeypatch):
     """`reproduce` with two tiny figures (the second may fail) and no §7 computations."""
-    import demembrane.reproduce.figures as figures
     import demembrane.reproduce.report as report
+    from demembrane.reproduce.result import FigureResult
 
     state = {"fail": False}
 
     def builder(tag):
         def build(quick):
-            import matplotlib
-
-            matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
+            from demembrane.reports import new_figure
 
             if tag == "b" and state["fail"]:
                 raise KeyboardInterrupt  # as a Ctrl-C between two figures would
-            fig, ax = plt.subplots()
+            fig, ax = new_figure((4, 3))
             ax.plot([0, 1], [0, 1])
             ds = xr.Dataset({"y": ("x", np.arange(3.0) + (10 if state["fail"] else 0))})
-            return figures.FigureResult(tag, f"stub {tag}", fig, ds, {})
+            return FigureResult(tag, f"stub {tag}", fig, ds, {})
 
         return build
 
     monkeypatch.setattr(report, "BUILDERS", {"a": builder("a"), "b": builder("b")})
     monkeypatch.setattr(report, "section7_frequencies", lambda: {"mass_effect": {}})
-    monkeypatch.setattr(report, "_fit_check", lambda quick: None)
+    monkeypatch.setattr(report, "fit_check", lambda quick: None)
     return state
 
 
