@@ -5,7 +5,7 @@ import pytest
 
 import demembrane as dm
 from demembrane.analyses.fitting import PVData, fit_pv, model_pressure
-from demembrane.analyses.response import dynamic_membrane, respond
+from demembrane.analyses.response import respond
 from demembrane.cases import load_case
 
 #: §7: "our theoretical results of natural frequencies are 58.7 Hz, 135.1 Hz, 211.9 Hz for
@@ -15,12 +15,8 @@ PAPER_HZ = {1: 58.7, 3: 135.1, 5: 211.9}
 
 def test_vhb4905_frequencies_within_one_percent():
     c = load_case("vhb4905")
-    n = c.normalised()
-    eq = dm.solve_equilibrium(
-        dm.Membrane(n["prestretch"], electrode_mass=n["electrode_mass"]),
-        n["pressure"],
-        n["voltage"],
-    )
+    setup = c.to_setup()
+    eq = dm.solve_equilibrium(setup.membrane.build(), setup.loads.pressure, setup.loads.voltage)
     md = dm.natural_modes(eq, 5)
     f = c.scales.to_hz(md.omega)
     for mode, ref in PAPER_HZ.items():
@@ -32,23 +28,23 @@ def test_vhb4905_frequencies_within_one_percent():
 def test_electrode_mass_lowers_frequencies_as_one_over_sqrt():
     """Statics ignore the electrode mass, so every ω scales as 1/√(1 + mₑ) exactly."""
     c = load_case("vhb4905")
-    n = c.normalised()
+    pressure = c.to_setup().loads.pressure
     w = []
     for me in (0.0, 4.0):
-        eq = dm.solve_equilibrium(dm.Membrane(3.0, electrode_mass=me), n["pressure"], 0.0)
+        eq = dm.solve_equilibrium(dm.Membrane(3.0, electrode_mass=me), pressure, 0.0)
         w.append(dm.natural_modes(eq, 5).omega)
     np.testing.assert_allclose(w[1], w[0] / np.sqrt(5.0), rtol=1e-10)
 
 
 def test_zero_dc_response_at_29_hz_is_at_58_hz():
     c = load_case("vhb4905")
-    n = c.normalised()
+    setup = c.to_setup("dynamics")
     om = float(c.scales.to_omega_from_hz(29.0))
     r = respond(
-        dynamic_membrane(3.0, electrode_mass=n["electrode_mass"]),
-        n["pressure"],
+        setup.membrane.build(),
+        setup.loads.pressure,
         0.0,
-        n["ac"],
+        setup.loads.ac,
         om,
         float(c.scales.to_time(1.0)),
     )

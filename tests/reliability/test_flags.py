@@ -12,6 +12,7 @@ from click.testing import CliRunner
 import demembrane as dm
 from demembrane.cases import load_case, state_flags
 from demembrane.cli import main
+from demembrane.membrane import MeshSpec
 
 MESH = ["--elements", "4", "--order", "4"]  # small meshes: the flags, not the accuracy
 # a breakdown field far below the field at 1 kV (≈ 2e6 V/m on a 0.5 mm membrane)
@@ -125,10 +126,8 @@ def test_path_flags_each_point_that_loses_tension():
 @pytest.mark.parametrize("volts", [500.0, 1000.0, 2000.0])
 def test_state_flags_applies_the_case_breakdown_field(field, volts):
     case = load_case("vhb4905", [f"breakdown_field={field}", f"voltage={volts} V"])
-    n = case.normalised()
-    eq = dm.solve_equilibrium(
-        dm.Membrane(n["prestretch"], elements=4, order=4), n["pressure"], n["voltage"]
-    )
+    setup = case.to_setup(MeshSpec(4, 4))
+    eq = dm.solve_equilibrium(setup.membrane.build(), setup.loads.pressure, setup.loads.voltage)
     e_max = eq.true_field.max() * case.scales.field  # V/m
     flagged = any("breakdown" in f for f in state_flags(eq, case))
     assert flagged == (e_max > case.breakdown_field)

@@ -44,9 +44,12 @@ def test_unit_round_trips():
 def test_quantities_in_any_unit_agree():
     a = load_case("vhb4905", ["thickness=0.5 mm", "ring_radius=1.75 in", "pressure=80 Pa"])
     b = load_case("vhb4905", ["thickness=500 um", "ring_radius=44.45 mm", "pressure=0.08 kPa"])
-    na, nb = a.normalised(), b.normalised()
-    assert na.pop("material") == nb.pop("material")
-    assert na == pytest.approx(nb, rel=1e-12)
+    sa, sb = a.to_setup(), b.to_setup()
+    assert sa.membrane == sb.membrane
+    la, lb = sa.loads, sb.loads
+    # 1e-12: the same quantities written in other units differ by pint's unit factors only
+    for key in ("pressure", "voltage", "ac", "omega", "duration"):
+        assert getattr(la, key) == pytest.approx(getattr(lb, key), rel=1e-12), key
 
 
 def test_electrode_mass_per_area(tmp_path):
@@ -110,17 +113,17 @@ def test_case_in_si_equals_normalised_flags():
     code, out, _ = run("modes", "--case", "vhb4905", "--count", "5", "--json")
     assert code == 0
     si = json.loads(out)
-    n = load_case("vhb4905").normalised()
+    setup = load_case("vhb4905").to_setup()
     code, out, _ = run(
         "modes",
         "--prestretch",
-        str(n["prestretch"]),
+        str(setup.membrane.prestretch),
         "--pressure",
-        repr(n["pressure"]),
+        repr(setup.loads.pressure),
         "--voltage",
-        repr(n["voltage"]),
+        repr(setup.loads.voltage),
         "--electrode-mass",
-        str(n["electrode_mass"]),
+        str(setup.membrane.electrode_mass),
         "--count",
         "5",
         "--json",

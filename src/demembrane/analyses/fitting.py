@@ -42,7 +42,7 @@ class PVData:
         accepted) of at most 1 MB, every row as long as the header, volumes and
         pressures > 0 (the fit is on the relative pressure error) and voltages ≥ 0;
         anything else is an `InputError` naming the file and line."""
-        from ..cases import _quantity
+        from ..cases import quantity
         from ..io import read_text_input
 
         path = Path(path)
@@ -79,7 +79,7 @@ class PVData:
             "pressure": ("[mass] / [length] / [time] ** 2", "Pa"),
             "voltage": ("[mass] * [length] ** 2 / [current] / [time] ** 3", "V"),
         }
-        factor = {k: _quantity(f"{path.name} column {k}", f"1 {units[k]}", *dims[k]) for k in cols}
+        factor = {k: quantity(f"{path.name} column {k}", f"1 {units[k]}", *dims[k]) for k in cols}
         vals = {k: [] for k in cols}
         for n, row in enumerate(rows[1:], start=2):
             if not any(c.strip() for c in row):

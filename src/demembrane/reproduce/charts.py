@@ -3,9 +3,9 @@ paper's case and of VHB 4905, with the excitations of Figs 10, 11 and 13 marked.
 
 from __future__ import annotations
 
-from ..analyses.response import dynamic_membrane
 from ..analyses.stability_chart import stability_chart
 from ..cases import load_case
+from ..membrane import MembraneSpec
 from ..reports import new_figure
 from .paper import FIG13, PAPER_CASE
 from .result import FigureResult
@@ -15,7 +15,7 @@ def chart_paper(quick=False):
     """The Arnold tongues of the paper's case, with the excitations of Figs 10 (the sweep at
     φac = 0.01) and 11 (a–d) marked."""
     c = PAPER_CASE
-    m = dynamic_membrane(c["prestretch"])
+    m = MembraneSpec(c["prestretch"], mesh="dynamics").build()
     # quick: the tongues of modes 1-3 only
     ch = stability_chart(
         m, c["pressure"], c["voltage"], (0.5, 12.0), 0.05, modes=3 if quick else 7, progress=False

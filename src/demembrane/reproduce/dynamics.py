@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import plotting
-from ..analyses.response import dynamic_membrane, respond
+from ..analyses.response import respond
 from ..analyses.sweep import sweep
+from ..membrane import MembraneSpec
 from ..reports import new_figure
 from .frequencies import section4_modes
 from .paper import PAPER_CASE
@@ -17,7 +18,7 @@ from .result import FigureResult, dataset
 def _paper_sweep(quick):
     c = PAPER_CASE
     return sweep(
-        c["prestretch"],
+        MembraneSpec(c["prestretch"], mesh="dynamics"),
         c["pressure"],
         c["voltage"],
         c["ac"],
@@ -45,7 +46,7 @@ def fig10(quick=False):
 def fig11(quick=False):
     c = PAPER_CASE
     w = section4_modes().omega
-    m = dynamic_membrane(c["prestretch"])
+    m = MembraneSpec(c["prestretch"], mesh="dynamics").build()
     cases = {"a": w[0], "b": w[0] / 2, "c": w[2], "d": 2 * w[0]}
     duration = 150.0 if quick else 300.0
     fig, ax = new_figure((11, 10), 4, 2)

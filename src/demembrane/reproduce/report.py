@@ -4,12 +4,20 @@ each number the paper states beside ours."""
 from __future__ import annotations
 
 import platform
-import sys
 import time
 from pathlib import Path
 
 from ..errors import InputError
-from ..reports import Bullets, Heading, Image, Paragraph, Table, save_figure, write_report
+from ..reports import (
+    Bullets,
+    Heading,
+    Image,
+    Paragraph,
+    Progress,
+    Table,
+    save_figure,
+    write_report,
+)
 from .comparisons import comparisons, fit_check
 from .figures import BUILDERS
 from .frequencies import section7_frequencies
@@ -57,29 +65,7 @@ def reproduce(out_dir="reproduce", quick: bool = False, progress: bool = True, o
     return res
 
 
-class _Progress:
-    """A tqdm bar on stderr when asked for, else nothing."""
-
-    def __init__(self, total: int, show: bool):
-        self.bar = None
-        if show:
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, desc="reproduce", file=sys.stderr, leave=False)
-
-    def step(self, name: str | None = None, done: bool = True):
-        if self.bar is not None:
-            if name is not None:
-                self.bar.set_postfix_str(name)
-            if done:
-                self.bar.update()
-
-    def close(self):
-        if self.bar is not None:
-            self.bar.close()
-
-
-def _figures(out: Path, names, quick: bool, bar: _Progress):
+def _figures(out: Path, names, quick: bool, bar: Progress):
     """Build and write every named figure (PNG + PDF + netCDF): their numbers, titles and
     times (s)."""
     from ..io import write_result
@@ -98,7 +84,7 @@ def _figures(out: Path, names, quick: bool, bar: _Progress):
 
 
 def _reproduce(out: Path, quick: bool, progress: bool, only, names) -> dict:
-    bar = _Progress(len(names) + 2, progress)
+    bar = Progress(len(names) + 2, "reproduce", progress)
     t_all = time.perf_counter()
     numbers, titles, timing = _figures(out, names, quick, bar)
     numbers["section7"] = section7_frequencies()

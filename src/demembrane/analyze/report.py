@@ -1,0 +1,72 @@
+"""The report of `analyze`: its blocks, from the summary (SI units)."""
+
+from __future__ import annotations
+
+from ..reports import Bullets, Heading, Image, Paragraph, Table
+from .resonances import tongue_lines
+
+TITLE = "demembrane analysis"
+
+
+def _critical_lines(sm) -> list[str]:
+    out = []
+    if "critical_pressure_pa" in sm:
+        out.append(
+            f"critical pressure at this voltage: {sm['critical_pressure_pa']:.4g} Pa "
+            f"(margin {100 * sm['pressure_margin']:.1f}%)"
+        )
+    if "critical_voltage_v" in sm:
+        out.append(
+            f"critical voltage at this pressure: {sm['critical_voltage_v']:.4g} V "
+            f"(margin {100 * sm['voltage_margin']:.1f}%)"
+        )
+    return out + [sm[k] for k in ("critical_pressure_error", "critical_voltage_error") if k in sm]
+
+
+def _equilibrium_text(sm) -> str:
+    return (
+        f"Pressure {sm['pressure_pa']:g} Pa, DC voltage {sm['voltage_v']:g} V: apex height "
+        f"{sm['apex_height_m'] * 1e3:.4g} mm, volume {sm['volume_m3'] * 1e6:.4g} ml, apex "
+        f"stretch {sm['apex_stretch']:.4g}, largest true field "
+        f"{sm['max_true_field_v_per_m']:.3g} V/m ({'stable' if sm['stable'] else 'UNSTABLE'})."
+    )
+
+
+def report_blocks(sm) -> list:
+    """The report of the summary `sm` as blocks (`demembrane.reports`)."""
+    blocks = [Heading(f"demembrane analysis of case `{sm['case']}`", 1)]
+    if sm["warnings"]:
+        blocks += [Heading("Warnings"), Bullets(tuple(f"**{w}**" for w in sm["warnings"]))]
+    modes = [
+        (str(i), f"{f:.2f}", k)
+        for i, (f, k) in enumerate(zip(sm["frequencies_hz"], sm["kinds"]), 1)
+    ]
+    blocks += [
+        Heading("Equilibrium at the case's loads"),
+        Paragraph(_equilibrium_text(sm)),
+        Image("equilibrium.png", "equilibrium"),
+        Heading("Distance to the critical state"),
+        Bullets(tuple(_critical_lines(sm))),
+        Heading("Natural frequencies"),
+        Table(("mode", "frequency (Hz)", "kind"), tuple(modes)),
+        Image("modes.png", "modes"),
+        Heading("Frequency response"),
+        Paragraph(
+            f"Undamped response to an AC amplitude of {sm['response_ac_v']:.4g} V over a band "
+            "around the lowest modes (out-of-plane modes solid, in-plane dashed)."
+        ),
+        Image("response.png", "response"),
+        Heading("Parametric (subharmonic) resonance"),
+        Paragraph(
+            "Principal tongues of the lowest modes: inside, the harmonic response to the AC "
+            "voltage is unstable and a response at half the excitation frequency grows "
+            "(traced by continuation of periodic orbits; dashed: the single-mode estimate)."
+        ),
+        Bullets(tuple(tongue_lines(sm.get("parametric_tongues", [])))),
+        Image("parametric.png", "parametric"),
+        Paragraph(
+            "Data: `equilibrium.nc`, `modes.nc`, `response.nc`, `parametric.nc`, `summary.json` "
+            f"(computed in {sm['elapsed_s']:.1f} s)."
+        ),
+    ]
+    return blocks

@@ -1,0 +1,71 @@
+"""Quantities with units, read by pint: ``"0.5 mm"`` → 5e-4 (m), checked against a dimension.
+
+pint is imported on first use only.  Every error is an `InputError` naming the key.
+"""
+
+from __future__ import annotations
+
+import re
+
+from ..errors import InputError
+
+_UREG = None
+
+
+def _ureg():
+    global _UREG
+    if _UREG is None:
+        import pint
+
+        _UREG = pint.UnitRegistry()
+    return _UREG
+
+
+#: an integer literal: not part of a name, a decimal or an exponent (1e-300, 2.5E+3)
+_INT_LITERAL = re.compile(r"(?<![\w.])(?<![eE][+-])(\d+)(?![\w.])")
+
+
+def _float_literals(text: str) -> str:
+    """`text` with its integer literals written as floats ("10**10**10" -> "10.0**10.0**10.0").
+
+    pint evaluates powers of integers exactly: "10**10**10 Pa" would compute a number of ten
+    billion digits (a hang) and "2**99999999" one that no float holds.  In floats the same
+    text overflows at once, which is refused as an unreadable quantity.
+    """
+    return _INT_LITERAL.sub(r"\1.0", text)
+
+
+def quantity(key: str, value, dim: str, unit: str) -> float:
+    """The value of `key` in `unit`, checked against the pint dimension `dim`.
+
+    `value` is a number (taken as in `unit`) or a string with a unit, e.g. ``"1.75 in"``;
+    `dim` is a pint dimensionality such as ``"[length]"`` (``""``: dimensionless) and `unit`
+    the unit of the number returned (``""``: none).  A value of another dimension, an
+    unreadable one or a non-finite one is an `InputError` naming `key`.
+    """
+    ureg = _ureg()
+    import pint
+
+    if isinstance(value, bool):
+        raise InputError(f"{key} must be a number or a quantity string, got {value!r}")
+    try:
+        q = (
+            ureg.Quantity(_float_literals(value))
+            if isinstance(value, str)
+            else ureg.Quantity(float(value))
+        )
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
+        raise InputError(f"{key}: cannot read {value!r} as a quantity ({exc})") from None
+    except Exception as exc:  # pint's parser raises assorted errors on junk
+        raise InputError(f"{key}: cannot read {value!r} as a quantity ({exc})") from None
+    want = ureg.Quantity(1, unit or "dimensionless")
+    if q.dimensionality != want.dimensionality:
+        expected = unit or "no unit"
+        raise InputError(
+            f"{key} = {value!r} has the wrong dimension; expected {expected} "
+            f"({dim or 'dimensionless'})"
+        )
+    v = float(q.to(unit or "dimensionless").magnitude)
+    if v != v or v in (float("inf"), float("-inf")):
+        raise InputError(f"{key} must be finite, got {value!r}")
+    return v
