@@ -100,7 +100,7 @@ def _analyze(case, out: Path, quick: bool, progress: bool, count: int) -> dict:
         "parametric_tongues": tongues,
         "elapsed_s": time.perf_counter() - t0,
     }
-    write_report(out, report_blocks(summary), TITLE)
+    write_report(out, report_blocks(summary, case.scales), TITLE)
     write_result(out / "summary.json", record=summary)
     bar.step("report")
     bar.close()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..present import si
 from ..reports import Bullets, Heading, Image, Paragraph, Table
 from .resonances import tongue_lines
 
@@ -23,17 +24,22 @@ def _critical_lines(sm) -> list[str]:
     return out + [sm[k] for k in ("critical_pressure_error", "critical_voltage_error") if k in sm]
 
 
-def _equilibrium_text(sm) -> str:
+def _equilibrium_text(sm, scales) -> str:
+    height, volume = (
+        si(sm["apex_height_m"], "m", scales, "mm"),
+        si(sm["volume_m3"], "m^3", scales, "ml"),
+    )
     return (
         f"Pressure {sm['pressure_pa']:g} Pa, DC voltage {sm['voltage_v']:g} V: apex height "
-        f"{sm['apex_height_m'] * 1e3:.4g} mm, volume {sm['volume_m3'] * 1e6:.4g} ml, apex "
+        f"{height:.4g} mm, volume {volume:.4g} ml, apex "
         f"stretch {sm['apex_stretch']:.4g}, largest true field "
         f"{sm['max_true_field_v_per_m']:.3g} V/m ({'stable' if sm['stable'] else 'UNSTABLE'})."
     )
 
 
-def report_blocks(sm) -> list:
-    """The report of the summary `sm` as blocks (`demembrane.reports`)."""
+def report_blocks(sm, scales) -> list:
+    """The report of the summary `sm` (SI) as blocks (`demembrane.reports`); `scales` are
+    the case's (for the display units)."""
     blocks = [Heading(f"demembrane analysis of case `{sm['case']}`", 1)]
     if sm["warnings"]:
         blocks += [Heading("Warnings"), Bullets(tuple(f"**{w}**" for w in sm["warnings"]))]
@@ -43,7 +49,7 @@ def report_blocks(sm) -> list:
     ]
     blocks += [
         Heading("Equilibrium at the case's loads"),
-        Paragraph(_equilibrium_text(sm)),
+        Paragraph(_equilibrium_text(sm, scales)),
         Image("equilibrium.png", "equilibrium"),
         Heading("Distance to the critical state"),
         Bullets(tuple(_critical_lines(sm))),

@@ -6,6 +6,7 @@ from __future__ import annotations
 from ..analyses.stability_chart import stability_chart
 from ..cases import load_case
 from ..membrane import MembraneSpec
+from ..present import normalised, si
 from ..reports import new_figure
 from .paper import FIG13, PAPER_CASE
 from .result import FigureResult
@@ -52,18 +53,22 @@ def chart_vhb4905(quick=False):
     vhb = load_case("vhb4905")
     setup, s = vhb.to_setup("dynamics"), vhb.scales
     loads = setup.loads
-    lo, hi = (float(s.to_omega_from_hz(f)) for f in (10.0, 80.0))
+    lo, hi = (normalised(f, "sqrt(mu/rho)/A", s, "Hz") for f in (10.0, 80.0))
     ch = stability_chart(
         setup.membrane.build(),
         loads.pressure,
         0.0,
         (lo, hi),
-        float(s.to_voltage(2000.0)),
+        normalised(2000.0, "H*sqrt(mu/epsilon)", s),
         progress=False,
     )
-    hz, kv = float(s.to_hz(1.0)), float(s.from_voltage(1.0)) / 1e3
+    # SI per normalised unit, as the plot's scales: Hz per unit of Ω, kV per unit of φ
+    hz, kv = si(1.0, "sqrt(mu/rho)/A", s, "Hz"), si(1.0, "H*sqrt(mu/epsilon)", s, "kV")
+    excitations = {
+        tag: (f, normalised(f, "sqrt(mu/rho)/A", s, "Hz")) for tag, (f, _) in FIG13.items()
+    }
     fig, ax = new_figure((9, 4.2))
-    marks = [(float(s.to_omega_from_hz(f)), loads.ac, f"13{tag}") for tag, (f, _) in FIG13.items()]
+    marks = [(om, loads.ac, f"13{tag}") for tag, (_, om) in excitations.items()]
     ch.plot(
         ax=ax,
         marks=marks,
@@ -74,10 +79,10 @@ def chart_vhb4905(quick=False):
     found = {
         tag: {
             "ac_hz": f,
-            "paper": what,
-            "in_tongues": ch.regions_at(float(s.to_omega_from_hz(f)), loads.ac),
+            "paper": FIG13[tag][1],
+            "in_tongues": ch.regions_at(om, loads.ac),
         }
-        for tag, (f, what) in FIG13.items()
+        for tag, (f, om) in excitations.items()
     }
     ds = ch.to_xarray()
     ds["frequency_hz"] = ds["omega"] * hz

@@ -12,6 +12,7 @@ from ..analyses.path import volume_path
 from ..analyses.response import respond
 from ..cases import load_case
 from ..errors import NumericalError
+from ..present import normalised, si
 from ..reports import new_figure
 from .paper import FIG13, VISCO_SOURCE
 from .result import FigureResult, dataset
@@ -25,17 +26,17 @@ def fig12(quick=False):
     vars_, peaks = {}, {}
     points = 16 if quick else 40
     for kv in (0.0, 2.0, 4.0):
-        phi = float(s.to_voltage(kv * 1e3))
+        phi = normalised(kv, "H*sqrt(mu/epsilon)", s, "kV")
         cp = critical_pressure(m, phi)
         vols = np.sort(np.append(np.linspace(0.05 * cp.volume, 1.5 * cp.volume, points), cp.volume))
         p = volume_path(m, vols, phi, stop_on_failure=True)
-        v_ml, p_pa = p.volume * s.volume * 1e6, p.pressure * s.pressure
+        v_ml, p_pa = si(p.volume, "A^3", s, "ml"), si(p.pressure, "mu*H/A", s)
         (line,) = ax.plot(v_ml, np.where(p.stable, p_pa, np.nan), label=f"{kv:g} kV")
         ax.plot(v_ml, np.where(~p.stable, p_pa, np.nan), ":", color=line.get_color())
         key = f"{kv:g}kV"
         vars_[f"volume_{key}"] = (f"point_{key}", v_ml, {"units": "ml"})
         vars_[f"pressure_{key}"] = (f"point_{key}", p_pa, {"units": "Pa"})
-        peaks[kv] = float(cp.pressure * s.pressure)
+        peaks[kv] = si(cp.pressure, "mu*H/A", s)
     ax.set_xlabel("volume (ml)")
     ax.set_ylabel("pressure (Pa)")
     ax.set_title("VHB 4910, μ = 25.1 kPa, εr = 4.55 (dotted: unstable)", fontsize="small")
@@ -49,23 +50,23 @@ def fig13(quick=False):
     vhb = load_case("vhb4905")
     setup, s = vhb.to_setup("dynamics"), vhb.scales
     m = setup.membrane.build()
-    duration = float(s.to_time(0.5 if quick else 1.0))
+    duration = normalised(0.5 if quick else 1.0, "A*sqrt(rho/mu)", s)
     fig, axes = new_figure((8, 9), 4, 1)
     found, series = {}, {}
     for ax, (tag, (hz, _)) in zip(axes, FIG13.items()):
-        om = float(s.to_omega_from_hz(hz))
+        om = normalised(hz, "sqrt(mu/rho)/A", s, "Hz")
         r = respond(m, setup.loads.pressure, 0.0, setup.loads.ac, om, duration)
-        t = s.from_time(r.trajectory.t)
-        z = r.trajectory.apex_height * s.length * 1e3
+        t = si(r.trajectory.t, "A*sqrt(rho/mu)", s)
+        z = si(r.trajectory.apex_height, "A", s, "mm")
         sel = t >= t[-1] - 0.25
         ax.plot(t[sel], z[sel], lw=0.8)
-        dom = float(s.to_hz(r.dominant_omega))
+        dom = si(r.dominant_omega, "sqrt(mu/rho)/A", s, "Hz")
         found[tag] = {
             "ac_hz": hz,
             "excitation_hz": 2 * hz,
             "response_hz": dom,
             "response": r.response,
-            "amplitude_mm": r.amplitude * s.length * 1e3,
+            "amplitude_mm": si(r.amplitude, "A", s, "mm"),
         }
         series[tag] = (t, z)
         ax.set_title(
@@ -135,21 +136,21 @@ def fig13_damped(quick=False):
     vhb = load_case("vhb4905", ["viscoelastic.preset=vhb-wang2016"])
     visco, s = vhb.to_setup("dynamics"), vhb.scales
     # the same record as Fig. 13: undamped, the subharmonic case grows without bound
-    duration = float(s.to_time(0.6 if quick else 1.0))
+    duration = normalised(0.6 if quick else 1.0, "A*sqrt(rho/mu)", s)
     settle = 0.5 * duration
     rows = {}
     for tag, (hz, _) in FIG13.items():
-        om = float(s.to_omega_from_hz(hz))
+        om = normalised(hz, "sqrt(mu/rho)/A", s, "Hz")
         r0 = _respond_or_none(elastic, om, duration, settle)
         r1 = _respond_or_none(visco, om, duration, settle)
         if r0 is None or r1 is None:  # a run-away undamped resonance: left out, not fatal
             continue
         rows[tag] = {
             "ac_hz": hz,
-            "undamped_mm": r0.amplitude * s.length * 1e3,
-            "viscoelastic_mm": r1.amplitude * s.length * 1e3,
+            "undamped_mm": si(r0.amplitude, "A", s, "mm"),
+            "viscoelastic_mm": si(r1.amplitude, "A", s, "mm"),
             "viscoelastic_response": r1.response,
-            "viscoelastic_hz": float(s.to_hz(r1.dominant_omega)),
+            "viscoelastic_hz": si(r1.dominant_omega, "sqrt(mu/rho)/A", s, "Hz"),
         }
     ds = dataset(
         {
@@ -165,7 +166,7 @@ def fig13_damped(quick=False):
             "ac_hz": ("case", [r["ac_hz"] for r in rows.values()], {"units": "Hz"}),
         },
         viscoelastic_source=VISCO_SOURCE,
-        settle_s=float(s.from_time(settle)),
+        settle_s=si(settle, "A*sqrt(rho/mu)", s),
     )
     title = "Beyond the paper: Fig. 13 with viscoelastic VHB"
     return FigureResult("fig13_damped", title, _damped_figure(rows), ds, rows)
@@ -176,14 +177,16 @@ def fig14(quick=False):
     out, vars_ = {}, {}
     for name in ("sylgard184", "sylgard186"):
         c = load_case(name)
+        s = c.scales
         mem = c.to_setup().membrane.build()
         phic = critical_voltage(mem, 0.0).voltage
         phis = phic * np.sqrt(np.linspace(0.0, 1.0, 12 if quick else 30))[:-1]
         w = np.array([natural_modes(solve_equilibrium(mem, 0.0, ph), 1).omega[0] for ph in phis])
-        kv = np.append(c.scales.from_voltage(phis), c.scales.from_voltage(phic)) / 1e3
+        kv = si(np.append(phis, phic), "H*sqrt(mu/epsilon)", s, "kV")
         ratio = np.append(w / w[0], 0.0)
-        ax.plot(kv, ratio, label=f"{name}: f(0) = {float(c.scales.to_hz(w[0])):.0f} Hz")
-        out[name] = {"f0_hz": float(c.scales.to_hz(w[0])), "loss_of_tension_kv": float(kv[-1])}
+        f0 = si(w[0], "sqrt(mu/rho)/A", s, "Hz")
+        ax.plot(kv, ratio, label=f"{name}: f(0) = {f0:.0f} Hz")
+        out[name] = {"f0_hz": f0, "loss_of_tension_kv": float(kv[-1])}
         vars_[f"voltage_{name}"] = (f"point_{name}", kv, {"units": "kV"})
         vars_[f"ratio_{name}"] = (f"point_{name}", ratio, {"units": "1"})
     ax.set_xlabel("DC voltage (kV)")

@@ -8,6 +8,7 @@ import numpy as np
 from .. import Membrane, natural_modes, plotting, solve_equilibrium
 from ..analyses.tuning import tune
 from ..cases import load_case
+from ..present import si
 from ..reports import new_figure
 from .paper import PAPER_CASE
 from .result import FigureResult
@@ -91,7 +92,7 @@ def section7_frequencies():
         setup = case.to_setup()
         eq = solve_equilibrium(setup.membrane.build(), setup.loads.pressure, setup.loads.voltage)
         md = natural_modes(eq, 5)
-        return case.scales.to_hz(md.omega), md.kind
+        return si(md.omega, "sqrt(mu/rho)/A", case.scales, "Hz"), md.kind
 
     f, kinds = freqs(vhb)
     mass = {
