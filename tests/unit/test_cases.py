@@ -168,3 +168,30 @@ def test_every_command_takes_a_case():
         code, out, err = run(args[0], "--case", "vhb4905", *args[1:])
         assert code == 0, (args, err)
         assert "units" in json.loads(out), args
+
+
+def test_to_setup_of_a_viscoelastic_damped_case():
+    """`to_setup` normalises every section itself: loads by the case's scales, the branches
+    by μ and A√(ρ/μ), the material the equilibrium network's (docs/model.md)."""
+    from demembrane.materials import material_by_name
+    from demembrane.membrane import Damping, MeshSpec
+    from demembrane.membrane.dissipation import VHB_WANG_2016
+
+    c = load_case(
+        "vhb4905", ["viscoelastic.preset=vhb-wang2016", "damping.ratio=0.05", "damping.mode=2"]
+    )
+    setup, s = c.to_setup("dynamics"), c.scales
+    assert setup.membrane.mesh == MeshSpec.named("dynamics")
+    assert setup.membrane.material == material_by_name("arruda-boyce:stretch_limit=5.99")
+    assert (setup.membrane.prestretch, setup.membrane.electrode_mass) == (3.0, 4.0)
+    assert setup.damping == Damping(0.05, 2, "stiffness")
+    # exact: the same arithmetic as the named conversions of `Scales`
+    ve, branches = setup.viscoelastic, VHB_WANG_2016["branches"]
+    assert ve.equilibrium_factor == 15.36e3 / 25.1e3
+    assert ve.moduli == tuple(g / 25.1e3 for g, _ in branches)
+    assert ve.times == tuple(t / s.time for _, t in branches)
+    loads = setup.loads
+    assert (loads.pressure, loads.voltage, loads.ac) == (80 / s.pressure, 0.0, 1500 / s.voltage)
+    assert loads.omega == 2 * np.pi * 29.0 / s.omega and loads.duration == 0.5 / s.time
+    assert setup.breakdown_field is None
+    assert load_case("vhb4905").to_setup().viscoelastic is None
