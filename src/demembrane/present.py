@@ -5,7 +5,8 @@ Every result's ``to_xarray()`` declares the unit of each variable and coordinate
 ``"sqrt(mu/rho)/A"`` (docs/model.md), or an SI unit for measured data.  `to_si` rescales
 each of them with a case's `Scales` (the unit table and all arithmetic are in
 `demembrane.scaling`); `to_normalised` undoes it.  `si` converts one number or array the
-same way, for text output, optionally into a display unit (mm, ml, kV, Hz).
+same way, for text output, optionally into a display unit (mm, ml, kV, Hz), and
+`record_to_si` the named numbers of a result's record (``to_dict()``) by `QUANTITY_UNITS`.
 
 Variables without a ``units`` attribute (flags, counts, classes) and the dataset's own
 attributes are left as they are.
@@ -14,6 +15,19 @@ attributes are left as they are.
 from __future__ import annotations
 
 from .scaling import Scales, si_unit
+
+#: The normalised unit of the quantities that results' records (``to_dict()``) name.
+QUANTITY_UNITS = {
+    "pressure": "mu*H/A",
+    "voltage": "H*sqrt(mu/epsilon)",
+    "ac": "H*sqrt(mu/epsilon)",
+    "volume": "A^3",
+    "apex_height": "A",
+    "amplitude": "A",
+    "omega": "sqrt(mu/rho)/A",
+    "t": "A*sqrt(rho/mu)",
+    "dt": "A*sqrt(rho/mu)",
+}
 
 #: The attribute that keeps a converted variable's normalised unit (for `to_normalised`).
 NORMALISED = "normalised_units"
@@ -28,11 +42,44 @@ def si(value, unit: str, scales: Scales, to: str | None = None):
     return float(out) if out.ndim == 0 else out
 
 
+def quantity(name: str, value, scales: Scales | None, to: str | None = None):
+    """`si` of the quantity `name` of `QUANTITY_UNITS`, e.g. ``quantity("omega", w, s,
+    "Hz")``; with `scales` None, `value` as it is (normalised)."""
+    return value if scales is None else si(value, QUANTITY_UNITS[name], scales, to)
+
+
 def normalised(value, unit: str, scales: Scales, given: str | None = None):
     """`value` in SI (or the display unit `given`) in the normalised `unit` (the inverse
     of `si`), e.g. ``normalised(60.0, "mu*H/A", s)`` is P of 60 Pa."""
     out = scales.from_si(value, unit, given)
     return float(out) if out.ndim == 0 else out
+
+
+def record_to_si(record: dict, scales: Scales | None, keys=None, units=None) -> dict:
+    """A copy of `record` with its entries `keys` (default: every entry that `units` names)
+    in SI by `units` (name → normalised unit, default `QUANTITY_UNITS`): numbers and lists
+    of them (None entries stay None).  With `scales` None the copy is left normalised."""
+    units = QUANTITY_UNITS if units is None else units
+    out = dict(record)
+    if scales is None:
+        return out
+    for key in units if keys is None else keys:
+        if key in out and out[key] is not None:
+            out[key] = _convert(out[key], units[key], scales)
+    return out
+
+
+def _convert(value, unit, scales):
+    if isinstance(value, (list, tuple)):
+        return [None if v is None else _convert(v, unit, scales) for v in value]
+    return si(value, unit, scales)
+
+
+def si_units_of(keys, units: dict | None = None) -> dict[str, str]:
+    """The SI unit of each of `keys` by `units` (default `QUANTITY_UNITS`), for the
+    ``units`` map of a record."""
+    units = QUANTITY_UNITS if units is None else units
+    return {k: si_unit(units[k]) for k in keys}
 
 
 def units_of(ds) -> dict[str, str]:

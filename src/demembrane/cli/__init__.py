@@ -1,10 +1,13 @@
 """Command-line interface: each subcommand maps onto one library call.
 
-The commands live in small modules by topic (`core`, `stability`, `dynamics`,
-`fitting`); `app` holds the group, the error handling and the shared options.
+Each command parses its options, builds a `Setup` (`inputs`: from the normalised flags or
+``Case.to_setup``), runs one analysis and presents its result (`present`: SI with a case).
+The commands live in small modules by topic (`core`, `stability`, `path`, `dynamics`,
+`periodic`, `fitting`, `product`); `app` holds the group and turns errors into exit
+statuses (`messages` restates them in the options' words); `options` the shared options.
 """
 
-from . import core, dynamics, fitting, periodic, product, stability  # noqa: F401
-from .app import main, parse_values
+from . import core, dynamics, fitting, path, periodic, product, stability  # noqa: F401
+from .app import main
 
-__all__ = ["main", "parse_values"]
+__all__ = ["main"]

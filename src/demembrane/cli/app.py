@@ -1,6 +1,6 @@
-"""The `demembrane` command group, its error handling and the shared options.
+"""The `demembrane` command group and the one place its errors become exit statuses.
 
-Flags take normalised values (DESIGN.md §1): pressure P = pA/(μH), voltage
+Flags take normalised values (docs/model.md): pressure P = pA/(μH), voltage
 φ = Φ/(H√(μ/ε)).  With ``--case FILE|PRESET`` the inputs come from a case in
 physical units (override entries with ``--set key=value``) and JSON output is
 in SI with a ``units`` map.  Bad input gives a one-line error on stderr and
@@ -9,14 +9,12 @@ exit status 2; a numerical failure exit status 1; ``--debug`` shows tracebacks.
 
 from __future__ import annotations
 
-import functools
-import json
 import sys
 
 import click
-from click.core import ParameterSource
 
-from ..errors import DemembraneError, InputError, NoEquilibriumError, check_finite
+from ..errors import DemembraneError
+from .messages import restate
 
 
 class _Group(click.Group):
@@ -42,10 +40,10 @@ class _Group(click.Group):
             fail(message, 2)
         except click.exceptions.Abort:
             fail("aborted", 130)
-        except DemembraneError as exc:
+        except DemembraneError as exc:  # input errors exit 2, numerical failures 1
             if debug:
                 _traceback_exit(exc.exit_code)
-            fail(str(exc), exc.exit_code)
+            fail(restate(exc), exc.exit_code)
         except KeyboardInterrupt:
             fail("interrupted", 130)
         except Exception as exc:  # an unexpected failure is still one line
@@ -97,77 +95,39 @@ def main(debug):
     """
 
 
-# -- shared helpers ---------------------------------------------------------------------
-
-
-def echo_json(obj):
-    from ..io import jsonable
-
-    click.echo(json.dumps(jsonable(obj), indent=2, allow_nan=False))
-
-
-#: The most values one start:stop:count range may ask for (checked before allocating).
-MAX_RANGE_COUNT = 1_000_000
-
-
-def _flag(name: str) -> str:
-    return name if name.startswith("-") else "--" + name.replace("_", "-")
-
-
-def parse_values(name: str, text: str) -> list[float]:
-    """A value, a comma list, or start:stop:count (1 ≤ count ≤ MAX_RANGE_COUNT, inclusive
-    ends, stop > start when count > 1); errors name the option ``--name``."""
-    import numpy as np
-
-    flag = _flag(name)
-    text = str(text).strip()
-    if ":" in text:
-        parts = text.split(":")
-        if len(parts) != 3:
-            raise InputError(f"{flag} range must be start:stop:count, got {text!r}")
-        try:
-            a, b = (check_finite(flag, float(p)) for p in parts[:2])
-            n = int(parts[2])
-        except ValueError:
-            raise InputError(
-                f"{flag} range must be start:stop:count with an integer count, got {text!r}"
-            ) from None
-        if not 1 <= n <= MAX_RANGE_COUNT:
-            raise InputError(f"{flag} range count must be in 1…{MAX_RANGE_COUNT}, got {text!r}")
-        if n > 1 and b <= a:
-            raise InputError(f"{flag} range stop must exceed start, got {text!r}")
-        return [float(v) for v in np.linspace(a, b, n)]
-    items = text.split(",")
-    if len(items) > MAX_RANGE_COUNT:
-        raise InputError(f"{flag} takes at most {MAX_RANGE_COUNT} values")
-    vals = []
-    for item in items:
-        try:
-            vals.append(check_finite(flag, float(item)))
-        except ValueError:
-            raise InputError(
-                f"{flag} must be a number, a comma list or start:stop:count, got {text!r}"
-            ) from None
-    return vals
-
-
-def fmt(value: float, spec: str = ".6g") -> str:
-    """`value` formatted by `spec`, never as a negative zero ("-0", "-0.0000000")."""
-    text = format(value, spec)
-    try:
-        if "-" in text and float(text) == 0:
-            return format(abs(value), spec)
-    except ValueError:
-        pass
-    return text
-
-
 def warm_up():
     """Load the compiled kernels on a tiny problem, so timings exclude start-up."""
     from ..analyses import natural_modes, solve_equilibrium
     from ..membrane import Membrane
 
     natural_modes(solve_equilibrium(Membrane(2.0, elements=4, order=6), 0.01, 0.01), 2)
+
+
+# -- TEMPORARY (H5, removed when the commands move to cli.inputs/options) ---------------
+import functools  # noqa: E402
+
+from click.core import ParameterSource  # noqa: E402
+
+from ..errors import InputError, NoEquilibriumError  # noqa: E402, F401
+from .messages import in_case_units as _icu  # noqa: E402
+from .options import json_flag, out_option  # noqa: E402, F401
+from .outputs import (  # noqa: E402, F401
+    check_out,
+    check_out_dir,
+    check_plot,
+    echo_json,
+    fmt,
+    write_out,
+)
+from .values import MAX_RANGE_COUNT, parse_values  # noqa: E402, F401
+
+
+def in_case_units(exc, case):
+    if case is None or getattr(exc, "_in_case_units", False):
+        return exc
+    exc.args = (_icu(exc, case, str(exc)),)
+    exc._in_case_units = True
+    return exc
 
 
 def make_membrane(prestretch, material, electrode_mass, elements, order):
@@ -181,56 +141,6 @@ def make_membrane(prestretch, material, electrode_mass, elements, order):
         DEFAULT_ELEMENTS if elements is None else elements,
         DEFAULT_ORDER if order is None else order,
     )
-
-
-def check_out(out):
-    if out:
-        from ..io import check_out_path
-
-        check_out_path(out)
-
-
-def check_plot(path, option: str = "--plot"):
-    """A figure path, checked before any computing: a format matplotlib writes (.png,
-    .pdf, .svg), in an existing writable folder, and matplotlib installed."""
-    if not path:
-        return
-    import os
-    from pathlib import Path
-
-    if not str(path).lower().endswith((".png", ".pdf", ".svg")):
-        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint=option)
-    p = Path(path)
-    folder = p.parent
-    if p.is_dir():
-        raise InputError(f"{option} {path}: is a folder; name a figure file")
-    if not folder.is_dir():
-        raise InputError(f"{option} {path}: the folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise InputError(f"{option} {path}: cannot write in the folder {str(folder)!r}")
-    from ..plotting import require_matplotlib
-
-    require_matplotlib(option)
-
-
-def check_out_dir(path, option: str = "--out"):
-    """A folder output (reproduce, analyze), checked before any computing."""
-    from ..io import check_out_dir as check
-
-    check(path, option)
-
-
-def write_out(path: str, dataset=None, record: dict | None = None):
-    """Write a result to .nc (netCDF via h5netcdf), .csv or .json by extension."""
-    from ..io import write_result
-
-    try:
-        write_result(path, dataset, record)
-    except OSError as exc:
-        raise InputError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
-
-
-# -- shared options ---------------------------------------------------------------------
 
 
 def _apply(f, opts):
@@ -353,59 +263,3 @@ def with_case(*keys, text=()):
         return wrapper
 
     return deco
-
-
-def in_case_units(exc: DemembraneError, case) -> DemembraneError:
-    """`exc` with its loads restated in the case's units (Pa, V) when it carries them
-    as normalised attributes (`pressure`, `voltage`, `critical_pressure`,
-    `critical_voltage`); the original message follows in brackets.  Without a case,
-    or without those attributes, `exc` is returned as it is."""
-    if case is None or getattr(exc, "_in_case_units", False):
-        return exc
-    s = case.scales
-    got = {
-        k: getattr(exc, k, None)
-        for k in ("pressure", "voltage", "critical_pressure", "critical_voltage")
-    }
-    got = {k: float(v) for k, v in got.items() if isinstance(v, (int, float)) and v == v}
-    if not got:
-        return exc
-    parts = []
-    if "pressure" in got:
-        parts.append(f"pressure {fmt(float(s.from_pressure(got['pressure'])))} Pa")
-    if "voltage" in got:
-        parts.append(f"voltage {fmt(float(s.from_voltage(got['voltage'])))} V")
-    crit = []
-    if "critical_pressure" in got:
-        crit.append(f"critical pressure {fmt(float(s.from_pressure(got['critical_pressure'])))} Pa")
-    if "critical_voltage" in got:
-        crit.append(f"critical voltage {fmt(float(s.from_voltage(got['critical_voltage'])))} V")
-    head = "no stable equilibrium" if isinstance(exc, NoEquilibriumError) else "refused"
-    where = f" at {', '.join(parts)}" if parts else ""
-    message = f"case {case.name}: {head}{where}" + (f"; {', '.join(crit)}" if crit else "")
-    exc.args = (f"{message} [normalised: {exc}]",)
-    exc._in_case_units = True
-    return exc
-
-
-def json_flag(f):
-    return click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")(f)
-
-
-def _valid_out(ctx, param, value):
-    if value:
-        from ..io import check_out_path
-
-        check_out_path(value)  # an InputError here is a one-line usage error
-    return value
-
-
-def out_option(f):
-    return click.option(
-        "--out",
-        "out_path",
-        type=click.Path(dir_okay=False),
-        default=None,
-        callback=_valid_out,
-        help="Write the result to .nc, .csv or .json (by extension).",
-    )(f)

@@ -6,19 +6,11 @@ import time
 
 import click
 
-from .app import (
-    check_out,
-    echo_json,
-    fmt,
-    json_flag,
-    main,
-    make_membrane,
-    membrane_options,
-    out_option,
-    warm_up,
-    with_case,
-    write_out,
-)
+from .. import present
+from .app import main, warm_up
+from .inputs import inputs
+from .options import json_flag, out_option, static_options
+from .outputs import check_out, echo_json, fmt, write_out
 
 # The paper's §4 case and its seven frequencies (Zhu, Cai & Suo 2010, §4).
 PAPER_S4 = {
@@ -30,17 +22,21 @@ PAPER_S4 = {
 
 CASE_KEYS = ("prestretch", "pressure", "voltage", "material", "electrode_mass")
 
+#: The numbers of an equilibrium's summary that a case gives in SI.
+_STATE_KEYS = ("pressure", "voltage", "apex_height", "volume")
+
 
 def _header(eq, case=None) -> str:
     if case is not None:
         s = case.scales
         return (
             f"case {case.name}: prestretch {eq.prestretch:g}, pressure "
-            f"{float(s.from_pressure(eq.pressure)):.6g} Pa, voltage "
-            f"{float(s.from_voltage(eq.voltage)):.6g} V, {eq.membrane.material!r}\n"
-            f"apex height {fmt(eq.apex_height * s.length * 1e3)} mm, volume "
-            f"{fmt(eq.volume * s.volume * 1e6)} ml, apex stretch {eq.apex_stretch:.6g}, "
-            f"{'stable' if eq.stable else 'UNSTABLE'}"
+            f"{present.quantity('pressure', eq.pressure, s):.6g} Pa, voltage "
+            f"{present.quantity('voltage', eq.voltage, s):.6g} V, "
+            f"{eq.membrane.material!r}\n"
+            f"apex height {fmt(present.quantity('apex_height', eq.apex_height, s, 'mm'))} mm, "
+            f"volume {fmt(present.quantity('volume', eq.volume, s, 'ml'))} ml, apex stretch "
+            f"{eq.apex_stretch:.6g}, {'stable' if eq.stable else 'UNSTABLE'}"
         )
     return (
         f"prestretch {eq.prestretch:g}, pressure {fmt(eq.pressure, 'g')}, "
@@ -51,105 +47,51 @@ def _header(eq, case=None) -> str:
     )
 
 
-def _flags(eq, case):
-    from ..cases import state_flags
-
-    return state_flags(eq, case)
-
-
-def _equilibrium(prestretch, pressure, voltage, material, electrode_mass, elements, order):
+def _equilibrium(given):
+    """The equilibrium of a command's `Inputs`."""
     from ..analyses import solve_equilibrium
 
-    mem = make_membrane(prestretch, material, electrode_mass, elements, order)
-    return solve_equilibrium(mem, pressure, voltage)
+    setup = given.setup()
+    return solve_equilibrium(setup.membrane.build(), setup.loads.pressure, setup.loads.voltage)
+
+
+def _state(eq, case) -> dict:
+    """The loads, apex height and volume of `eq`, in SI with a case."""
+    d = {k: getattr(eq, k) for k in _STATE_KEYS}
+    return d if case is None else present.record_to_si(d, case.scales)
 
 
 @main.command()
-@with_case(*CASE_KEYS)
-@membrane_options
+@inputs("static", *CASE_KEYS)
+@static_options
 @click.option("--count", type=int, default=7, show_default=True, help="Number of modes.")
 @json_flag
 @out_option
-def modes(
-    prestretch,
-    pressure,
-    voltage,
-    material,
-    electrode_mass,
-    elements,
-    order,
-    count,
-    as_json,
-    out_path,
-    case,
-):
+def modes(inputs, count, as_json, out_path):
     """Natural frequencies and modes about the equilibrium (eq 23).
 
     Each mode is marked out-of-plane or in-plane by its larger share of
     kinetic energy.  With --case the frequencies are also given in Hz.
     """
     from ..analyses import natural_modes
+    from ..cases import state_flags
 
     check_out(out_path)
     warm_up()
     t0 = time.perf_counter()
-    eq = _equilibrium(prestretch, pressure, voltage, material, electrode_mass, elements, order)
+    eq = _equilibrium(inputs)
     md = natural_modes(eq, count)
     elapsed = time.perf_counter() - t0
-    flags = _flags(eq, case)
+    case = inputs.case
+    flags = state_flags(eq, case)
     stats = {
         "elapsed_s": elapsed,
         "unknowns": eq.membrane.n_dof,
         "elements": eq.membrane.elements,
         "order": eq.membrane.order,
-        "newton_iterations": eq.stats["newton_iterations"],
+        "newton_iterations": eq.stats.newton_iterations,
     }
-    if case is not None:
-        s = case.scales
-        out = {
-            "case": case.name,
-            "prestretch": eq.prestretch,
-            "pressure": float(s.from_pressure(eq.pressure)),
-            "voltage": float(s.from_voltage(eq.voltage)),
-            "material": case.material_spec(),
-            "omega": (md.omega * s.omega).tolist(),
-            "frequency_hz": s.to_hz(md.omega).tolist(),
-            "kind": md.kind,
-            "out_of_plane_share": md.out_of_plane_share.tolist(),
-            "apex_height": eq.apex_height * s.length,
-            "volume": eq.volume * s.volume,
-            "stable": eq.stable,
-            "flags": flags,
-            "normalised": {
-                "omega": md.omega.tolist(),
-                "pressure": eq.pressure,
-                "voltage": eq.voltage,
-            },
-            "units": {
-                "omega": "rad/s",
-                "frequency_hz": "Hz",
-                "pressure": "Pa",
-                "voltage": "V",
-                "apex_height": "m",
-                "volume": "m^3",
-            },
-            "stats": stats,
-        }
-    else:
-        out = {
-            "prestretch": eq.prestretch,
-            "pressure": eq.pressure,
-            "voltage": eq.voltage,
-            "material": eq.membrane.material.name,
-            "omega": md.omega.tolist(),
-            "kind": md.kind,
-            "out_of_plane_share": md.out_of_plane_share.tolist(),
-            "apex_height": eq.apex_height,
-            "volume": eq.volume,
-            "stable": eq.stable,
-            "flags": flags,
-            "stats": stats,
-        }
+    out = _modes_record(eq, md, case, flags, stats)
     if out_path:
         ds = md.to_xarray()
         ds.attrs["flags"] = flags
@@ -159,12 +101,48 @@ def modes(
     if as_json:
         echo_json(out)
         return
+    _modes_table(eq, md, case, flags, elapsed)
+
+
+def _modes_record(eq, md, case, flags, stats) -> dict:
+    """The --json record of `modes`: normalised, or with a case in SI (and Hz)."""
+    state = _state(eq, case)
+    out = {"prestretch": eq.prestretch, "pressure": state["pressure"]}
+    out["voltage"] = state["voltage"]
+    if case is None:
+        out |= {"material": eq.membrane.material.name, "omega": md.omega.tolist()}
+    else:
+        s = case.scales
+        out = {"case": case.name} | out
+        out["material"] = case.material_spec()
+        out["omega"] = present.quantity("omega", md.omega, s).tolist()
+        out["frequency_hz"] = present.quantity("omega", md.omega, s, "Hz").tolist()
+    out |= {
+        "kind": md.kind,
+        "out_of_plane_share": md.out_of_plane_share.tolist(),
+        "apex_height": state["apex_height"],
+        "volume": state["volume"],
+        "stable": eq.stable,
+        "flags": flags,
+    }
+    if case is not None:
+        out["normalised"] = {
+            "omega": md.omega.tolist(),
+            "pressure": eq.pressure,
+            "voltage": eq.voltage,
+        }
+        out["units"] = {"omega": "rad/s", "frequency_hz": "Hz"} | present.si_units_of(_STATE_KEYS)
+    return out | {"stats": stats}
+
+
+def _modes_table(eq, md, case, flags, elapsed):
     click.echo(_header(eq, case))
     for flag in flags:
         click.echo(f"warning: {flag}")
     if case is not None:
+        hz = present.quantity("omega", md.omega, case.scales, "Hz")
         click.echo(f"{'mode':>4}  {'omega':>12}  {'f (Hz)':>10}  kind")
-        for i, (w, f, k) in enumerate(zip(md.omega, out["frequency_hz"], md.kind), 1):
+        for i, (w, f, k) in enumerate(zip(md.omega, hz, md.kind), 1):
             click.echo(f"{i:>4}  {fmt(w, '>12.7f')}  {fmt(f, '>10.4f')}  {k}")
     else:
         click.echo(f"{'mode':>4}  {'omega':>12}  kind")
@@ -176,103 +154,70 @@ def modes(
 
 
 @main.command()
-@with_case(*CASE_KEYS)
-@membrane_options
+@inputs("static", *CASE_KEYS)
+@static_options
 @json_flag
 @click.option("--csv", "as_csv", is_flag=True, help="Print the nodal table as CSV.")
 @out_option
-def equilibrium(
-    prestretch,
-    pressure,
-    voltage,
-    material,
-    electrode_mass,
-    elements,
-    order,
-    as_json,
-    as_csv,
-    out_path,
-    case,
-):
+def equilibrium(inputs, as_json, as_csv, out_path):
     """Equilibrium shape and stretches at the nodes (paper §3, Figs 2–3).
 
     Columns: R, r, z, the stretches λ1 and λ2, the true field, and the nominal
     (s1, s2) and true (σ1, σ2) stresses.  With --case, in m, V/m and Pa.
     """
+    from ..cases import state_flags
+
     if as_json and as_csv:
         raise click.UsageError("give at most one of --json and --csv")
     check_out(out_path)
     warm_up()
     t0 = time.perf_counter()
-    eq = _equilibrium(prestretch, pressure, voltage, material, electrode_mass, elements, order)
+    eq = _equilibrium(inputs)
     elapsed = time.perf_counter() - t0
-    table = eq.table()
-    flags = _flags(eq, case)
+    case = inputs.case
+    ds = eq.to_xarray()
+    if case is not None:
+        ds = present.to_si(ds, case.scales)
+    table = {k: ds[k].values for k in eq.table()}
+    flags = state_flags(eq, case)
     summary = dict(eq.summary())
     summary["material"] = eq.membrane.material.name
     summary["flags"] = flags
     if case is not None:
-        s = case.scales
-        scale = {
-            "R": s.length,
-            "r": s.length,
-            "z": s.length,
-            "true_field": s.field,
-            "s1": s.stress,
-            "s2": s.stress,
-            "sigma1": s.stress,
-            "sigma2": s.stress,
-        }
-        table = {k: v * scale.get(k, 1.0) for k, v in table.items()}
-        summary.update(
-            case=case.name,
-            pressure=float(s.from_pressure(eq.pressure)),
-            voltage=float(s.from_voltage(eq.voltage)),
-            apex_height=eq.apex_height * s.length,
-            volume=eq.volume * s.volume,
-            units={
-                "R": "m",
-                "r": "m",
-                "z": "m",
-                "true_field": "V/m",
-                "s1": "Pa",
-                "s2": "Pa",
-                "sigma1": "Pa",
-                "sigma2": "Pa",
-                "pressure": "Pa",
-                "voltage": "V",
-                "apex_height": "m",
-                "volume": "m^3",
-            },
-        )
-    cols = list(table)
+        units = {k: u for k, u in present.si_units(ds).items() if u != "1"}
+        units = {k: units[k] for k in table if k in units} | present.si_units_of(_STATE_KEYS)
+        summary.update(case=case.name, **_state(eq, case), units=units)
     record = summary | {k: v.tolist() for k, v in table.items()}
     record["stats"] = {"elapsed_s": elapsed, "unknowns": eq.membrane.n_dof}
     if out_path:
-        import xarray as xr
-
-        ds = xr.Dataset(
-            {k: ("R", v) for k, v in table.items() if k != "R"}, coords={"R": ("R", table["R"])}
-        )
-        units = summary.get("units", {})
-        for k in ds.variables:
-            ds[k].attrs["units"] = units.get(k, eq.to_xarray()[k].attrs.get("units", ""))
-        ds.attrs["flags"] = flags
-        write_out(out_path, ds, record)
+        write_out(out_path, _table_dataset(table, ds, flags), record)
     if as_json:
         echo_json(record)
         return
     if as_csv:
-        click.echo(",".join(cols))
+        click.echo(",".join(table))
         for row in zip(*table.values()):
             click.echo(",".join(fmt(v, ".12g") for v in row))
         return
     click.echo(_header(eq, case))
     for flag in flags:
         click.echo(f"warning: {flag}")
-    click.echo("  ".join(f"{c:>10}" for c in cols))
+    click.echo("  ".join(f"{c:>10}" for c in table))
     for row in zip(*table.values()):
         click.echo("  ".join(fmt(v, ">10.6g") for v in row))
+
+
+def _table_dataset(table, ds, flags):
+    """The nodal table over R for --out, each column with its unit (SI with a case)."""
+    import xarray as xr
+
+    out = xr.Dataset(
+        {k: ("R", v) for k, v in table.items() if k != "R"}, coords={"R": ("R", table["R"])}
+    )
+    for k in out.variables:
+        out[k].attrs["units"] = ds[k].attrs.get("units", "")
+    out.attrs["flags"] = flags
+    return out
 
 
 @main.command()

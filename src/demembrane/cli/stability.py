@@ -1,69 +1,89 @@
 """Commands for stability and tuning (paper §3, §5): critical, critical-curve, tune,
-snap-through, path."""
+snap-through.  (The equilibrium path is in `cli.path`.)"""
 
 from __future__ import annotations
 
 import time
 
 import click
-from click.core import ParameterSource
 
+from .. import present
 from ..errors import NoEquilibriumError
-from .app import (
-    echo_json,
-    fmt,
+from .app import main, warm_up
+from .inputs import inputs
+from .options import (
     json_flag,
-    main,
-    make_membrane,
+    load_option,
+    material_option,
+    membrane_options,
     mesh_options,
     out_option,
-    parse_values,
-    warm_up,
-    with_case,
-    write_out,
+    prestretch_option,
 )
+from .outputs import echo_json, fmt, write_out
 
 MEMBRANE_KEYS = ("prestretch", "material", "electrode_mass")
 
+#: The numbers of a critical or limit point that a case gives in SI.
+STATE_KEYS = ("pressure", "voltage", "volume", "apex_height")
 
-def _state_flags(membrane, x, pressure, voltage, case, stable=None):
+#: The numbers of a snap-through's jump, and their normalised units.
+JUMP_UNITS = {
+    "pressure": "mu*H/A",
+    "volume_before": "A^3",
+    "volume_after": "A^3",
+    "apex_height_before": "A",
+    "apex_height_after": "A",
+}
+
+
+def state_flags(membrane, x, pressure, voltage, case, stable=None):
     """`cases.state_flags` of the state vector `x` (loss of tension, breakdown)."""
-    from ..analyses.equilibrium import build_equilibrium
-    from ..cases import state_flags
+    from ..analyses import build_equilibrium
+    from ..cases import state_flags as flags
 
-    return state_flags(build_equilibrium(membrane, x, pressure, voltage, stable=stable), case)
-
-
-def _si(case):
-    """(pressure, voltage, volume, length) scale factors; all 1 without a case."""
-    if case is None:
-        return 1.0, 1.0, 1.0, 1.0
-    s = case.scales
-    return s.pressure, s.voltage, s.volume, s.length
+    return flags(build_equilibrium(membrane, x, pressure, voltage, stable=stable), case)
 
 
-def _units(case, **extra):
+def units(case, **extra) -> dict:
+    """The ``units`` entry of a record with a case (pressure, voltage, volume, apex height
+    and `extra`); empty without a case."""
     if case is None:
         return {}
-    return {
-        "units": {"pressure": "Pa", "voltage": "V", "volume": "m^3", "apex_height": "m", **extra}
-    }
+    return {"units": present.si_units_of(STATE_KEYS) | extra}
+
+
+def _fixed_load(given, find):
+    """(voltage, pressure) of `critical`: the flags, or the case's load that --find keeps."""
+    voltage, pressure = given.value("voltage"), given.value("pressure")
+    if voltage is not None and pressure is not None:
+        raise click.UsageError(
+            "give --voltage (for the critical pressure) or --pressure "
+            "(for the critical voltage), not both"
+        )
+    if given.case is not None:
+        if voltage is not None or pressure is not None:
+            raise click.UsageError(
+                "with --case the fixed load comes from the case; use --find and --set"
+            )
+        loads = given.case_setup().loads
+        if find == "voltage":
+            pressure = loads.pressure
+        else:
+            voltage = loads.voltage
+    elif find is not None:
+        raise click.UsageError("--find needs --case; without it use --voltage or --pressure")
+    return voltage, pressure
 
 
 @main.command()
-@with_case(*MEMBRANE_KEYS)
-@click.option("--prestretch", type=float, default=3.0, show_default=True, help="λ0 = a/A (≥ 1).")
-@click.option(
-    "--voltage",
-    type=float,
-    default=None,
-    help="Fixed φ: gives the critical pressure at this voltage.",
-)
-@click.option(
-    "--pressure",
-    type=float,
-    default=None,
-    help="Fixed P: gives the critical voltage at this pressure (P = 0: the pure-voltage case).",
+@inputs("static", *MEMBRANE_KEYS)
+@prestretch_option()
+@load_option("voltage", "Fixed φ: gives the critical pressure at this voltage.", None)
+@load_option(
+    "pressure",
+    "Fixed P: gives the critical voltage at this pressure (P = 0: the pure-voltage case).",
+    None,
 )
 @click.option(
     "--find",
@@ -72,48 +92,20 @@ def _units(case, **extra):
     help="With --case: the critical pressure at the case's voltage (default) or "
     "the critical voltage at the case's pressure.",
 )
-@mesh_options
+@membrane_options("static")
 @json_flag
 @out_option
-def critical(
-    prestretch,
-    voltage,
-    pressure,
-    find,
-    material,
-    electrode_mass,
-    elements,
-    order,
-    as_json,
-    out_path,
-    case,
-):
+def critical(inputs, find, as_json, out_path):
     """Critical state: the peak of the p–v curve, where ω1 → 0 (Figs 4–5).
 
     With --voltage (default 0) it gives the critical pressure at that voltage;
     with --pressure it gives the critical voltage at that pressure.  The
     output says which (`control`).
     """
-    from ..analyses.critical import critical_pressure, critical_voltage
+    from ..analyses import critical_pressure, critical_voltage
 
-    if voltage is not None and pressure is not None:
-        raise click.UsageError(
-            "give --voltage (for the critical pressure) or --pressure "
-            "(for the critical voltage), not both"
-        )
-    if case is not None:
-        if voltage is not None or pressure is not None:
-            raise click.UsageError(
-                "with --case the fixed load comes from the case; use --find and --set"
-            )
-        norm = case.normalised()
-        if find == "voltage":
-            pressure = norm["pressure"]
-        else:
-            voltage = norm["voltage"]
-    elif find is not None:
-        raise click.UsageError("--find needs --case; without it use --voltage or --pressure")
-    mem = make_membrane(prestretch, material, electrode_mass, elements, order)
+    voltage, pressure = _fixed_load(inputs, find)
+    mem = inputs.membrane().build()
     warm_up()
     t0 = time.perf_counter()
     if pressure is not None:
@@ -121,36 +113,35 @@ def critical(
     else:
         c = critical_pressure(mem, voltage or 0.0)
     elapsed = time.perf_counter() - t0
-    d = c.to_dict()
-    sp, sv, svol, sl = _si(case)
+    case = inputs.case
+    d = present.record_to_si(c.to_dict(), inputs.scales, STATE_KEYS)
     if case is not None:
-        d.update(
-            case=case.name,
-            pressure=c.pressure * sp,
-            voltage=c.voltage * sv,
-            volume=c.volume * svol,
-            apex_height=c.apex_height * sl,
-            normalised={"pressure": c.pressure, "voltage": c.voltage},
-            **_units(case),
-        )
-    d["flags"] = _state_flags(mem, c.x, c.pressure, c.voltage, case, stable=False)
+        d.update(case=case.name, normalised={"pressure": c.pressure, "voltage": c.voltage})
+        d |= units(case)
+    d["flags"] = state_flags(mem, c.x, c.pressure, c.voltage, case, stable=False)
     d["stats"] = {"elapsed_s": elapsed, "unknowns": mem.n_dof}
     if out_path:
         write_out(out_path, None, d)
     if as_json:
         echo_json(d)
         return
+    _critical_text(c, d, inputs)
+
+
+def _critical_text(c, d, given):
+    case, s = given.case, given.scales
     unit = ("Pa" if c.control == "pressure" else "V") if case is not None else ""
     value = d["pressure"] if c.control == "pressure" else d["voltage"]
     click.echo(
-        f"critical {c.control} at prestretch {prestretch:g}: {fmt(value, '.8g')} {unit}".rstrip()
+        f"critical {c.control} at prestretch {given.value('prestretch'):g}: "
+        f"{fmt(value, '.8g')} {unit}".rstrip()
     )
     if case is not None:
         click.echo(f"  pressure {fmt(d['pressure'])} Pa, voltage {fmt(d['voltage'])} V")
         click.echo(
-            f"  volume {fmt(d['volume'] * 1e6)} ml, apex height "
-            f"{fmt(d['apex_height'] * 1e3)} mm, apex stretches {c.stretch1:.6g}, "
-            f"{c.stretch2:.6g}"
+            f"  volume {fmt(present.quantity('volume', c.volume, s, 'ml'))} ml, apex height "
+            f"{fmt(present.quantity('apex_height', c.apex_height, s, 'mm'))} mm, apex "
+            f"stretches {c.stretch1:.6g}, {c.stretch2:.6g}"
         )
     else:
         click.echo(f"  pressure {fmt(c.pressure, '.8g')}, voltage {fmt(c.voltage, '.8g')}")
@@ -162,29 +153,9 @@ def critical(
         click.echo(f"warning: {flag}")
 
 
-@main.command("critical-curve")
-@with_case("prestretch", "material", "electrode_mass", text=("prestretch",))
-@click.option(
-    "--prestretch",
-    default="1.5,2,3,4",
-    show_default=True,
-    help="Prestretches: a value, a comma list or start:stop:count.",
-)
-@click.option("--points", type=int, default=40, show_default=True, help="Points per curve.")
-@mesh_options
-@json_flag
-@out_option
-def critical_curve_cmd(
-    prestretch, points, material, electrode_mass, elements, order, as_json, out_path, case
-):
-    """Critical curves in the (P, φ) plane by fold continuation (Fig. 5).
+def _check_points(lams, points):
+    from ..analyses.critical_curve import MAX_CURVE_POINTS
 
-    Each curve runs from the pure-pressure end (φ = 0) to the pure-voltage
-    end (P = 0).  With --case, one curve for the case's membrane, in Pa and V.
-    """
-    from ..analyses.critical import MAX_CURVE_POINTS, critical_curve
-
-    lams = parse_values("prestretch", prestretch)
     if isinstance(points, int) and 3 <= points <= MAX_CURVE_POINTS:
         # ~5 ms a point: the curves together are kept to minutes (checked before any work)
         if len(lams) * points > 10 * MAX_CURVE_POINTS:
@@ -196,17 +167,38 @@ def critical_curve_cmd(
         raise click.UsageError(
             f"--points must be an integer from 3 to {MAX_CURVE_POINTS}, got {points}"
         )
-    mems = [make_membrane(lam, material, electrode_mass, elements, order) for lam in lams]
+
+
+@main.command("critical-curve")
+@inputs("static", *MEMBRANE_KEYS)
+@prestretch_option(
+    "1.5,2,3,4", "Prestretches: a value, a comma list or start:stop:count.", values=True
+)
+@click.option("--points", type=int, default=40, show_default=True, help="Points per curve.")
+@membrane_options("static")
+@json_flag
+@out_option
+def critical_curve_cmd(inputs, points, as_json, out_path):
+    """Critical curves in the (P, φ) plane by fold continuation (Fig. 5).
+
+    Each curve runs from the pure-pressure end (φ = 0) to the pure-voltage
+    end (P = 0).  With --case, one curve for the case's membrane, in Pa and V.
+    """
+    from ..analyses.critical_curve import critical_curve
+
+    lams = inputs.values("prestretch")
+    _check_points(lams, points)
+    mems = [inputs.membrane(lam).build() for lam in lams]
     warm_up()
-    sp, sv, _, _ = _si(case)
+    s, case = inputs.scales, inputs.case
     curves = []
     for lam, mem in zip(lams, mems):
-        cc = critical_curve(mem, points)
+        cc = critical_curve(mem, points=points)
         curves.append(
             {
                 "prestretch": lam,
-                "pressure": (cc.pressure * sp).tolist(),
-                "voltage": (cc.voltage * sv).tolist(),
+                "pressure": present.quantity("pressure", cc.pressure, s).tolist(),
+                "voltage": present.quantity("voltage", cc.voltage, s).tolist(),
                 "elapsed_s": cc.stats["elapsed_s"],
             }
         )
@@ -219,64 +211,36 @@ def critical_curve_cmd(
             "pressure": [v for c in curves for v in c["pressure"]],
             "voltage": [v for c in curves for v in c["voltage"]],
         }
-        write_out(
-            out_path,
-            dataset_from_record(table | _units(case)),
-            {"curves": curves} | _units(case),
-        )
+        record = {"curves": curves} | units(case)
+        write_out(out_path, dataset_from_record(table | units(case)), record)
     if as_json:
-        echo_json({"curves": curves} | _units(case))
+        echo_json({"curves": curves} | units(case))
         return
     for c in curves:
         click.echo(
             f"prestretch {c['prestretch']:g} ({len(c['pressure'])} points, {c['elapsed_s']:.2f} s)"
         )
-        units = " (Pa, V)" if case is not None else ""
-        click.echo(f"  {'pressure':>10}  {'voltage':>10}{units}")
+        unit = " (Pa, V)" if case is not None else ""
+        click.echo(f"  {'pressure':>10}  {'voltage':>10}{unit}")
         for P, f in zip(c["pressure"], c["voltage"]):
             click.echo(f"  {fmt(P, '>10.6g')}  {fmt(f, '>10.6g')}")
 
 
+_VALUES = "A value, a comma list or start:stop:count."
+
+
 @main.command()
-@with_case(
-    "prestretch",
-    "pressure",
-    "voltage",
-    "material",
-    "electrode_mass",
-    text=("prestretch", "pressure", "voltage"),
-)
-@click.option(
-    "--prestretch",
-    default="3",
-    show_default=True,
-    help="A value, a comma list or start:stop:count.",
-)
-@click.option(
-    "--pressure", default="0", show_default=True, help="A value, a comma list or start:stop:count."
-)
-@click.option(
-    "--voltage", default="0", show_default=True, help="A value, a comma list or start:stop:count."
-)
+@inputs("static", *MEMBRANE_KEYS, "pressure", "voltage")
+@prestretch_option("3", _VALUES, values=True)
+@load_option("pressure", _VALUES, "0", values=True)
+@load_option("voltage", _VALUES, "0", values=True)
 @click.option(
     "--count", type=int, default=1, show_default=True, help="Number of frequencies per point."
 )
-@mesh_options
+@membrane_options("static")
 @json_flag
 @out_option
-def tune(
-    prestretch,
-    pressure,
-    voltage,
-    count,
-    material,
-    electrode_mass,
-    elements,
-    order,
-    as_json,
-    out_path,
-    case,
-):
+def tune(inputs, count, as_json, out_path):
     """Natural frequencies over a grid of prestretch, pressure and voltage (Figs 8–9).
 
     The points are the Cartesian product of the three flags; every value is checked
@@ -287,14 +251,11 @@ def tune(
     and error per point; .json the same record as --json.  With --case, the case's
     point (vary it with --set), in Hz.
     """
+    from ..analyses import tune as run_tune
     from ..analyses.tuning import MAX_POINTS as MAX_TUNE_POINTS
-    from ..analyses.tuning import tune as run_tune
-    from ..io import dataset_from_record
     from ..membrane import check_loads
 
-    lams = parse_values("prestretch", prestretch)
-    Ps = parse_values("pressure", pressure)
-    phis = parse_values("voltage", voltage)
+    lams, Ps, phis = (inputs.values(k) for k in ("prestretch", "pressure", "voltage"))
     if not (isinstance(count, int) and count >= 1):
         raise click.BadParameter(f"must be ≥ 1, got {count}", param_hint="--count")
     n_points = len(lams) * len(Ps) * len(phis)
@@ -303,7 +264,7 @@ def tune(
             f"--prestretch × --pressure × --voltage gives {n_points} points; "
             f"at most {MAX_TUNE_POINTS} are allowed"
         )
-    mems = [make_membrane(lam, material, electrode_mass, elements, order) for lam in lams]
+    mems = [inputs.membrane(lam).build() for lam in lams]
     for P in Ps:
         check_loads(P, 0.0)
     for phi in phis:
@@ -311,52 +272,58 @@ def tune(
     warm_up()
     m0 = mems[0]
     res = run_tune(
-        lams,
+        m0,
         Ps,
         phis,
-        count,
-        material=m0.material,
-        electrode_mass=m0.electrode_mass,
-        elements=m0.elements,
-        order=m0.order,
-        breakdown_field=None if case is None else case.breakdown_normalised(),
+        prestretches=lams,
+        count=count,
+        breakdown_field=inputs.breakdown_field,
     )
-    points = [p.to_dict() for p in res.points]
-    if case is not None:
-        s = case.scales
-        for p in points:
-            p["pressure"] *= s.pressure
-            p["voltage"] *= s.voltage
-            if p["omega"] is not None:
-                p["frequency_hz"] = [float(s.to_hz(w)) for w in p["omega"]]
-            if p.get("error"):  # the solver's words are in normalised loads: say so
-                p["error"] = f"in normalised loads P = pA/(μH), φ = Φ/(H√(μ/ε)): {p['error']}"
-    record = {"points": points, "stats": res.stats} | _units(
-        case, frequency_hz="Hz", omega="sqrt(mu/rho)/A"
-    )
+    points = [_tune_point(p.to_dict(), inputs.scales) for p in res.points]
+    record = {"points": points, "stats": res.stats}
+    record |= units(inputs.case, frequency_hz="Hz", omega="sqrt(mu/rho)/A")
     if out_path:
-        table = {k: [p[k] for p in points] for k in ("prestretch", "pressure", "voltage")}
-        table["stable"] = [p["stable"] for p in points]
-        for i in range(count):
-            table[f"omega{i + 1}"] = [p["omega"][i] if p["omega"] else None for p in points]
-            if case is not None:
-                table[f"frequency_hz{i + 1}"] = [
-                    p["frequency_hz"][i] if p["omega"] else None for p in points
-                ]
-        table["flags"] = [p["flags"] for p in points]
-        table["error"] = [p.get("error", "") for p in points]
-        units = _units(case).get("units", {})
-        if case is not None:
-            units |= {f"frequency_hz{i + 1}": "Hz" for i in range(count)}
-        write_out(out_path, dataset_from_record(table | {"units": units}), record)
+        write_out(out_path, _tune_dataset(points, count, inputs.case), record)
     if as_json:
         echo_json(record)
     else:
-        _tune_table(points, hz=case is not None)
+        _tune_table(points, hz=inputs.case is not None)
     if points and all(p["omega"] is None for p in points):
         raise NoEquilibriumError(
             f"no point of the grid has an equilibrium, e.g. {points[0]['error']}"
         )
+
+
+def _tune_point(p: dict, s) -> dict:
+    """A point of `tune` with a case: its loads in Pa and V, its frequencies in Hz too."""
+    if s is None:
+        return p
+    p = present.record_to_si(p, s, ("pressure", "voltage"))
+    if p["omega"] is not None:
+        p["frequency_hz"] = [present.quantity("omega", w, s, "Hz") for w in p["omega"]]
+    if p.get("error"):  # the solver's words are in normalised loads: say so
+        p["error"] = f"in normalised loads P = pA/(μH), φ = Φ/(H√(μ/ε)): {p['error']}"
+    return p
+
+
+def _tune_dataset(points, count, case):
+    """The points of `tune` as a table for --out .nc/.csv (see `tune`)."""
+    from ..io import dataset_from_record
+
+    table = {k: [p[k] for p in points] for k in ("prestretch", "pressure", "voltage")}
+    table["stable"] = [p["stable"] for p in points]
+    for i in range(count):
+        table[f"omega{i + 1}"] = [p["omega"][i] if p["omega"] else None for p in points]
+        if case is not None:
+            table[f"frequency_hz{i + 1}"] = [
+                p["frequency_hz"][i] if p["omega"] else None for p in points
+            ]
+    table["flags"] = [p["flags"] for p in points]
+    table["error"] = [p.get("error", "") for p in points]
+    table_units = units(case).get("units", {})
+    if case is not None:
+        table_units |= {f"frequency_hz{i + 1}": "Hz" for i in range(count)}
+    return dataset_from_record(table | {"units": table_units})
 
 
 def _tune_table(points, hz=False):
@@ -381,54 +348,35 @@ def _tune_table(points, hz=False):
 
 
 @main.command("snap-through")
-@with_case("prestretch", "voltage", "material")
-@click.option("--prestretch", type=float, default=1.2, show_default=True, help="λ0 = a/A (≥ 1).")
-@click.option("--voltage", type=float, default=0.0, show_default=True, help="Fixed φ.")
-@click.option(
-    "--material",
-    default="gent:jm=97.2",
-    show_default=True,
-    help="A strain-stiffening material, e.g. gent:jm=97.2.",
-)
-@click.option("--elements", type=int, default=None, help="Number of finite elements.")
-@click.option("--order", type=int, default=None, help="Polynomial order of the elements.")
+@inputs("static", "prestretch", "voltage", "material")
+@prestretch_option(1.2)
+@load_option("voltage", "Fixed φ.")
+@material_option("gent:jm=97.2", "A strain-stiffening material, e.g. gent:jm=97.2.")
+@mesh_options("Number of finite elements.", "Polynomial order of the elements.")
 @json_flag
 @out_option
-def snap_through_cmd(prestretch, voltage, material, elements, order, as_json, out_path, case):
+def snap_through_cmd(inputs, as_json, out_path):
     """Snap-through of a strain-stiffening membrane: both limit points and the jumps."""
-    from ..analyses.critical import snap_through
+    from ..analyses.snap import snap_through
     from ..errors import NumericalError
 
-    mem = make_membrane(prestretch, material, 0.0, elements, order)
+    mem = inputs.membrane().build()
     warm_up()
     try:
-        st = snap_through(mem, voltage)
+        st = snap_through(mem, inputs.value("voltage"))
     except NumericalError as exc:
         # the library's hint names its keyword stop_pressure, not an option of this command
         exc.args = (str(exc).split("; trace further")[0],)
         raise
+    case, s = inputs.case, inputs.scales
     d = st.to_dict()
-    sp, sv, svol, sl = _si(case)
     for key in ("maximum", "minimum"):
-        p = d[key]
         lp = getattr(st, key)
-        p["flags"] = _state_flags(mem, lp.x, lp.pressure, lp.voltage, case, stable=False)
-        p.update(
-            pressure=p["pressure"] * sp,
-            voltage=p["voltage"] * sv,
-            volume=p["volume"] * svol,
-            apex_height=p["apex_height"] * sl,
-        )
+        d[key]["flags"] = state_flags(mem, lp.x, lp.pressure, lp.voltage, case, stable=False)
+        d[key] = present.record_to_si(d[key], s, STATE_KEYS)
     for key in ("jump_up", "jump_down"):
-        j = d[key]
-        j.update(
-            pressure=j["pressure"] * sp,
-            volume_before=j["volume_before"] * svol,
-            volume_after=j["volume_after"] * svol,
-            apex_height_before=j["apex_height_before"] * sl,
-            apex_height_after=j["apex_height_after"] * sl,
-        )
-    d |= _units(case)
+        d[key] = present.record_to_si(d[key], s, units=JUMP_UNITS)
+    d |= units(case)
     if out_path:
         write_out(out_path, None, d)
     if as_json:
@@ -450,298 +398,3 @@ def snap_through_cmd(prestretch, voltage, material, elements, order, as_json, ou
             f"{j['volume_before']:.6g} -> {j['volume_after']:.6g} {vu}, apex height "
             f"{j['apex_height_before']:.6g} -> {j['apex_height_after']:.6g} {lu}"
         )
-
-
-@main.command()
-@with_case("prestretch", "pressure", "voltage", "material", "electrode_mass")
-@click.option(
-    "--parameter",
-    type=click.Choice(["pressure", "voltage", "prestretch", "volume"]),
-    default="pressure",
-    show_default=True,
-    help="The load traced along the path.",
-)
-@click.option(
-    "--prestretch",
-    type=float,
-    default=3.0,
-    show_default=True,
-    help="λ0 (start value when tracing the prestretch).",
-)
-@click.option(
-    "--pressure", type=float, default=0.0, show_default=True, help="Fixed P (unless traced)."
-)
-@click.option(
-    "--voltage", type=float, default=0.0, show_default=True, help="Fixed φ (unless traced)."
-)
-@click.option(
-    "--volume", default=None, help="For --parameter volume: volumes as start:stop:count (units A³)."
-)
-@click.option("--steps", type=int, default=200, show_default=True, help="Most continuation steps.")
-@click.option(
-    "--step-size", type=float, default=0.02, show_default=True, help="Initial arclength step."
-)
-@click.option(
-    "--stretch-limit",
-    type=float,
-    default=None,
-    help="Stop when the apex stretch exceeds this (default max(10, 3·prestretch)).",
-)
-@click.option(
-    "--count", type=int, default=1, show_default=True, help="Natural frequencies per point."
-)
-@mesh_options
-@json_flag
-@out_option
-def path(
-    parameter,
-    prestretch,
-    pressure,
-    voltage,
-    volume,
-    steps,
-    step_size,
-    stretch_limit,
-    count,
-    material,
-    electrode_mass,
-    elements,
-    order,
-    as_json,
-    out_path,
-    case,
-):
-    """Equilibrium path by pseudo-arclength continuation, through limit points (Fig. 4).
-
-    Each point has the loads, volume, apex height and stretch, the lowest
-    frequencies under pressure control, its stability and its flags (loss of
-    tension; with --case, a true field above the breakdown field); limit points
-    are refined with the extended system.  A traced load starts from 0 (the
-    prestretch from --prestretch).  The path stops after --steps steps, past
-    --stretch-limit (default max(10, 3·prestretch)), above an apex height of 50 A,
-    or where the material's limit is reached; the note says which.  An option that
-    does not apply to the traced parameter is refused (--volume, --steps,
-    --step-size and --stretch-limit belong to one kind of path; --pressure is the
-    unknown under volume control).
-
-    --out: .json holds the --json record; .nc has the points over `point`
-    (omega over `point` × `mode`) and the limit points over a second dimension
-    `limit_point` (limit_kind, limit_pressure, …); .csv has one row per point with
-    omega1…omegaK, and the refined limit points as extra rows, placed beside the
-    nearest path point and marked in the column `limit_point` ("maximum" or
-    "minimum"; empty on ordinary points).
-    """
-    from ..analyses.path import trace_path, volume_path
-
-    ctx = click.get_current_context()
-
-    def given(name):
-        return ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
-
-    if parameter == "volume":
-        misplaced = [n for n in ("steps", "step_size", "stretch_limit", "pressure") if given(n)]
-        if volume is None:
-            raise click.UsageError("--parameter volume needs --volume start:stop:count")
-    else:
-        misplaced = ["volume"] if volume is not None else []
-    if misplaced:
-        flags = ", ".join("--" + n.replace("_", "-") for n in misplaced)
-        raise click.UsageError(f"{flags} does not apply to --parameter {parameter}")
-    _check_path_options(steps, step_size, stretch_limit)
-    mem = make_membrane(prestretch, material, electrode_mass, elements, order)
-    volumes = parse_values("volume", volume) if parameter == "volume" else None
-    warm_up()
-    if parameter == "volume":
-        p = volume_path(mem, volumes, voltage, count, stop_on_failure=True)
-    else:
-        fixed = {"pressure": voltage, "voltage": pressure, "prestretch": (pressure, voltage)}[
-            parameter
-        ]
-        start = {
-            "pressure": 0.0 if case else pressure,
-            "voltage": 0.0 if case else voltage,
-            "prestretch": prestretch,
-        }[parameter]
-        p = trace_path(
-            mem,
-            parameter,
-            fixed=fixed,
-            start=start,
-            max_steps=steps,
-            ds=step_size,
-            count=count,
-            apex_limit=PATH_APEX_LIMIT,
-            stretch_limit=stretch_limit,
-        )
-    p_note = _cli_note(p.note, steps)
-    sp, sv, svol, sl = _si(case)
-    limits = [
-        {
-            "kind": lp.kind,
-            "parameter": lp.parameter,
-            "pressure": lp.pressure * sp,
-            "voltage": lp.voltage * sv,
-            "volume": lp.volume * svol,
-            "apex_height": lp.apex_height * sl,
-            "apex_stretch": lp.apex_stretch,
-            "prestretch": (lp.value if lp.parameter == "prestretch" else prestretch),
-        }
-        for lp in p.limit_points
-    ]
-    flags = [
-        _state_flags(
-            mem.with_prestretch(float(p.prestretch[i])) if parameter == "prestretch" else mem,
-            x,
-            float(p.pressure[i]),
-            float(p.voltage[i]),
-            case,
-            stable=bool(p.stable[i]),
-        )
-        for i, x in enumerate(p.states)
-    ]
-    out = {
-        "parameter": parameter,
-        "prestretch": p.prestretch.tolist(),
-        "pressure": (p.pressure * sp).tolist(),
-        "voltage": (p.voltage * sv).tolist(),
-        "volume": (p.volume * svol).tolist(),
-        "apex_height": (p.apex_height * sl).tolist(),
-        "apex_stretch": p.apex_stretch.tolist(),
-        "omega": p.omega.tolist(),
-        "stable": [bool(s) for s in p.stable],
-        "flags": flags,
-        "limit_points": limits,
-        "note": p_note,
-    }
-    if case is not None:
-        out["frequency_hz"] = case.scales.to_hz(p.omega).tolist()
-        out |= _units(case, frequency_hz="Hz", omega="sqrt(mu/rho)/A")
-    if out_path:
-        write_out(out_path, _path_dataset(out, out_path), out)
-    if as_json:
-        echo_json(out)
-        return
-    click.echo(
-        f"{'prestretch':>10} {'pressure':>10} {'voltage':>10} {'volume':>10} "
-        f"{'apex':>8} {'stretch':>8} {'omega1':>9}  stable"
-    )
-    for i in range(len(p.pressure)):
-        click.echo(
-            f"{p.prestretch[i]:>10.5f} {fmt(out['pressure'][i], '>10.6g')} "
-            f"{fmt(out['voltage'][i], '>10.6g')} {fmt(out['volume'][i], '>10.4g')} "
-            f"{fmt(out['apex_height'][i], '>8.4g')} {p.apex_stretch[i]:>8.4f} "
-            f"{fmt(p.omega[i, 0], '>9.5f')}  {'yes' if p.stable[i] else 'no'}"
-            + "".join(f"  warning: {f}" for f in flags[i])
-        )
-    for lp in limits:
-        value = lp[lp["parameter"]] if lp["parameter"] in lp else None
-        click.echo(f"limit point ({lp['kind']} of {lp['parameter']}): {fmt(value, '.10g')}")
-    if p_note:
-        click.echo(f"note: {p_note}")
-
-
-#: Apex height (units A) at which `path` ends a pressure, voltage or prestretch path.
-PATH_APEX_LIMIT = 50.0
-
-
-def _check_path_options(steps, step_size, stretch_limit):
-    """Refuse --steps, --step-size and --stretch-limit out of range (exit 2, naming them)."""
-    import math
-
-    from ..analyses.path import MAX_STEPS
-
-    if not 1 <= steps <= MAX_STEPS:
-        raise click.BadParameter(
-            f"must be an integer from 1 to {MAX_STEPS}, got {steps}", param_hint="--steps"
-        )
-    if not (math.isfinite(step_size) and step_size > 0):
-        raise click.BadParameter(
-            f"must be a finite number > 0, got {step_size:g}", param_hint="--step-size"
-        )
-    if stretch_limit is not None and not (math.isfinite(stretch_limit) and stretch_limit > 1):
-        raise click.BadParameter(
-            f"must be a finite number > 1, got {stretch_limit:g}", param_hint="--stretch-limit"
-        )
-
-
-def _cli_note(note: str, steps: int) -> str:
-    """`Path.note` restated with this command's options instead of `trace_path`'s keywords."""
-    import re
-
-    note = note.replace(
-        f"stopped after max_steps = {steps} steps",
-        f"stopped after --steps {steps} continuation steps; pass a larger --steps to go further",
-    )
-    note = note.replace("stretch_limit = ", "--stretch-limit ")
-    note = note.replace("pass a larger stretch_limit", "pass a larger --stretch-limit")
-    note = re.sub(
-        r"> apex_limit = (\S+) \(A\)", r"> \1 A, where the path command ends a path", note
-    )
-    return note.replace("start = ", "its start, ")
-
-
-_PATH_COLUMNS = ("prestretch", "pressure", "voltage", "volume", "apex_height", "apex_stretch")
-
-
-def _path_dataset(out: dict, out_path):
-    """The path as a Dataset for --out .nc (limit points over `limit_point`) or .csv
-    (limit points as marked rows beside the nearest point); see `path`."""
-    import numpy as np
-    import xarray as xr
-
-    from ..io import dataset_from_record
-
-    n = len(out["pressure"])
-    omega = np.array(out["omega"], float).reshape(n, -1)
-    units = out.get("units", {})
-    rows = [
-        {k: out[k][i] for k in _PATH_COLUMNS}
-        | {f"omega{j + 1}": omega[i, j] for j in range(omega.shape[1])}
-        | {"stable": out["stable"][i], "flags": out["flags"][i], "limit_point": ""}
-        for i in range(n)
-    ]
-    if str(out_path).lower().endswith(".csv"):
-        vol = np.array(out["volume"])
-        for lp in sorted(out["limit_points"], key=lambda q: -q["volume"]):
-            i = int(np.argmin(np.abs(vol - lp["volume"]))) if n else 0
-            at = i + 1 if n and lp["volume"] > vol[i] else i
-            rows.insert(
-                at,
-                {k: lp[k] for k in _PATH_COLUMNS}
-                | {f"omega{j + 1}": None for j in range(omega.shape[1])}
-                | {"stable": None, "flags": [], "limit_point": lp["kind"]},
-            )
-            vol = np.insert(vol, at, lp["volume"])
-        table = {k: [r[k] for r in rows] for k in rows[0]} if rows else {}
-        return dataset_from_record(
-            table | {"parameter": out["parameter"], "note": out["note"], "units": units}
-        )
-    ds = xr.Dataset(
-        {k: ("point", np.asarray(out[k], float)) for k in _PATH_COLUMNS}
-        | {
-            "omega": (("point", "mode"), omega),
-            "stable": ("point", np.asarray(out["stable"], bool)),
-            "flags": ("point", np.array(["; ".join(f) for f in out["flags"]], dtype=str)),
-        }
-        | {
-            f"limit_{k}": (
-                "limit_point",
-                np.array(
-                    [lp[k] for lp in out["limit_points"]], dtype=str if k == "kind" else float
-                ),
-            )
-            for k in ("kind",) + _PATH_COLUMNS
-        },
-        coords={
-            "point": np.arange(n),
-            "mode": np.arange(1, omega.shape[1] + 1),
-            "limit_point": np.arange(len(out["limit_points"])),
-        },
-    )
-    for k in _PATH_COLUMNS:
-        if k in units:
-            ds[k].attrs["units"] = units[k]
-            ds[f"limit_{k}"].attrs["units"] = units[k]
-    ds["omega"].attrs["units"] = "sqrt(mu/rho)/A"
-    ds.attrs.update(parameter=out["parameter"], note=out["note"])
-    return ds

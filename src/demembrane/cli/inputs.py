@@ -1,0 +1,176 @@
+"""A command's membrane and loads — its normalised flags or its --case — as one `Setup`.
+
+`inputs(mesh, *case_keys)` adds --case and --set to a command and hands it an `Inputs`
+in place of the membrane and load flags (prestretch, material, electrode mass, elements,
+order, pressure, voltage, ac, omega, duration).  With a case the values of `case_keys`
+come from `Case.to_setup` (their normalised flags are then refused: use --set), the mesh
+from --elements/--order; without one every value comes from the flags.  `Inputs.setup()`
+is the one place a command's `Setup` is built.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field, replace
+
+import click
+from click.core import ParameterSource
+
+from ..errors import DemembraneError
+from .messages import mark
+from .options import case_options
+from .values import parse_values
+
+#: The flags an `Inputs` holds, and their values where a command has no such flag.
+DEFAULTS = {
+    "prestretch": 3.0,
+    "material": "neo-hookean",
+    "electrode_mass": 0.0,
+    "elements": None,
+    "order": None,
+    "pressure": 0.0,
+    "voltage": 0.0,
+    "ac": 0.0,
+    "omega": None,
+    "duration": None,
+}
+
+#: Where a case's `Setup` holds the value of each flag.
+_FROM_SETUP = {
+    "prestretch": lambda s: s.membrane.prestretch,
+    "material": lambda s: s.membrane.material,
+    "electrode_mass": lambda s: s.membrane.electrode_mass,
+    "pressure": lambda s: s.loads.pressure,
+    "voltage": lambda s: s.loads.voltage,
+    "ac": lambda s: s.loads.ac,
+    "omega": lambda s: s.loads.omega,
+    "duration": lambda s: s.loads.duration,
+}
+
+
+@dataclass
+class Inputs:
+    """The membrane and loads of one command run (normalised).
+
+    mesh_name : "static" or "dynamics", the preset refined by --elements/--order.
+    case : the --case (None without).
+    flags : the values of the command's membrane and load flags.
+    case_keys : the flags whose values a case gives.
+    """
+
+    mesh_name: str
+    case: object = None
+    flags: dict = field(default_factory=dict)
+    case_keys: tuple = ()
+    _case_setup: object = field(default=None, init=False, repr=False)
+
+    @property
+    def scales(self):
+        """The case's `Scales` (None without a case)."""
+        return None if self.case is None else self.case.scales
+
+    @property
+    def breakdown_field(self):
+        """The case's breakdown field, normalised by √(μ/ε) (None without)."""
+        return None if self.case is None else self.case_setup().breakdown_field
+
+    @property
+    def mesh(self):
+        from ..membrane.spec import MeshSpec
+
+        f = self.flags
+        return MeshSpec.named(self.mesh_name).refined(f.get("elements"), f.get("order"))
+
+    def case_setup(self):
+        """The case's own `Setup` on this mesh (None without a case)."""
+        if self.case is not None and self._case_setup is None:
+            self._case_setup = self.case.to_setup(self.mesh)
+        return self._case_setup
+
+    def value(self, name: str):
+        """The normalised value of flag `name`: the case's where it gives one, else the
+        flag's (or `DEFAULTS` where the command has no such flag)."""
+        if self.case is not None and name in self.case_keys:
+            v = _FROM_SETUP[name](self.case_setup())
+            if v is not None:
+                return v
+        return self.flags.get(name, DEFAULTS[name])
+
+    def values(self, name: str) -> list[float]:
+        """A flag that takes a value, a comma list or start:stop:count; with a case that
+        gives it, its one value."""
+        if self.case is not None and name in self.case_keys:
+            return [self.value(name)]
+        return parse_values(name, self.flags[name])
+
+    def membrane(self, prestretch: float | None = None):
+        """The `MembraneSpec` (at `prestretch` if given)."""
+        from ..materials import material_by_name
+        from ..membrane.spec import MembraneSpec
+
+        material = self.value("material")
+        if isinstance(material, str):
+            material = material_by_name(material)
+        lam = self.value("prestretch") if prestretch is None else prestretch
+        return MembraneSpec(lam, material, self.value("electrode_mass"), self.mesh)
+
+    def setup(self, damping=None, **loads):
+        """The `Setup`: the membrane, the loads (`loads` replace some), the dissipation
+        (the case's, or `damping` from the flags) and the case's breakdown field."""
+        from ..membrane.setup import Loads, Setup
+
+        values = {k: self.value(k) for k in ("pressure", "voltage", "ac", "omega", "duration")}
+        own = self.case_setup()
+        return Setup(
+            self.membrane(),
+            Loads(**(values | loads)),
+            damping if own is None or damping is not None else own.damping,
+            None if own is None else own.viscoelastic,
+            self.breakdown_field,
+        )
+
+    def with_flags(self, **flags) -> Inputs:
+        return replace(self, flags=self.flags | flags)
+
+
+def given_on_command_line(name: str) -> bool:
+    ctx = click.get_current_context(silent=True)
+    return ctx is not None and ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
+
+
+def _load(case_spec, sets, case_keys):
+    """The case of --case (with --set), refusing the normalised flags it replaces."""
+    if case_spec is None:
+        if sets:
+            raise click.UsageError("--set needs --case")
+        return None
+    from ..cases import load_case
+
+    case = load_case(case_spec, sets)
+    for k in case_keys:
+        if given_on_command_line(k):
+            raise click.UsageError(
+                f"--{k.replace('_', '-')} takes a normalised value and cannot be "
+                "combined with --case; use --set KEY=VALUE"
+            )
+    return case
+
+
+def inputs(mesh: str, *case_keys: str):
+    """Add --case and --set; pass the membrane and load flags (and the case) to the
+    command as one `Inputs` (keyword ``inputs``).  An error of the run is marked with the
+    case, so that its loads are restated in the case's units (`messages.restate`)."""
+
+    def deco(f):
+        @functools.wraps(f)
+        def wrapper(*args, case_spec=None, sets=(), **kw):
+            flags = {k: kw.pop(k) for k in DEFAULTS if k in kw}
+            case = _load(case_spec, sets, case_keys)
+            try:
+                return f(*args, inputs=Inputs(mesh, case, flags, case_keys), **kw)
+            except DemembraneError as exc:
+                raise mark(exc, case=case) from None
+
+        return case_options(wrapper)
+
+    return deco

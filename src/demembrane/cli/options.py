@@ -1,0 +1,241 @@
+"""The options the commands share, as click decorators.
+
+Values are normalised (docs/model.md): P = pA/(μH), φ = Φ/(H√(μ/ε)), Ω in √(μ/ρ)/A,
+times in A√(ρ/μ).  `membrane_options(mesh)` are the membrane's (material, mₑ, mesh); the
+prestretch and the loads have their own factories because their defaults and help differ
+by command.  `cli.inputs.inputs` turns the values of all of them, or a --case, into a
+`Setup`.
+"""
+
+from __future__ import annotations
+
+import click
+
+
+def compose(*decorators):
+    """One decorator applying `decorators` so that they appear in --help in this order."""
+
+    def deco(f):
+        for d in reversed(decorators):
+            f = d(f)
+        return f
+
+    return deco
+
+
+def prestretch_option(default=3.0, help="λ0 = a/A (≥ 1).", values=False):
+    """--prestretch: a float, or with `values` a text of values (see `parse_values`)."""
+    if values:
+        return click.option("--prestretch", default=default, show_default=True, help=help)
+    return click.option("--prestretch", type=float, default=default, show_default=True, help=help)
+
+
+def load_option(name: str, help: str, default=0.0, values=False):
+    """--pressure, --voltage, --ac, --duration …: a float (None: not given), or a text of
+    values with `values`."""
+    flag = "--" + name.replace("_", "-")
+    if values:
+        return click.option(flag, default=default, show_default=True, help=help)
+    return click.option(
+        flag, type=float, default=default, show_default=default is not None, help=help
+    )
+
+
+#: The help of the material and mesh options on the static and the dynamics mesh.
+_MEMBRANE_HELP = {
+    "static": (
+        "neo-hookean, gent, arruda-boyce or mooney-rivlin; parameters as name:key=value, "
+        "e.g. gent:jm=97.2.",
+        "mₑ: electrode mass per reference area over ρH (≥ 0).",
+        "Number of finite elements (default 10).",
+        "Polynomial order of the elements, 1–12 (default 6).",
+    ),
+    "dynamics": (
+        "A built-in material, e.g. gent:jm=97.2.",
+        "mₑ: electrode mass per reference area over ρH.",
+        "Elements of the dynamics mesh (default 5).",
+        "Element order of the dynamics mesh (default 4).",
+    ),
+}
+
+
+def material_option(default="neo-hookean", help=_MEMBRANE_HELP["static"][0]):
+    return click.option("--material", default=default, show_default=True, help=help)
+
+
+def mesh_options(elements_help: str, order_help: str):
+    """--elements and --order (None: the mesh preset's value)."""
+    return compose(
+        click.option("--elements", type=int, default=None, help=elements_help),
+        click.option("--order", type=int, default=None, help=order_help),
+    )
+
+
+def membrane_options(mesh: str = "static"):
+    """--material, --electrode-mass, --elements and --order, with the help of `mesh`."""
+    material, mass, elements, order = _MEMBRANE_HELP[mesh]
+    return compose(
+        material_option(help=material),
+        click.option("--electrode-mass", type=float, default=0.0, show_default=True, help=mass),
+        mesh_options(elements, order),
+    )
+
+
+def static_options(f):
+    """--prestretch, --pressure, --voltage and the membrane options (static mesh)."""
+    return compose(
+        prestretch_option(help="λ0 = a/A, ring radius over undeformed radius (≥ 1)."),
+        load_option("pressure", "P = pA/(μH) (≥ 0)."),
+        load_option("voltage", "φ = Φ/(H√(μ/ε)) (≥ 0)."),
+        membrane_options("static"),
+    )(f)
+
+
+#: --prestretch, --pressure and --voltage of the dynamics commands.
+DYNAMIC_LOADS = (
+    prestretch_option(),
+    load_option("pressure", "Static P = pA/(μH)."),
+    load_option("voltage", "DC voltage φdc (normalised as --voltage everywhere)."),
+)
+
+#: Viscous damping by the damping ratio of one mode.
+damping_options = compose(
+    click.option(
+        "--damping-ratio",
+        type=float,
+        default=None,
+        help="Viscous damping ratio ζ of --damping-mode (0 ≤ ζ < 1); or [damping] in a case.",
+    ),
+    click.option(
+        "--damping-mode",
+        type=int,
+        default=1,
+        show_default=True,
+        help="The mode whose damping ratio is given.",
+    ),
+    click.option(
+        "--damping-kind",
+        type=click.Choice(["stiffness", "mass", "rayleigh"]),
+        default="stiffness",
+        show_default=True,
+        help="C ∝ K₀, C ∝ M, or Rayleigh with ζ at mode 1 and --damping-mode.",
+    ),
+)
+
+#: The memory budget of a run (its recorded histories, or a sweep's points at once).
+memory_option = click.option(
+    "--memory-limit",
+    "memory_limit",
+    default="2GB",
+    show_default=True,
+    help="Memory the run may take, e.g. 2GB or 500MB (a plain number is in GB); larger "
+    "runs are refused before they start.",
+)
+
+#: The time-integration options of respond and sweep.
+integration_options = compose(
+    click.option(
+        "--cfl",
+        type=float,
+        default=0.5,
+        show_default=True,
+        help="Time step as a fraction of the stability limit 2/ω_max.",
+    ),
+    click.option(
+        "--steps-per-period",
+        type=int,
+        default=None,
+        help="Time steps per AC period 2π/Ω, at least (≥ 40; default 384, from an "
+        "accuracy study: amplitudes within 1e-3 of a 10× finer step).",
+    ),
+    memory_option,
+    damping_options,
+    click.option(
+        "--settle",
+        type=float,
+        default=None,
+        help="Time discarded before measuring (units A√(ρ/μ), or s with "
+        "--case); default from the dissipation (none without).",
+    ),
+)
+
+
+def dynamics_options(f):
+    """The membrane, the loads and the integration options of respond and sweep."""
+    return compose(
+        *DYNAMIC_LOADS,
+        load_option("ac", "AC amplitude φac, same unit as --voltage (eq 24)."),
+        load_option("duration", "Simulated time, units A√(ρ/μ).", default=300.0),
+        membrane_options("dynamics"),
+        integration_options,
+    )(f)
+
+
+def orbit_options(f):
+    """The membrane, the static loads, damping and --plot of periodic and stability-chart."""
+    return compose(
+        *DYNAMIC_LOADS,
+        membrane_options("dynamics"),
+        damping_options,
+        plot_option("Write a figure (.png, .pdf or .svg)."),
+    )(f)
+
+
+def plot_option(help: str):
+    return click.option(
+        "--plot", "plot_path", type=click.Path(dir_okay=False), default=None, help=help
+    )
+
+
+def workers_option(f):
+    return click.option(
+        "--workers", type=int, default=None, help="Local worker processes (default: every core)."
+    )(f)
+
+
+def quiet_option(f):
+    return click.option("--quiet", is_flag=True, help="No progress bar.")(f)
+
+
+def json_flag(f):
+    return click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")(f)
+
+
+def _valid_out(ctx, param, value):
+    if value:
+        from ..io import check_out_path
+
+        check_out_path(value)  # an InputError here is a one-line usage error
+    return value
+
+
+def out_option(f):
+    return click.option(
+        "--out",
+        "out_path",
+        type=click.Path(dir_okay=False),
+        default=None,
+        callback=_valid_out,
+        help="Write the result to .nc, .csv or .json (by extension).",
+    )(f)
+
+
+#: --case and --set (read by `cli.inputs.inputs`).
+case_options = compose(
+    click.option(
+        "--case",
+        "case_spec",
+        default=None,
+        metavar="FILE|PRESET",
+        help="A case in physical units: a TOML file or a preset "
+        "(vhb4905, vhb4910, sylgard184, sylgard186).",
+    ),
+    click.option(
+        "--set",
+        "sets",
+        multiple=True,
+        metavar="KEY=VALUE",
+        help="Override one entry of the case, e.g. --set "
+        "thickness='1 mm' or --set loads.pressure='60 Pa'.",
+    ),
+)

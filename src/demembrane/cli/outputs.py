@@ -1,0 +1,86 @@
+"""Writing a command's results: JSON on stdout, numbers in text, --out files, --plot figures."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+from ..errors import InputError
+
+
+def echo_json(obj):
+    from ..io import jsonable
+
+    click.echo(json.dumps(jsonable(obj), indent=2, allow_nan=False))
+
+
+def fmt(value: float, spec: str = ".6g") -> str:
+    """`value` formatted by `spec`, never as a negative zero ("-0", "-0.0000000")."""
+    text = format(value, spec)
+    try:
+        if "-" in text and float(text) == 0:
+            return format(abs(value), spec)
+    except ValueError:
+        pass
+    return text
+
+
+def check_out(out):
+    if out:
+        from ..io import check_out_path
+
+        check_out_path(out)
+
+
+def check_plot(path, option: str = "--plot"):
+    """A figure path, checked before any computing: a format matplotlib writes (.png,
+    .pdf, .svg), in an existing writable folder, and matplotlib installed."""
+    if not path:
+        return
+    import os
+    from pathlib import Path
+
+    if not str(path).lower().endswith((".png", ".pdf", ".svg")):
+        raise click.BadParameter("must end in .png, .pdf or .svg", param_hint=option)
+    p = Path(path)
+    folder = p.parent
+    if p.is_dir():
+        raise InputError(f"{option} {path}: is a folder; name a figure file")
+    if not folder.is_dir():
+        raise InputError(f"{option} {path}: the folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError(f"{option} {path}: cannot write in the folder {str(folder)!r}")
+    from ..plotting import require_matplotlib
+
+    require_matplotlib(option)
+
+
+def check_out_dir(path, option: str = "--out"):
+    """A folder output (reproduce, analyze), checked before any computing."""
+    from ..io import check_out_dir as check
+
+    check(path, option)
+
+
+def write_out(path: str, dataset=None, record: dict | None = None):
+    """Write a result to .nc (netCDF via h5netcdf), .csv or .json by extension."""
+    from ..io import write_result
+
+    try:
+        write_result(path, dataset, record)
+    except OSError as exc:
+        raise InputError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
+
+
+def save_figure(path: str, draw, dpi: int = 130):
+    """Draw with `draw()` (returning an Axes) on the non-interactive backend and write the
+    figure to `path`."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # the CLI draws to files only
+    import matplotlib.pyplot as plt
+
+    fig = draw().figure
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
