@@ -11,14 +11,15 @@ import time
 import numpy as np
 
 import demembrane as dm
-from demembrane.analyses.critical import critical_curve, critical_pressure
-from demembrane.analyses.path import _problem
+from demembrane.analyses.critical import critical_pressure
+from demembrane.analyses.critical_curve import critical_curve
+from demembrane.analyses.problem import load_problem
 from demembrane.solvers.continuation import continue_path
 
 
 def step_time(elements, order=6, steps=40):
     m = dm.Membrane(3.0, elements=elements, order=order)
-    fun, _, dfun = _problem(m, "pressure", 0.1)
+    fun, _, dfun = load_problem(m, "pressure", 0.1)
 
     def run():
         return list(
@@ -60,7 +61,7 @@ def main():
     print("\n4. Fig. 5: critical curves, 4 prestretches x 40 points")
     t = time.perf_counter()
     for lam in (1.5, 2.0, 3.0, 4.0):
-        cc = critical_curve(dm.Membrane(lam), 40)
+        cc = critical_curve(dm.Membrane(lam), points=40)
         print(f"   prestretch {lam:g}: {len(cc.pressure)} points, {cc.stats['elapsed_s']:.2f} s")
     print(f"   total {time.perf_counter() - t:.2f} s; target <= 10 s")
 

@@ -7,6 +7,7 @@ import demembrane as dm
 from demembrane.analyses.fitting import PVData, fit_pv, model_pressure
 from demembrane.analyses.response import respond
 from demembrane.cases import load_case
+from demembrane.cases.measurements import write_pv_csv
 
 #: §7: "our theoretical results of natural frequencies are 58.7 Hz, 135.1 Hz, 211.9 Hz for
 #: the 1st, 3th, and 5th out-of plane oscillation" (VHB 4905, p = 80 Pa, electrodes 4×).
@@ -76,7 +77,7 @@ def test_fit_two_parameters_with_voltage_data():
     res = fit_pv(
         c.with_values(shear_modulus=20e3, relative_permittivity=3.5),
         data,
-        ["shear_modulus", "relative_permittivity"],
+        fit=["shear_modulus", "relative_permittivity"],
     )
     assert res.values[0] == pytest.approx(25.1e3, rel=0.01)
     assert res.values[1] == pytest.approx(4.55, rel=0.05)  # weaker: φ² only shifts p a little
@@ -91,7 +92,7 @@ def test_fit_cli(tmp_path):
 
     c = load_case("vhb4910")
     v = np.linspace(10e-6, 80e-6, 10)
-    PVData(v, model_pressure(c, v, np.zeros(10)), np.zeros(10)).write_csv(tmp_path / "pv.csv")
+    write_pv_csv(PVData(v, model_pressure(c, v, np.zeros(10)), np.zeros(10)), tmp_path / "pv.csv")
     r = CliRunner().invoke(
         main,
         [

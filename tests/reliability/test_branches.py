@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 import demembrane as dm
-from demembrane.analyses.critical import snap_through
-from demembrane.analyses.equilibrium import solve_equilibrium
+from demembrane.analyses import solve_equilibrium
 from demembrane.analyses.path import trace_path
+from demembrane.analyses.snap import snap_through
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +33,7 @@ def test_upper_branch_past_the_snap(gent_snap, pressure):
     assert eq.volume > st.minimum.volume
     # the same state on the traced path: Newton from the path's bracketing point on the
     # rising upper branch gives the same volume (both are converged to ~1e-11 in F)
-    p = trace_path(m, "pressure", max_steps=2000, apex_limit=50.0, stop=pressure + 0.1)
+    p = trace_path(m, max_steps=2000, apex_limit=50.0, stop=pressure + 0.1)
     up = np.flatnonzero((p.volume > st.minimum.volume) & (p.pressure >= pressure))[0]
     ref = solve_equilibrium(m, pressure, initial=p.states[up])
     assert ref.branch == "initial"
@@ -42,11 +42,11 @@ def test_upper_branch_past_the_snap(gent_snap, pressure):
 
 def test_volume_agrees_with_snap_through_jump_target(gent_snap):
     m, st = gent_snap
-    P = st.jump_up["pressure"]
+    P = st.jump_up.pressure
     eq = solve_equilibrium(m, P * (1 + 1e-9))
     assert eq.branch == "upper"
     # dv/dP ≈ 240 on the upper branch there, so a 1.8e-9 step in P moves v by ~4e-7
-    assert eq.volume == pytest.approx(st.jump_up["volume_after"], rel=1e-6)
+    assert eq.volume == pytest.approx(st.jump_up.volume_after, rel=1e-6)
 
 
 @pytest.mark.parametrize("pressure", [1.0, 1.5, 1.74])
@@ -88,13 +88,14 @@ def test_voltage_beyond_the_flat_loss_of_tension_is_refused(voltage):
     m = dm.Membrane(3.0, elements=6, order=6)
     with pytest.raises(dm.NoEquilibriumError, match="loses tension") as exc:
         solve_equilibrium(m, 0.0, voltage)
-    # 1 − λ0⁻⁶ − φ²λ0² = 0 (docs/model.md, exact solutions); the numerical root is exact to round-off
+    # 1 − λ0⁻⁶ − φ²λ0² = 0 (docs/model.md, exact solutions); the numerical root is exact to
+    # round-off
     assert exc.value.critical_voltage == pytest.approx(np.sqrt((1 - 3.0**-6) / 9), rel=1e-9)
 
 
 def test_the_fast_path_does_no_continuation():
     eq = solve_equilibrium(dm.Membrane(3.0), 0.1, 0.1)
-    assert eq.stats["continuation_steps"] == 0 and eq.branch == "loading"
+    assert eq.stats.continuation_steps == 0 and eq.branch == "loading"
     assert "branch" in eq.summary() and "note" in eq.summary()
 
 

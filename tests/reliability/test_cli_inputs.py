@@ -121,10 +121,10 @@ def test_fit_data_must_be_a_regular_file(tmp_path, data):
 
 @pytest.mark.parametrize("bom", [b"", b"\xef\xbb\xbf"])
 def test_fit_csv_header_with_a_bom_is_read(tmp_path, bom):
-    from demembrane.analyses.fitting import PVData
+    from demembrane.cases.measurements import read_pv_csv
 
     p = _csv(tmp_path, bom + b"volume [ml],pressure [Pa],voltage [kV]\n10,50,0\n20,60,1\n")
-    d = PVData.read_csv(p)
+    d = read_pv_csv(p)
     assert d.volume.tolist() == pytest.approx([10e-6, 20e-6])  # ml -> m^3, exact scaling
     assert d.voltage.tolist() == pytest.approx([0.0, 1e3])
 

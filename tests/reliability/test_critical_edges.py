@@ -11,11 +11,8 @@ import pytest
 import scipy.linalg as sl
 
 import demembrane as dm
-from demembrane.analyses.critical import (
-    NoLimitPointError,
-    critical_pressure,
-    critical_voltage,
-)
+from demembrane.analyses.critical import critical_pressure, critical_voltage
+from demembrane.analyses.fold_search import NoLimitPointError
 from demembrane.analyses.path import trace_path
 from demembrane.solvers import banded
 from demembrane.solvers.eigen import lowest_eigenpairs, signed_sqrt
@@ -59,7 +56,6 @@ def test_a_material_without_a_limit_point_says_so(stretch_limit):
 def test_path_says_it_stopped_at_the_stretch_limit(limit):
     p = trace_path(
         dm.Membrane(3.0, elements=6, order=6),
-        "pressure",
         stretch_limit=limit,
         apex_limit=50.0,
         max_steps=500,
@@ -73,8 +69,7 @@ def unstable_paths():
     """Paths at λ0 = 3, φ = 0.1 past the peak, with 1, 3 and 7 frequencies per point."""
     m = dm.Membrane(3.0, elements=6, order=6)
     return m, {
-        c: trace_path(m, "pressure", fixed=0.1, count=c, max_steps=60, apex_limit=50.0)
-        for c in (1, 3, 7)
+        c: trace_path(m, 0.0, 0.1, count=c, max_steps=60, apex_limit=50.0) for c in (1, 3, 7)
     }
 
 
@@ -148,9 +143,9 @@ def test_critical_pressure_validates_its_arguments(kwargs, name):
     ("kwargs", "name"),
     [
         ({"parameter": "volume"}, "parameter"),
-        ({"fixed": -1.0}, "fixed"),
-        ({"fixed": (0.1, 0.1)}, "fixed"),
-        ({"start": float("nan")}, "start"),
+        ({"voltage": -1.0}, "voltage"),
+        ({"pressure": (0.1, 0.1)}, "pressure"),
+        ({"pressure": float("nan")}, "pressure"),
         ({"stop": -1.0}, "stop"),
         ({"ds": 0.0}, "ds"),
         ({"ds_max": -1.0}, "ds_max"),
@@ -159,13 +154,14 @@ def test_critical_pressure_validates_its_arguments(kwargs, name):
         ({"max_steps": 0}, "max_steps"),
         ({"apex_limit": 0.0}, "apex_limit"),
         ({"stretch_limit": 1.0}, "stretch_limit"),
-        ({"parameter": "prestretch", "fixed": 0.1, "start": 3.0}, "fixed"),
+        ({"parameter": "prestretch", "voltage": -0.1}, "voltage"),
     ],
 )
 def test_trace_path_validates_its_arguments(kwargs, name):
     m = dm.Membrane(3.0, elements=2, order=2)
-    with pytest.raises(dm.InputError, match=name):
+    with pytest.raises(dm.InputError, match=name) as exc:
         trace_path(m, **kwargs)
+    assert exc.value.parameter == name  # the Python parameter, for the CLI to map to its flag
 
 
 def test_trace_path_validates_the_membrane():

@@ -10,12 +10,15 @@ import pytest
 from click.testing import CliRunner
 
 import demembrane as dm
-from demembrane.analyses.critical import MAX_CURVE_POINTS, critical_curve, snap_through
-from demembrane.analyses.fitting import PVData, fit_pv
+from demembrane.analyses.critical_curve import MAX_CURVE_POINTS, critical_curve
+from demembrane.analyses.fitting import fit_pv
+from demembrane.analyses.snap import snap_through
 from demembrane.analyses.tuning import MAX_POINTS, tune
 from demembrane.cases import load_case
+from demembrane.cases.measurements import read_pv_csv
 from demembrane.cli import main
 from demembrane.errors import InputError, NumericalError
+from demembrane.membrane import MembraneSpec, MeshSpec
 
 
 def run(*args):
@@ -64,7 +67,7 @@ def test_critical_curve_too_many_points_in_all(args):
 @pytest.mark.parametrize("points", [2, 10**5, 3.0, True, "40"])
 def test_critical_curve_api_points(points):
     with pytest.raises(InputError, match="points"):
-        critical_curve(dm.Membrane(3.0), points)
+        critical_curve(dm.Membrane(3.0), points=points)
 
 
 # -- tune(): bad arguments are InputErrors, checked before any work -----------------------
@@ -79,30 +82,65 @@ def test_critical_curve_api_points(points):
         ({"prestretches": [0.5]}, "prestretch"),
         ({"pressures": [-1.0]}, "pressure"),
         ({"voltages": [np.inf]}, "voltage"),
-        ({"material": "gent"}, "material"),
-        ({"elements": 0}, "elements"),
-        ({"electrode_mass": -1.0}, "electrode_mass"),
+        ({"membrane": MembraneSpec(3.0, "gent")}, "material"),
+        ({"membrane": MembraneSpec(3.0, mesh=MeshSpec(0, 4))}, "elements"),
+        ({"membrane": MembraneSpec(3.0, electrode_mass=-1.0)}, "electrode_mass"),
+        ({"membrane": 3.0}, "membrane"),
+        ({"count": 0}, "count"),
         ({"breakdown_field": "x"}, "breakdown_field"),
         ({"breakdown_field": -1.0}, "breakdown_field"),
         ({"pressures": np.linspace(0, 0.5, 1001), "voltages": np.linspace(0, 0.1, 1000)}, "grid"),
     ],
 )
 def test_tune_api_bad_arguments(kwargs, needle):
-    args = {"prestretches": [3.0], "pressures": [0.0], "voltages": [0.0]} | kwargs
+    args = {
+        "membrane": MembraneSpec(3.0, mesh=MeshSpec(3, 4)),
+        "prestretches": [3.0],
+        "pressures": [0.0],
+        "voltages": [0.0],
+    } | kwargs
     with pytest.raises(InputError, match=needle):
+        tune(args.pop("membrane"), args.pop("pressures"), args.pop("voltages"), **args)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "parameter"),
+    [
+        ({"pressures": None}, "pressures"),
+        ({"pressures": [-1.0]}, "pressure"),
+        ({"voltages": [np.inf]}, "voltage"),
+        ({"count": 0}, "count"),
+        ({"breakdown_field": -1.0}, "breakdown_field"),
+    ],
+)
+def test_tune_api_errors_name_the_parameter(kwargs, parameter):
+    args = {"pressures": [0.0], "voltages": [0.0]} | kwargs
+    with pytest.raises(InputError) as exc:
         tune(
-            args.pop("prestretches"),
+            MembraneSpec(3.0, mesh=MeshSpec(3, 4)),
             args.pop("pressures"),
             args.pop("voltages"),
-            elements=args.pop("elements", 3),
-            order=4,
             **args,
         )
+    assert exc.value.parameter == parameter  # the CLI maps it to its flag
 
 
-@pytest.mark.parametrize("grid", [(3.0, 0.1, 0.0), ([3.0], (0.1,), np.array([0.0]))])
+def test_tune_varies_the_prestretch_of_the_membrane():
+    spec = MembraneSpec(2.0, dm.gent(97.2), mesh=MeshSpec(3, 4))
+    res = tune(spec, [0.1], [0.0], prestretches=[1.5, 3.0])
+    assert [p.prestretch for p in res.points] == [1.5, 3.0]
+    for p in res.points:  # each point is the spec's membrane (its material) at its λ0
+        eq = dm.solve_equilibrium(spec.with_prestretch(p.prestretch), 0.1)
+        assert p.omega[0] == dm.natural_modes(eq, 1).omega[0]  # the same solve: bitwise
+    assert tune(spec, [0.1], [0.0]).points[0].prestretch == 2.0  # none given: the spec's
+
+
+@pytest.mark.parametrize(
+    "grid", [(3.0, 0.1, 0.0), ([3.0], (0.1,), np.array([0.0])), (3.0, 0.1, 0.0)]
+)
 def test_tune_api_numbers_and_sequences(grid):
-    res = tune(*grid, 1, elements=3, order=4)
+    lam, pressures, voltages = grid
+    res = tune(MembraneSpec(2.0, mesh=MeshSpec(3, 4)), pressures, voltages, prestretches=lam)
     ref = dm.natural_modes(dm.solve_equilibrium(dm.Membrane(3.0, elements=3, order=4), 0.1), 1)
     assert len(res.points) == 1
     # the same equilibrium and eigensolve: equal to rounding (1e-9 relative is slack)
@@ -120,14 +158,16 @@ def test_fit_on_edge_of_admissible_range_is_a_numerical_error(tmp_path):
     data.write_text("volume [ml],pressure [Pa],voltage [kV]\n2,40,1\n5,70,1\n8,80,1\n")
     with pytest.raises(NumericalError, match="edge of the model's admissible range"):
         fit_pv(
-            load_case("vhb4905"), PVData.read_csv(data), ["shear_modulus", "relative_permittivity"]
+            load_case("vhb4905"),
+            read_pv_csv(data),
+            fit=["shear_modulus", "relative_permittivity"],
         )
 
 
 def test_fit_inside_admissible_range_still_fits(tmp_path):
     data = tmp_path / "pv.csv"
     data.write_text("volume [ml],pressure [Pa]\n2,40\n5,70\n8,80\n")
-    res = fit_pv(load_case("vhb4905"), PVData.read_csv(data))
+    res = fit_pv(load_case("vhb4905"), read_pv_csv(data))
     # a finite, positive interval (its size depends on the data: only its sign is checked)
     assert np.all(np.isfinite(res.ci95)) and np.all(res.ci95 > 0)
     assert res.values[0] > 0

@@ -16,6 +16,7 @@ from demembrane.analyses.response import dynamic_membrane
 from demembrane.analyses.tuning import tune
 from demembrane.cases import load_case
 from demembrane.errors import InputError
+from demembrane.membrane import MembraneSpec, MeshSpec
 
 
 # -- Arruda–Boyce: a huge locking stretch overflowed N**i (OverflowError, "internal error")
@@ -104,13 +105,13 @@ def test_formula_with_negative_integer_powers_still_evaluates(expression):
 @pytest.mark.parametrize("count", [7, 8, 1000])
 def test_tune_count_beyond_the_mesh_is_an_input_error(count):
     with pytest.raises(InputError, match="count must be an integer from 1 to 6"):
-        tune([3.0], [0.0, 0.1], [0.0], count, elements=2, order=2)
+        tune(MembraneSpec(3.0, mesh=MeshSpec(2, 2)), [0.0, 0.1], [0.0], count=count)
 
 
 @pytest.mark.parametrize("count", [0, -1, True, 1.5])
 def test_tune_count_must_be_a_positive_integer(count):
     with pytest.raises(InputError, match="count must be an integer"):
-        tune([3.0], [0.0], [0.0], count, elements=2, order=2)
+        tune(MembraneSpec(3.0, mesh=MeshSpec(2, 2)), [0.0], [0.0], count=count)
 
 
 # -- periodic: guess="integrate" with a huge settle_periods ran for ever

@@ -10,8 +10,10 @@ import pytest
 from click.testing import CliRunner
 
 import demembrane as dm
-from demembrane.analyses.critical import NoLimitPointError, critical_pressure, snap_through
+from demembrane.analyses.critical import critical_pressure
+from demembrane.analyses.fold_search import NoLimitPointError
 from demembrane.analyses.path import trace_path
+from demembrane.analyses.snap import snap_through
 from demembrane.cli import main
 
 
@@ -61,9 +63,7 @@ def test_mooney_rivlin_with_a_maximum_finds_it(alpha, expected):
 
 @pytest.mark.parametrize("prestretch", [3.0, 12.0, 30.0])
 def test_path_stretch_limit_is_relative_to_the_prestretch(prestretch):
-    p = trace_path(
-        dm.Membrane(prestretch, elements=6, order=6), "pressure", max_steps=2000, apex_limit=1e3
-    )
+    p = trace_path(dm.Membrane(prestretch, elements=6, order=6), max_steps=2000, apex_limit=1e3)
     limit = max(10.0, 3.0 * prestretch)
     assert f"stretch_limit = {limit:g}" in p.note and "default" in p.note
     assert p.apex_stretch[-1] > limit
@@ -195,7 +195,7 @@ def test_path_in_pressure_stops_near_the_material_limit(material):
     from demembrane.analyses.path import LIMIT_FRACTION, MAX_STEPS
 
     m = dm.Membrane(3.0, dm.material_by_name(material), elements=3, order=4)
-    p = trace_path(m, "pressure", fixed=0.0, count=1, max_steps=MAX_STEPS, apex_limit=50.0)
+    p = trace_path(m, 0.0, 0.0, count=1, max_steps=MAX_STEPS, apex_limit=50.0)
     assert "material's limit" in p.note, p.note
     g = m.gauss_state(p.states[-1], 0.0)
     # the last state is past LIMIT_FRACTION of the limit, and inside the domain

@@ -5,14 +5,12 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 import demembrane as dm
-from demembrane.analyses.critical import (
-    critical_curve,
-    critical_pressure,
-    critical_voltage,
-    snap_through,
-)
+from demembrane.analyses.critical import critical_pressure, critical_voltage
+from demembrane.analyses.critical_curve import critical_curve
 from demembrane.analyses.equilibrium import build_equilibrium
-from demembrane.analyses.path import solve_at_volume, trace_path
+from demembrane.analyses.path import trace_path
+from demembrane.analyses.snap import snap_through
+from demembrane.analyses.volume import solve_at_volume
 
 from ..conftest import fitted_order
 
@@ -79,7 +77,7 @@ def test_volume_path_agrees_with_pressure_path_below_peak(crit3):
 
 def test_pressure_path_goes_through_the_limit_point():
     m = dm.Membrane(3.0)
-    p = trace_path(m, "pressure", fixed=0.0, ds=0.05, max_steps=80)
+    p = trace_path(m, 0.0, 0.0, ds=0.05, max_steps=80)
     assert len(p.limit_points) >= 1
     lp = p.limit_points[0]
     assert lp.kind == "maximum"
@@ -94,7 +92,7 @@ def test_pressure_path_goes_through_the_limit_point():
 def test_voltage_path_and_critical_voltage():
     m = dm.Membrane(3.0)
     c = critical_voltage(m, 0.1)
-    p = trace_path(m, "voltage", fixed=0.1, ds=0.02, max_steps=80)
+    p = trace_path(m, 0.1, 0.0, parameter="voltage", ds=0.02, max_steps=80)
     assert p.limit_points and p.limit_points[0].voltage == pytest.approx(c.voltage, rel=1e-9)
     # consistent with the critical pressure at that voltage
     assert critical_pressure(m, c.voltage).pressure == pytest.approx(0.1, rel=1e-7)
@@ -104,7 +102,8 @@ def test_voltage_path_and_critical_voltage():
 def test_pure_voltage_critical_is_loss_of_tension(lam):
     c = critical_voltage(dm.Membrane(lam), 0.0)
     assert c.control == "voltage" and c.pressure == 0.0
-    # 1 − λ0⁻⁶ − φ²λ0² = 0 (docs/model.md, exact solutions), exact for the flat state up to the eigen-solver
+    # 1 − λ0⁻⁶ − φ²λ0² = 0 (docs/model.md, exact solutions), exact for the flat state up to
+    # the eigen-solver
     assert c.voltage == pytest.approx(np.sqrt(1 - lam**-6) / lam, rel=1e-9)
 
 
@@ -116,7 +115,7 @@ def test_critical_pressure_accuracy_at_default_mesh(crit3):
 
 def test_critical_curve_is_fold_continuation():
     m = dm.Membrane(2.0)
-    cc = critical_curve(m, 12)
+    cc = critical_curve(m, points=12)
     assert cc.voltage[0] == 0.0 and cc.pressure[-1] == 0.0
     assert cc.pressure[0] == pytest.approx(critical_pressure(m, 0.0).pressure, rel=1e-10)
     assert cc.voltage[-1] == pytest.approx(critical_voltage(m, 0.0).voltage, rel=1e-10)
@@ -137,8 +136,8 @@ def test_gent_snap_through():
     mx, mn = st.maximum, st.minimum
     assert mx.pressure > mn.pressure and mx.volume < mn.volume
     up, down = st.jump_up, st.jump_down
-    assert up["volume_after"] > mn.volume  # lands on the upper stable branch
-    assert down["volume_after"] < mx.volume  # and back on the lower one
+    assert up.volume_after > mn.volume  # lands on the upper stable branch
+    assert down.volume_after < mx.volume  # and back on the lower one
     eq = dm.solve_equilibrium(st.path.membrane, mx.pressure * (1 - 1e-9), 0.0)
     assert eq.volume == pytest.approx(mx.volume, rel=1e-2)  # loading reaches the maximum
     with pytest.raises(dm.InputError, match="no snap-through"):

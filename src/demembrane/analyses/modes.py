@@ -13,7 +13,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, NumericalError
+from ..solvers.banded import matvec
 from ..solvers.eigen import lowest_eigenpairs, signed_sqrt
+from .checks import integer_in
 from .equilibrium import Equilibrium
 
 OUT_OF_PLANE = "out-of-plane"
@@ -92,25 +94,24 @@ class Modes:
 
 
 def natural_modes(eq: Equilibrium, count: int = 7) -> Modes:
-    """The `count` lowest natural modes about `eq` (eq 23).
+    """The `count` lowest natural modes about `eq` (eq 23): K x̂ = ω² M x̂.
 
     Parameters
     ----------
     eq : Equilibrium
+        The state (from `solve_equilibrium`); its membrane and loads (P, φ held fixed).
     count : int
         Number of modes (≥ 1, < number of unknowns).
+
+    Returns `Modes`, ω in units √(μ/ρ)/A (docs/model.md, Normalisation).
     """
     if not isinstance(eq, Equilibrium):
         raise InputError(
-            f"eq must be a demembrane.Equilibrium (from solve_equilibrium), got {eq!r}"
+            f"eq must be a demembrane.Equilibrium (from solve_equilibrium), got {eq!r}",
+            parameter="eq",
         )
     m = eq.membrane
-    if not (
-        isinstance(count, (int, np.integer))
-        and not isinstance(count, bool)
-        and 1 <= count < m.n_dof
-    ):
-        raise InputError(f"count must be an integer from 1 to {m.n_dof - 1}, got {count!r}")
+    integer_in("count", count, 1, m.n_dof - 1)
     t0 = time.perf_counter()
     u = m.bandwidth
     K = eq.tangent()
@@ -156,8 +157,6 @@ def natural_modes(eq: Equilibrium, count: int = 7) -> Modes:
 
 
 def _mv(M, u, v):
-    from ..solvers.banded import matvec
-
     return matvec(M, u, np.ascontiguousarray(v))
 
 

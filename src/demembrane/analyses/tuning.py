@@ -1,4 +1,4 @@
-"""Tuning of the natural frequencies by prestretch, pressure and voltage (§5, Figs 8–9).
+"""Tuning of the natural frequencies by prestretch, pressure and voltage (paper §5, Figs 8–9).
 
 The points are the Cartesian product of the given prestretches, pressures and
 voltages.  Consecutive points reuse the neighbouring solution as the initial
@@ -16,13 +16,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import DemembraneError, InputError, check_finite
-from ..materials import Material, neo_hookean
-from ..membrane import DEFAULT_ELEMENTS, DEFAULT_ORDER, Membrane, check_loads
-from ..membrane.model import _check_prestretch
+from ..errors import DemembraneError, InadmissibleStateError, InputError
+from ..membrane import Membrane, MembraneSpec, as_spec
+from .checks import above, integer_in, loads
 from .display import SummaryHTML
-from .equilibrium import solve_equilibrium
 from .modes import natural_modes
+from .solve import solve_equilibrium
 
 
 @dataclass(frozen=True)
@@ -118,79 +117,103 @@ def _values(name: str, values) -> list:
     if isinstance(values, (int, float, np.integer, np.floating)) and not isinstance(values, bool):
         return [values]
     if isinstance(values, (str, bytes)) or not np.iterable(values):
-        raise InputError(f"{name} must be a number or a sequence of numbers, got {values!r}")
+        raise InputError(
+            f"{name} must be a number or a sequence of numbers, got {values!r}", parameter=name
+        )
     return list(values.ravel()) if isinstance(values, np.ndarray) else list(values)
 
 
 def tune(
-    prestretches,
+    membrane: Membrane | MembraneSpec,
     pressures,
     voltages,
-    count: int = 1,
     *,
-    material: Material | None = None,
-    electrode_mass: float = 0.0,
-    elements: int = DEFAULT_ELEMENTS,
-    order: int = DEFAULT_ORDER,
+    prestretches=None,
+    count: int = 1,
     breakdown_field: float | None = None,
 ) -> Tuning:
-    """Natural frequencies at every (λ0, P, φ) of the Cartesian product.
+    """Natural frequencies at every (λ0, P, φ) of the Cartesian product (Figs 8–9).
 
-    Each point carries `Equilibrium.flags(breakdown_field)`: loss of tension, and a
-    true field above `breakdown_field` (normalised, units √(μ/ε)) when given.
+    Parameters
+    ----------
+    membrane : Membrane or MembraneSpec
+        The membrane (material, electrode mass, mesh) at every point; its prestretch λ0
+        is the one prestretch unless `prestretches` are given.
+    pressures, voltages : number or sequence
+        P = pA/(μH) ≥ 0 and φ = Φ/(H√(μ/ε)) ≥ 0 (normalised).
+    prestretches : number or sequence, optional
+        λ0 values to vary the membrane's prestretch over.
+    count : int
+        Frequencies per point (1 to the number of unknowns − 1).
+    breakdown_field : float, optional
+        Each point carries `Equilibrium.flags(breakdown_field)`: loss of tension, and a
+        true field above `breakdown_field` (normalised, units √(μ/ε)) when given.
+
+    Every value is checked before any work (an `InputError` naming the parameter); a
+    prestretch outside the material's domain, or a load with no stable equilibrium,
+    is a point with an error and no frequencies.
     """
-    material = neo_hookean() if material is None else material
-    if not (isinstance(count, (int, np.integer)) and not isinstance(count, bool) and count >= 1):
-        raise InputError(f"count must be an integer ≥ 1, got {count!r}")
+    spec = as_spec(membrane)
     # every value is checked before any work (as the CLI does): a bad value, or a bad
     # argument shared by the whole grid, is an InputError, not a failed point
-    prestretches = [_check_prestretch(v) for v in _values("prestretches", prestretches)]
-    pressures = [check_loads(v, 0.0)[0] for v in _values("pressures", pressures)]
-    voltages = [check_loads(0.0, v)[1] for v in _values("voltages", voltages)]
-    n_points = len(prestretches) * len(pressures) * len(voltages)
+    base = spec.with_prestretch(1.0).build()  # material, mass and mesh
+    integer_in("count", count, 1, base.n_dof - 1)  # the modes of this mesh
+    lams = [spec.prestretch] if prestretches is None else _values("prestretches", prestretches)
+    lams = [_prestretch(base, v) for v in lams]
+    pressures = [loads(v, 0.0)[0] for v in _values("pressures", pressures)]
+    voltages = [loads(0.0, v)[1] for v in _values("voltages", voltages)]
+    n_points = len(lams) * len(pressures) * len(voltages)
     if n_points > MAX_POINTS:
         raise InputError(
             f"the grid has {n_points} points (prestretches × pressures × voltages); "
             f"at most {MAX_POINTS} are allowed"
         )
-    Membrane(1.0, material, electrode_mass, elements, order)  # material, mass and mesh
     if breakdown_field is not None:
-        breakdown_field = check_finite("breakdown_field", breakdown_field)
-        if not breakdown_field > 0.0:
-            raise InputError(f"breakdown_field must be > 0, got {breakdown_field:g}")
+        breakdown_field = above("breakdown_field", breakdown_field)
     t0 = time.perf_counter()
     points = []
-    for lam in prestretches:
-        try:
-            mem = Membrane(lam, material, electrode_mass, elements, order)
-        except DemembraneError as exc:
-            points += [
-                TuningPoint(float(lam), float(P), float(f), None, False, str(exc))
-                for P, f in itertools.product(pressures, voltages)
-            ]
-            continue
-        if count >= mem.n_dof:  # the mesh, not the point: an input error for the whole grid
-            raise InputError(
-                f"count must be an integer from 1 to {mem.n_dof - 1} (the modes of this mesh), "
-                f"got {count!r}"
-            )
-        guess = None
-        for P, phi in itertools.product(pressures, voltages):
-            try:
-                eq = solve_equilibrium(mem, P, phi, initial=guess)
-                md = natural_modes(eq, count)
-                guess = eq.x
-                points.append(
-                    TuningPoint(
-                        float(lam),
-                        float(P),
-                        float(phi),
-                        md.omega.tolist(),
-                        eq.stable,
-                        flags=tuple(eq.flags(breakdown_field)),
-                        branch=eq.branch,
-                    )
-                )
-            except DemembraneError as exc:
-                points.append(TuningPoint(float(lam), float(P), float(phi), None, False, str(exc)))
+    for lam in lams:
+        points += _tune_at(spec.with_prestretch(lam), pressures, voltages, count, breakdown_field)
     return Tuning(points, count, {"elapsed_s": time.perf_counter() - t0, "points": len(points)})
+
+
+def _prestretch(base: Membrane, value) -> float:
+    """λ0 checked against the accepted range (InputError); one outside the material's
+    domain is kept (its points fail, with the reason)."""
+    try:
+        return base.with_prestretch(value).prestretch
+    except InadmissibleStateError:
+        return float(value)
+
+
+def _tune_at(spec: MembraneSpec, pressures, voltages, count, breakdown_field) -> list:
+    """The points at one prestretch, each from the last point's state."""
+    lam = spec.prestretch
+    try:
+        mem = spec.build()
+    except DemembraneError as exc:
+        return [
+            TuningPoint(float(lam), float(P), float(f), None, False, str(exc))
+            for P, f in itertools.product(pressures, voltages)
+        ]
+    points = []
+    guess = None
+    for P, phi in itertools.product(pressures, voltages):
+        try:
+            eq = solve_equilibrium(mem, P, phi, initial=guess)
+            md = natural_modes(eq, count)
+            guess = eq.x
+            points.append(
+                TuningPoint(
+                    float(lam),
+                    float(P),
+                    float(phi),
+                    md.omega.tolist(),
+                    eq.stable,
+                    flags=tuple(eq.flags(breakdown_field)),
+                    branch=eq.branch,
+                )
+            )
+        except DemembraneError as exc:
+            points.append(TuningPoint(float(lam), float(P), float(phi), None, False, str(exc)))
+    return points

@@ -44,12 +44,13 @@ def fit(data, case_spec, sets, fit, plot_path, as_json):
     Least squares on the relative pressure error; prints the fitted values
     with 95% confidence intervals and the average error.
     """
-    from ..analyses.fitting import PVData, fit_pv
+    from ..analyses.fitting import fit_pv
     from ..cases import load_case
+    from ..cases.measurements import read_pv_csv
 
     check_plot(plot_path)
     case = load_case(case_spec, sets)
-    res = fit_pv(case, PVData.read_csv(data), fit)
+    res = fit_pv(case, read_pv_csv(data), fit=fit)
     d = res.to_dict() | {"case": case.name}
     if plot_path:
         import matplotlib

@@ -8,8 +8,8 @@ import numpy as np
 
 from .. import natural_modes, solve_equilibrium
 from ..analyses.critical import critical_pressure, critical_voltage
-from ..analyses.path import volume_path
 from ..analyses.response import respond
+from ..analyses.volume import volume_path
 from ..cases import load_case
 from ..errors import NumericalError
 from ..present import normalised, si

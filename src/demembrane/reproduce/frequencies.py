@@ -8,6 +8,7 @@ import numpy as np
 from .. import Membrane, natural_modes, plotting, solve_equilibrium
 from ..analyses.tuning import tune
 from ..cases import load_case
+from ..membrane import MembraneSpec
 from ..present import si
 from ..reports import new_figure
 from .paper import PAPER_CASE
@@ -42,8 +43,8 @@ def fig07(quick=False):
 
 def fig08(quick=False):
     lams = np.linspace(1.0, 6.0, 10 if quick else 30)
-    a = tune(lams, [0.05], [0.0, 0.1, 0.15])
-    b = tune(lams, [0.02, 0.05, 0.1], [0.1])
+    a = tune(MembraneSpec(lams[0]), [0.05], [0.0, 0.1, 0.15], prestretches=lams)
+    b = tune(MembraneSpec(lams[0]), [0.02, 0.05, 0.1], [0.1], prestretches=lams)
     fig, ax = new_figure((10, 4), 1, 2)
     plotting.plot_tuning(a, "prestretch", ax=ax[0])
     plotting.plot_tuning(b, "prestretch", ax=ax[1])
@@ -61,8 +62,8 @@ def fig08(quick=False):
 
 def fig09(quick=False):
     n = 10 if quick else 30
-    a = tune([1.1], np.linspace(0.0, 1.2, n), [0.0, 0.1, 0.2])
-    b = tune([3.0], np.linspace(0.0, 0.66, n), [0.0, 0.1, 0.15])
+    a = tune(MembraneSpec(1.1), np.linspace(0.0, 1.2, n), [0.0, 0.1, 0.2])
+    b = tune(MembraneSpec(3.0), np.linspace(0.0, 0.66, n), [0.0, 0.1, 0.15])
     fig, ax = new_figure((10, 4), 1, 2)
     plotting.plot_tuning(a, "pressure", ax=ax[0])
     plotting.plot_tuning(b, "pressure", ax=ax[1])

@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import Membrane, plotting, solve_equilibrium
-from ..analyses.critical import critical_curve, critical_pressure
-from ..analyses.path import volume_path
+from ..analyses.critical import critical_pressure
+from ..analyses.critical_curve import critical_curve
+from ..analyses.volume import volume_path
 from ..reports import new_figure
 from .result import FigureResult, dataset, padded
 
@@ -109,7 +110,7 @@ def fig04(quick=False):
 def fig05(quick=False):
     lams = [1.5, 2.0, 3.0, 4.0]
     points = 12 if quick else 40
-    curves = [critical_curve(Membrane(lam), points) for lam in lams]
+    curves = [critical_curve(Membrane(lam), points=points) for lam in lams]
     fig, ax = new_figure((5.5, 4))
     plotting.plot_critical_curves(curves, ax=ax)
     over = ("prestretch", "point")

@@ -73,23 +73,8 @@ def trace_curve(
     reason = "the point budget ran out"
     while len(pts) < max_points:
         q_pred = p / scale + h * t
-        s = 0.0
-        ok = False
-        try:
-            val = g(*(q_pred * scale))
-            for _ in range(8):
-                ds = -val / dg
-                s += ds
-                if abs(ds) < 1e-7:
-                    ok = True
-                    break
-                new = g(*((q_pred + s * nrm) * scale))
-                if new != val:
-                    dg = (new - val) / ds
-                val = new
-        except failures:
-            ok = False
-        if not ok:
+        s, dg = _correct(g, q_pred, nrm, dg, scale, failures)
+        if s is None:
             h *= 0.5
             if h < min_step:
                 reason = "the trace stalled"
@@ -111,6 +96,28 @@ def trace_curve(
             break
         h = min(max_step, h * 1.4)
     return np.array(pts), reason
+
+
+def _correct(g, q_pred, nrm, dg, scale, failures):
+    """(s, dg): the offset s along the normal `nrm` from the scaled prediction `q_pred` to
+    g = 0, by secant Newton (at most 8 steps, converged when a step is below 1e-7), and the
+    secant-refined normal derivative dg; s is None where it did not converge or g raised
+    one of `failures`."""
+    s = 0.0
+    try:
+        val = g(*(q_pred * scale))
+        for _ in range(8):
+            ds = -val / dg
+            s += ds
+            if abs(ds) < 1e-7:
+                return s, dg
+            new = g(*((q_pred + s * nrm) * scale))
+            if new != val:
+                dg = (new - val) / ds
+            val = new
+    except failures:
+        pass
+    return None, dg
 
 
 def root_near(
