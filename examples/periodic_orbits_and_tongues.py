@@ -14,15 +14,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from demembrane.membrane.dissipation import Damping  # noqa: E402
+from demembrane.analyses.floquet import MembraneFloquetTest  # noqa: E402
 from demembrane.analyses.frequency_response import frequency_response  # noqa: E402
+from demembrane.analyses.mathieu import single_mode_reduction  # noqa: E402
 from demembrane.analyses.periodic import periodic_orbit  # noqa: E402
 from demembrane.analyses.response import dynamic_membrane  # noqa: E402
-from demembrane.analyses.stability_chart import (  # noqa: E402
-    MembraneFloquetTest,
-    single_mode_reduction,
-    trace_tongue,
-)
+from demembrane.analyses.tongue import trace_tongue  # noqa: E402
+from demembrane.membrane.dissipation import Damping  # noqa: E402
 
 P, DC, AC = 0.1, 0.1, 0.01
 
@@ -31,7 +29,7 @@ def main(out_dir: str | Path = ".") -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     m = dynamic_membrane(3.0)
-    red = single_mode_reduction(m, P, DC, 1)  # ω1 and its stiffness modulation
+    red = single_mode_reduction(m, P, DC, mode=1)  # ω1 and its stiffness modulation
     w1 = red.omega_n
     # 1. the harmonic response at Ω = 2ω1 is unstable by period doubling (Fig. 11d)
     orbit = periodic_orbit(m, P, DC, AC, 2 * w1)
@@ -40,7 +38,7 @@ def main(out_dir: str | Path = ".") -> dict:
     fr = frequency_response(m, P, DC, AC, 2.1, 2.5, 40, damping=Damping(0.02))
     fr.plot().figure.savefig(out / "frequency_response.png", dpi=110)
     # 3. the principal tongue of mode 1, traced by continuation of its boundary
-    g = MembraneFloquetTest(m, P, DC, 1, 1, 0.8 * 2 * w1)
+    g = MembraneFloquetTest(m, P, DC, mode=1, k=1, omega_min=0.8 * 2 * w1)
     tongue = trace_tongue(g, 2 * w1, 0.5, 12.0, 0.02, mode=1, k=1)
     return {
         "omega1": w1,

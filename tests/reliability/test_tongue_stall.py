@@ -17,18 +17,14 @@ import pytest
 from click.testing import CliRunner
 from scipy.optimize import brentq
 
+from demembrane.analyses.floquet import MathieuTest, MembraneFloquetTest
 from demembrane.analyses.periodic import PeriodMap
 from demembrane.analyses.response import dynamic_membrane
-from demembrane.analyses.stability_chart import (
-    FILL_STEP,
-    MembraneFloquetTest,
-    Tongue,
-    stability_chart,
-    tongue_tips,
-    trace_tongue,
-)
+from demembrane.analyses.stability_chart import stability_chart, tongue_tips
+from demembrane.analyses.tongue import Tongue, trace_tongue
 from demembrane.cli import main
 from demembrane.errors import InputError, NumericalError
+from demembrane.solvers.tongue_stall import FILL_STEP
 
 matplotlib.use("Agg")
 
@@ -184,8 +180,6 @@ def test_damped_tongue_past_a_stall_on_either_side(band, side, how):
 @pytest.mark.parametrize("k, zeta", [(1, 0.0), (2, 0.0), (1, 0.01)])
 def test_mathieu_tongues_have_nothing_uncertain(k, zeta):
     # no mixing, no stall: nothing may be flagged (a clean boundary stays clean)
-    from demembrane.analyses.stability_chart import MathieuTest
-
     t = trace_tongue(MathieuTest(k, zeta=zeta), 2.0 / k, 0.3, 3.0, 0.2, k=k, min_width=0.0)
     assert t.found and not t.uncertain.any() and t.uncertain_ranges() == []
 
@@ -207,7 +201,7 @@ def paper():
     m = dynamic_membrane(3.0)
     ch = stability_chart(m, P, DC, (4.0, 5.0), 0.05, modes=1, orders=(1,), workers=1)
     w1 = PeriodMap(m, P, DC).natural[0]
-    g = MembraneFloquetTest(m, P, DC, 1, 1, 0.8 * 2 * w1)
+    g = MembraneFloquetTest(m, P, DC, mode=1, k=1, omega_min=0.8 * 2 * w1)
     return ch, ch.tongue(1, 1), g
 
 
@@ -313,7 +307,7 @@ class _Counted:
     def __call__(self, fn, jobs, **kw):
         self.jobs += list(jobs)
         return [
-            Tongue(j[4], j[5], j[6], "period doubling", np.zeros((0, 2)), notes=["stub"])
+            Tongue(j.mode, j.k, j.tip, "period doubling", np.zeros((0, 2)), notes=["stub"])
             for j in jobs
         ]
 
@@ -326,7 +320,7 @@ def test_chart_computes_each_tongue_once(monkeypatch, orders):
     monkeypatch.setattr(parallel, "map_points", counted)
     m = dynamic_membrane(3.0, elements=3, order=4)
     ch = stability_chart(m, P, DC, (4.0, 5.0), 0.05, modes=4, orders=orders)
-    keys = [(j[4], j[5]) for j in counted.jobs]
+    keys = [(j.mode, j.k) for j in counted.jobs]
     assert len(keys) == len(set(keys)) == len(ch.tongues) == len(set(orders))
     assert {k for _, k in keys} <= set(orders)
 
@@ -401,10 +395,12 @@ class _Flagged(_Counted):
         self.jobs += list(jobs)
         out = []
         for j in jobs:
-            tip, top = j[6], j[9]
+            tip, top = j.tip, j.ac_max
             b = np.array([[tip, 0.0], [0.9 * tip, top], [1.1 * tip, top], [1.05 * tip, 0.5 * top]])
             out.append(
-                Tongue(j[4], j[5], tip, "period doubling", b, 0.0, ["stub"], uncertain=[0, 0, 0, 1])
+                Tongue(
+                    j.mode, j.k, tip, "period doubling", b, 0.0, ["stub"], uncertain=[0, 0, 0, 1]
+                )
             )
         return out
 
