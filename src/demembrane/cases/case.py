@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 
 from ..membrane.dissipation import Damping, Viscoelastic
 from ..scaling import EPSILON_0, Scales
@@ -84,33 +84,6 @@ class Case:
         if self.model in MODEL_PARAMS and self.model_parameter is not None:
             return f"{self.model}:{MODEL_PARAMS[self.model]}={self.model_parameter!r}"
         return self.model
-
-    def normalised(self) -> dict:
-        """The normalised flags of this case (docs/model.md)."""
-        s = self.scales
-        out = {
-            "prestretch": self.prestretch,
-            "pressure": float(s.to_pressure(self.pressure)),
-            "voltage": float(s.to_voltage(self.voltage)),
-            "ac": float(s.to_voltage(self.ac_voltage)),
-            "material": self.material_spec(),
-            "electrode_mass": self.electrode_mass_ratio,
-        }
-        if self.frequency is not None:
-            out["omega"] = float(s.to_omega_from_hz(self.frequency))
-        if self.duration is not None:
-            out["duration"] = float(s.to_time(self.duration))
-        if self.damping is not None:
-            out["damping"] = asdict(self.damping)
-        if self.viscoelastic is not None:
-            ve = self.viscoelastic.normalised(self.shear_modulus, s)
-            out["viscoelastic"] = {
-                "equilibrium_factor": ve.equilibrium_factor,
-                "moduli": list(ve.moduli),
-                "times": list(ve.times),
-            }
-            out["material"] = self.viscoelastic.equilibrium_model
-        return out
 
     def to_setup(self, mesh="static"):
         """The normalised `Setup` of this case, its membrane on `mesh` (a name or `MeshSpec`).
