@@ -21,7 +21,7 @@ CASE = dict(pressure=0.1, voltage=0.1)  # the paper's §4 case at λ0 = 3
 
 def solve(elements, order, count=7):
     eq = dm.solve_equilibrium(dm.Membrane(3.0, elements=elements, order=order), **CASE)
-    return eq, dm.natural_modes(eq, count)
+    return eq, dm.natural_modes(eq, count=count)
 
 
 def best_time(fn, repeat):
@@ -52,7 +52,7 @@ def main():
     tmin, tmed = best_time(lambda: solve(mem.elements, mem.order), 30)
     te, _ = best_time(lambda: dm.solve_equilibrium(mem, **CASE), 30)
     eq = dm.solve_equilibrium(mem, **CASE)
-    tm, _ = best_time(lambda: dm.natural_modes(eq, 7), 30)
+    tm, _ = best_time(lambda: dm.natural_modes(eq, count=7), 30)
     print(
         f"   total {tmin * 1e3:.2f} ms (median {tmed * 1e3:.2f} ms); "
         f"equilibrium {te * 1e3:.2f} ms, modes {tm * 1e3:.2f} ms; target <= 30 ms"

@@ -18,7 +18,7 @@ def test_vhb4905_frequencies_within_one_percent():
     c = load_case("vhb4905")
     setup = c.to_setup()
     eq = dm.solve_equilibrium(setup.membrane.build(), setup.loads.pressure, setup.loads.voltage)
-    md = dm.natural_modes(eq, 5)
+    md = dm.natural_modes(eq, count=5)
     f = c.scales.to_hz(md.omega)
     for mode, ref in PAPER_HZ.items():
         # 1%: the tolerance; the paper gives no density (960 kg/m³ assumed)
@@ -33,7 +33,7 @@ def test_electrode_mass_lowers_frequencies_as_one_over_sqrt():
     w = []
     for me in (0.0, 4.0):
         eq = dm.solve_equilibrium(dm.Membrane(3.0, electrode_mass=me), pressure, 0.0)
-        w.append(dm.natural_modes(eq, 5).omega)
+        w.append(dm.natural_modes(eq, count=5).omega)
     np.testing.assert_allclose(w[1], w[0] / np.sqrt(5.0), rtol=1e-10)
 
 

@@ -116,7 +116,7 @@ def test_eigen_solver_raises_a_package_error_on_non_finite_matrices(bad, capfd):
 def test_natural_modes_validates_count(count):
     eq = dm.solve_equilibrium(dm.Membrane(3.0, elements=2, order=2), 0.1)
     with pytest.raises(dm.InputError, match="count"):
-        dm.natural_modes(eq, count)
+        dm.natural_modes(eq, count=count)
 
 
 @pytest.mark.parametrize("eq", [None, 0.1, "equilibrium"])

@@ -131,7 +131,7 @@ def test_tune_varies_the_prestretch_of_the_membrane():
     assert [p.prestretch for p in res.points] == [1.5, 3.0]
     for p in res.points:  # each point is the spec's membrane (its material) at its λ0
         eq = dm.solve_equilibrium(spec.with_prestretch(p.prestretch), 0.1)
-        assert p.omega[0] == dm.natural_modes(eq, 1).omega[0]  # the same solve: bitwise
+        assert p.omega[0] == dm.natural_modes(eq, count=1).omega[0]  # the same solve: bitwise
     assert tune(spec, [0.1], [0.0]).points[0].prestretch == 2.0  # none given: the spec's
 
 
@@ -141,7 +141,9 @@ def test_tune_varies_the_prestretch_of_the_membrane():
 def test_tune_api_numbers_and_sequences(grid):
     lam, pressures, voltages = grid
     res = tune(MembraneSpec(2.0, mesh=MeshSpec(3, 4)), pressures, voltages, prestretches=lam)
-    ref = dm.natural_modes(dm.solve_equilibrium(dm.Membrane(3.0, elements=3, order=4), 0.1), 1)
+    ref = dm.natural_modes(
+        dm.solve_equilibrium(dm.Membrane(3.0, elements=3, order=4), 0.1), count=1
+    )
     assert len(res.points) == 1
     # the same equilibrium and eigensolve: equal to rounding (1e-9 relative is slack)
     assert res.points[0].omega[0] == pytest.approx(ref.omega[0], rel=1e-9)

@@ -99,7 +99,7 @@ def test_tune_varies_the_prestretch_of_a_membrane():
     res = tune(SPEC.build(), [0.1], [0.0], prestretches=[2.0, 3.0], count=2)
     assert [p.prestretch for p in res.points] == [2.0, 3.0]
     eq = solve_equilibrium(SPEC.with_prestretch(2.0), 0.1)
-    assert res.points[0].omega == dm.natural_modes(eq, 2).omega.tolist()  # the same solve
+    assert res.points[0].omega == dm.natural_modes(eq, count=2).omega.tolist()  # the same solve
 
 
 def test_snap_through_takes_a_spec():

@@ -17,7 +17,7 @@ from ..conftest import fitted_order
 
 def _solve(ne, p):
     eq = dm.solve_equilibrium(dm.Membrane(3.0, elements=ne, order=p), 0.1, 0.1)
-    return dm.natural_modes(eq, 7).omega, eq.apex_height, eq.volume
+    return dm.natural_modes(eq, count=7).omega, eq.apex_height, eq.volume
 
 
 def apex_order(p):

@@ -8,7 +8,8 @@ import demembrane as dm
 
 
 def flat_frequencies(lam, phi, n=4, me=0.0):
-    """docs/model.md, exact solutions: transverse j0,n√(1 − λ0⁻⁶ − φ²λ0²), radial j1,n√(1 + 3λ0⁻⁶ − φ²λ0²)."""
+    """docs/model.md, exact solutions: transverse j0,n√(1 − λ0⁻⁶ − φ²λ0²), radial
+    j1,n√(1 + 3λ0⁻⁶ − φ²λ0²)."""
     t = jn_zeros(0, n) * np.sqrt((1 - lam**-6 - phi**2 * lam**2) / (1 + me))
     r = jn_zeros(1, n) * np.sqrt((1 + 3 * lam**-6 - phi**2 * lam**2) / (1 + me))
     kinds = ["out-of-plane"] * n + ["in-plane"] * n
@@ -22,7 +23,7 @@ def flat_frequencies(lam, phi, n=4, me=0.0):
 def test_flat_membrane_bessel_frequencies(lam, phi, me):
     eq = dm.solve_equilibrium(dm.Membrane(lam, electrode_mass=me), 0.0, phi)
     assert eq.apex_height == 0.0
-    md = dm.natural_modes(eq, 8)
+    md = dm.natural_modes(eq, count=8)
     exact, kinds = flat_frequencies(lam, phi, 6, me)
     # the default mesh (10 elements of order 6) converges as h^12: ~1e-12 for these modes
     np.testing.assert_allclose(md.omega, exact[:8], rtol=1e-8)
@@ -71,7 +72,8 @@ def test_no_equilibrium_beyond_critical():
     with pytest.raises(dm.NoEquilibriumError, match="beyond the critical state") as exc:
         dm.solve_equilibrium(dm.Membrane(3.0), 2.0, 0.0)
     reached = exc.value.reached["pressure"]
-    # the stable branch at λ0 = 3 ends at the pressure peak, below 2/λ0 (docs/model.md, exact solutions)
+    # the stable branch at λ0 = 3 ends at the pressure peak, below 2/λ0 (docs/model.md, exact
+    # solutions)
     assert 0.3 < reached < 2 / 3
     with pytest.raises(dm.NoEquilibriumError):
         dm.solve_equilibrium(dm.Membrane(3.0), 0.0, 0.5)  # flat membrane loses tension

@@ -55,7 +55,7 @@ def test_omega1_squared_vanishes_linearly_at_fold(crit3):
     for d in deltas:
         x, P = solve_at_volume(m, c.volume * (1 - d), 0.1, x, P)
         eq = build_equilibrium(m, x, P, 0.1)
-        w2.append(dm.natural_modes(eq, 1).omega_squared[0])
+        w2.append(dm.natural_modes(eq, count=1).omega_squared[0])
     w2 = np.array(w2)
     assert np.all(w2 > 0)
     # linear in the distance to the fold along the path: fitted exponent 1 (±0.05 for the
@@ -63,7 +63,7 @@ def test_omega1_squared_vanishes_linearly_at_fold(crit3):
     assert fitted_order(deltas, w2) == pytest.approx(1.0, abs=0.05)
     # and at the fold itself ω1² = 0 to the refinement tolerance
     eqc = build_equilibrium(m, c.x, c.pressure, 0.1, stable=False)
-    assert abs(dm.natural_modes(eqc, 1).omega_squared[0]) < 1e-8
+    assert abs(dm.natural_modes(eqc, count=1).omega_squared[0]) < 1e-8
 
 
 def test_volume_path_agrees_with_pressure_path_below_peak(crit3):
@@ -149,7 +149,7 @@ def test_unstretched_membrane_inflates(P):
     """λ0 = 1: no transverse stiffness when flat, so the solver starts from a cap."""
     eq = dm.solve_equilibrium(dm.Membrane(1.0), P, 0.0)
     assert eq.stable and eq.apex_height > 0
-    assert np.all(dm.natural_modes(eq, 3).omega > 0)
+    assert np.all(dm.natural_modes(eq, count=3).omega > 0)
 
 
 def test_unstretched_scaling():

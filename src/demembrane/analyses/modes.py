@@ -93,7 +93,7 @@ class Modes:
         return f"<table><tr><th>mode</th><th>ω</th><th>kind</th></tr>{rows}</table>"
 
 
-def natural_modes(eq: Equilibrium, count: int = 7) -> Modes:
+def natural_modes(eq: Equilibrium, *, count: int = 7) -> Modes:
     """The `count` lowest natural modes about `eq` (eq 23): K x̂ = ω² M x̂.
 
     Parameters

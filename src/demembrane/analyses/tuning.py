@@ -201,7 +201,7 @@ def _tune_at(spec: MembraneSpec, pressures, voltages, count, breakdown_field) ->
     for P, phi in itertools.product(pressures, voltages):
         try:
             eq = solve_equilibrium(mem, P, phi, initial=guess)
-            md = natural_modes(eq, count)
+            md = natural_modes(eq, count=count)
             guess = eq.x
             points.append(
                 TuningPoint(

@@ -90,7 +90,7 @@ def critical_step(case, setup, membrane) -> dict:
 def modes_step(case, eq, count: int, out: Path):
     """The `count` lowest natural modes about `eq`: figure, dataset, and their
     frequencies in Hz."""
-    md = natural_modes(eq, count)
+    md = natural_modes(eq, count=count)
     f_hz = si(md.omega, "sqrt(mu/rho)/A", case.scales, "Hz")
     fig, ax = new_figure((13, 3.8), 1, 3)
     plotting.plot_modes(md, list(range(1, min(count, 4) + 1)), axes=ax)

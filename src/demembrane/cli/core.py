@@ -80,7 +80,7 @@ def modes(inputs, count, as_json, out_path):
     warm_up()
     t0 = time.perf_counter()
     eq = _equilibrium(inputs)
-    md = natural_modes(eq, count)
+    md = natural_modes(eq, count=count)
     elapsed = time.perf_counter() - t0
     case = inputs.case
     flags = state_flags(eq, case)
@@ -230,7 +230,7 @@ def demo():
     warm_up()
     t0 = time.perf_counter()
     eq = solve_equilibrium(Membrane(c["prestretch"]), c["pressure"], c["voltage"])
-    md = natural_modes(eq, len(c["omega"]))
+    md = natural_modes(eq, count=len(c["omega"]))
     elapsed = time.perf_counter() - t0
     click.echo("Zhu, Cai & Suo (2010) §4: λ0 = 3, pA/(μH) = 0.1, εΦ²/(μH²) = 0.01")
     click.echo(f"{'mode':>4}  {'paper':>6}  {'demembrane':>11}  {'difference':>10}  kind")

@@ -181,7 +181,9 @@ def fig14(quick=False):
         mem = c.to_setup().membrane.build()
         phic = critical_voltage(mem, 0.0).voltage
         phis = phic * np.sqrt(np.linspace(0.0, 1.0, 12 if quick else 30))[:-1]
-        w = np.array([natural_modes(solve_equilibrium(mem, 0.0, ph), 1).omega[0] for ph in phis])
+        w = np.array(
+            [natural_modes(solve_equilibrium(mem, 0.0, ph), count=1).omega[0] for ph in phis]
+        )
         kv = si(np.append(phis, phic), "H*sqrt(mu/epsilon)", s, "kV")
         ratio = np.append(w / w[0], 0.0)
         f0 = si(w[0], "sqrt(mu/rho)/A", s, "Hz")

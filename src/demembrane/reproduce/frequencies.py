@@ -18,7 +18,7 @@ from .result import FigureResult
 def section4_modes():
     """The seven lowest modes of the paper's case (§4)."""
     eq = solve_equilibrium(Membrane(3.0), PAPER_CASE["pressure"], PAPER_CASE["voltage"])
-    return natural_modes(eq, 7)
+    return natural_modes(eq, count=7)
 
 
 def _modes_figure(name, sel, title):
@@ -92,7 +92,7 @@ def section7_frequencies():
     def freqs(case):
         setup = case.to_setup()
         eq = solve_equilibrium(setup.membrane.build(), setup.loads.pressure, setup.loads.voltage)
-        md = natural_modes(eq, 5)
+        md = natural_modes(eq, count=5)
         return si(md.omega, "sqrt(mu/rho)/A", case.scales, "Hz"), md.kind
 
     f, kinds = freqs(vhb)
