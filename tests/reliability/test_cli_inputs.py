@@ -12,7 +12,8 @@ import pytest
 from click.testing import CliRunner
 
 from demembrane.cli import main
-from demembrane.cli.app import MAX_RANGE_COUNT, fmt, parse_values
+from demembrane.cli.outputs import fmt
+from demembrane.cli.values import MAX_RANGE_COUNT, parse_values
 from demembrane.errors import InputError
 
 # small meshes: these tests are about the plumbing, not the accuracy

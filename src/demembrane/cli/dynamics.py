@@ -2,197 +2,18 @@
 
 from __future__ import annotations
 
-import contextlib
-import re
-
 import click
 
+from .. import present
 from ..errors import InputError
-from .app import (
-    _apply,
-    check_out,
-    echo_json,
-    json_flag,
-    main,
-    out_option,
-    parse_values,
-    with_case,
-)
+from .app import main
+from .inputs import inputs
+from .messages import case_names, option_names
+from .options import dynamics_options, json_flag, out_option, quiet_option, workers_option
+from .outputs import check_out, echo_json, write_out
+from .values import parse_memory, parse_values
 
 DYN_KEYS = ("prestretch", "pressure", "voltage", "ac", "duration", "material", "electrode_mass")
-
-
-#: The membrane and static loads of the dynamics commands (respond, sweep, periodic, …).
-MEMBRANE_OPTIONS = [
-    click.option(
-        "--prestretch", type=float, default=3.0, show_default=True, help="λ0 = a/A (≥ 1)."
-    ),
-    click.option(
-        "--pressure", type=float, default=0.0, show_default=True, help="Static P = pA/(μH)."
-    ),
-    click.option(
-        "--voltage",
-        type=float,
-        default=0.0,
-        show_default=True,
-        help="DC voltage φdc (normalised as --voltage everywhere).",
-    ),
-    click.option(
-        "--material",
-        default="neo-hookean",
-        show_default=True,
-        help="A built-in material, e.g. gent:jm=97.2.",
-    ),
-    click.option(
-        "--electrode-mass",
-        type=float,
-        default=0.0,
-        show_default=True,
-        help="mₑ: electrode mass per reference area over ρH.",
-    ),
-    click.option(
-        "--elements",
-        type=int,
-        default=None,
-        help="Elements of the dynamics mesh (default 5).",
-    ),
-    click.option(
-        "--order",
-        type=int,
-        default=None,
-        help="Element order of the dynamics mesh (default 4).",
-    ),
-]
-
-#: Viscous damping by the damping ratio of one mode.
-DAMPING_OPTIONS = [
-    click.option(
-        "--damping-ratio",
-        type=float,
-        default=None,
-        help="Viscous damping ratio ζ of --damping-mode (0 ≤ ζ < 1); or [damping] in a case.",
-    ),
-    click.option(
-        "--damping-mode",
-        type=int,
-        default=1,
-        show_default=True,
-        help="The mode whose damping ratio is given.",
-    ),
-    click.option(
-        "--damping-kind",
-        type=click.Choice(["stiffness", "mass", "rayleigh"]),
-        default="stiffness",
-        show_default=True,
-        help="C ∝ K₀, C ∝ M, or Rayleigh with ζ at mode 1 and --damping-mode.",
-    ),
-]
-
-
-#: The memory budget of a run (its recorded histories, or a sweep's points at once).
-MEMORY_OPTION = click.option(
-    "--memory-limit",
-    "memory_limit",
-    default="2GB",
-    show_default=True,
-    help="Memory the run may take, e.g. 2GB or 500MB (a plain number is in GB); larger "
-    "runs are refused before they start.",
-)
-
-#: Library parameter names in messages → the options that set them.
-FLAG_NAMES = {
-    "memory_limit": "--memory-limit",
-    "steps_per_period": "--steps-per-period",
-    "omegas": "--omega",
-    "omega_start": "--omega start",
-    "omega_stop": "--omega stop",
-    "duration": "--duration",
-    "cfl": "--cfl",
-    "settle": "--settle",
-    "ac": "--ac",
-    "workers": "--workers",
-    "damping mode": "--damping-mode",
-    "damping ratio": "--damping-ratio",
-    "count": "--omega count",
-    "max_amplitude": "--max-amplitude",
-    "settle_periods": "--settle-periods",
-    "periods": "--periods",
-}
-
-
-#: With --case: the library parameters set by the case's keys (SI units), and the options
-#: that stay (--settle is in seconds there).
-CASE_NAMES = {
-    "duration": "loads.duration",
-    "omega": "loads.frequency",
-    "ac": "loads.ac_voltage",
-    "settle": "--settle",
-}
-
-#: With --case and the case's [damping] (no --damping-ratio): its keys.
-CASE_DAMPING_NAMES = {"damping mode": "damping.mode", "damping ratio": "damping.ratio"}
-
-
-def case_names(case, names=None, case_damping=False) -> dict:
-    """The names a library message is restated with: `names` (default `FLAG_NAMES`), with a
-    case its keys (`CASE_NAMES`, and `CASE_DAMPING_NAMES` when its [damping] is used)."""
-    out = dict(FLAG_NAMES if names is None else names)
-    if case is not None:
-        out |= {k: v for k, v in CASE_NAMES.items() if k not in (names or {})}
-        if case_damping:
-            out |= CASE_DAMPING_NAMES
-    return out
-
-
-def _in_units(kind, value, case) -> str:
-    """A normalised quantity of a `response.quantity_error`, in the case's units."""
-    from ..analyses.response import FREQUENCY, TIME
-
-    if kind == TIME:
-        return f"{value * case.scales.time:.6g} s"
-    if kind == FREQUENCY:
-        return f"{float(case.scales.to_hz(value)):.6g} Hz"
-    return f"{value:.6g}"
-
-
-@contextlib.contextmanager
-def option_names(names=None, case=None):
-    """Re-raise an InputError of the library with its parameter names as the CLI's options
-    (`names`, default `FLAG_NAMES`); with a `case`, the quantities a
-    `response.quantity_error` names are restated in seconds and hertz."""
-    try:
-        yield
-    except InputError as exc:
-        msg = str(exc)
-        values = getattr(exc, "values", None)
-        if case is not None and values:
-            msg = exc.template.format(
-                **{k: _in_units(kind, v, case) for k, (kind, v) in values.items()}
-            )
-        for name, flag in (names or FLAG_NAMES).items():
-            msg = re.sub(rf"(?<![\w\-.]){re.escape(name)}(?![\w\-])", flag, msg)
-        exc.args = (msg,)
-        raise
-
-
-_UNITS = {"": 1e9, "b": 1, "kb": 1e3, "mb": 1e6, "gb": 1e9, "tb": 1e12}
-_UNITS |= {"kib": 2**10, "mib": 2**20, "gib": 2**30, "tib": 2**40}
-
-
-def parse_memory(text) -> float:
-    """'2GB', '500 MB', '1.5GiB' or a plain number (GB) → bytes (> 0)."""
-    m = re.fullmatch(r"\s*([0-9.eE+-]+)\s*([a-zA-Z]*)\s*", str(text))
-    unit = m.group(2).lower() if m else None
-    try:
-        value = float(m.group(1)) * _UNITS[unit] if m else float("nan")
-    except (KeyError, ValueError):
-        value = float("nan")
-    if not (value > 0 and value != float("inf")):
-        raise click.BadParameter(
-            f"must be a positive size such as 2GB or 500MB, got {text!r}",
-            param_hint="--memory-limit",
-        )
-    return value
 
 
 def _steps_per_period(n):
@@ -205,127 +26,41 @@ def _steps_per_period(n):
     return n
 
 
-def _breakdown(case):
-    """The case's breakdown field, normalised by √(μ/ε), or None."""
-    return case.breakdown_normalised() if case is not None else None
-
-
-def _settle_within(settle, duration, case):
-    """--settle must leave part of the run (both normalised here)."""
-    if settle is not None and not settle < duration:
-        unit = " s" if case is not None else ""
-        scale = case.scales.time if case is not None else 1.0
-        raise click.BadParameter(
-            f"must be less than the duration ({duration * scale:g}{unit}), got "
-            f"{settle * scale:g}{unit}",
-            param_hint="--settle",
-        )
-
-
-def dynamics_options(f):
-    return _apply(
-        f,
-        MEMBRANE_OPTIONS[:3]
-        + [
-            click.option(
-                "--ac",
-                type=float,
-                default=0.0,
-                show_default=True,
-                help="AC amplitude φac, same unit as --voltage (eq 24).",
-            ),
-            click.option(
-                "--duration",
-                type=float,
-                default=300.0,
-                show_default=True,
-                help="Simulated time, units A√(ρ/μ).",
-            ),
-        ]
-        + MEMBRANE_OPTIONS[3:]
-        + [
-            click.option(
-                "--cfl",
-                type=float,
-                default=0.5,
-                show_default=True,
-                help="Time step as a fraction of the stability limit 2/ω_max.",
-            ),
-            click.option(
-                "--steps-per-period",
-                type=int,
-                default=None,
-                help="Time steps per AC period 2π/Ω, at least (≥ 40; default 384, from an "
-                "accuracy study: amplitudes within 1e-3 of a 10× finer step).",
-            ),
-            MEMORY_OPTION,
-        ]
-        + DAMPING_OPTIONS
-        + [
-            click.option(
-                "--settle",
-                type=float,
-                default=None,
-                help="Time discarded before measuring (units A√(ρ/μ), or s with "
-                "--case); default from the dissipation (none without).",
-            ),
-        ],
-    )
-
-
-def _dissipation(case, ratio, mode, kind, settle):
-    """(damping dict | None, viscoelastic dict | None, settle) from the flags and the case."""
-    damping = None
-    norm = case.normalised() if case is not None else {}
-    ctx = click.get_current_context(silent=True)
-    if ratio is None and ctx is not None:  # a mode or kind alone would be silently dropped
-        from click.core import ParameterSource
-
-        for name in ("damping_mode", "damping_kind"):
-            if ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE:
-                flag = "--" + name.replace("_", "-")
-                where = " (the case's [damping] is set by --set damping.*)" if case else ""
-                raise click.UsageError(f"{flag} needs --damping-ratio (0 ≤ ζ < 1){where}")
-    if ratio is not None:
-        from ..membrane.dissipation import Damping
-
-        Damping(ratio, mode, kind)  # validate now, with a clear message
-        damping = {"ratio": ratio, "mode": mode, "kind": kind}
-    elif "damping" in norm:
-        damping = norm["damping"]
-    viscoelastic = norm.get("viscoelastic")
-    if settle is not None:
-        if settle < 0:
-            raise click.BadParameter(f"must be ≥ 0, got {settle:g}", param_hint="--settle")
-        if case is not None:
-            settle = float(case.scales.to_time(settle))
-    return damping, viscoelastic, settle
-
-
-def _dissipation_objects(damping, viscoelastic, settle):
-    from ..membrane.dissipation import Damping, Viscoelastic
-
-    extra = {}
-    if damping:
-        extra["damping"] = Damping(**damping)
-    if viscoelastic:
-        extra["viscoelastic"] = Viscoelastic(
-            viscoelastic["equilibrium_factor"],
-            tuple(viscoelastic["moduli"]),
-            tuple(viscoelastic["times"]),
-        )
-    if settle is not None:
-        extra["settle"] = settle
-    return extra
-
-
 def _check_cfl(cfl):
     if not (0 < cfl < 1):
         raise click.BadParameter(f"must be in (0, 1), got {cfl:g}", param_hint="--cfl")
 
 
+def _settle(settle, duration, case):
+    """--settle normalised (given in s with a case); it must leave part of the run."""
+    if settle is None:
+        return None
+    if settle < 0:
+        raise click.BadParameter(f"must be ≥ 0, got {settle:g}", param_hint="--settle")
+    s = None if case is None else case.scales
+    if s is not None:
+        settle = present.normalised(settle, "A*sqrt(rho/mu)", s)
+    if not settle < duration:
+        unit = " s" if s is not None else ""
+        shown = [present.quantity("t", v, s) for v in (duration, settle)]
+        raise click.BadParameter(
+            f"must be less than the duration ({shown[0]:g}{unit}), got {shown[1]:g}{unit}",
+            param_hint="--settle",
+        )
+    return settle
+
+
+def _dissipation(given, names, settle):
+    """(damping, viscoelastic, settle): the run's dissipation and --settle (normalised)."""
+    with option_names(names, given.case):
+        damping = given.damping()
+    own = given.case_setup()
+    settle = _settle(settle, given.value("duration"), given.case)
+    return damping, None if own is None else own.viscoelastic, settle
+
+
 @main.command()
-@with_case(*DYN_KEYS, "omega")
+@inputs("dynamics", *DYN_KEYS, "omega")
 @dynamics_options
 @click.option(
     "--omega",
@@ -335,28 +70,7 @@ def _check_cfl(cfl):
 )
 @json_flag
 @out_option
-def respond(
-    prestretch,
-    pressure,
-    voltage,
-    ac,
-    duration,
-    material,
-    electrode_mass,
-    elements,
-    order,
-    cfl,
-    steps_per_period,
-    memory_limit,
-    damping_ratio,
-    damping_mode,
-    damping_kind,
-    settle,
-    omega,
-    as_json,
-    out_path,
-    case,
-):
+def respond(inputs, cfl, steps_per_period, memory_limit, settle, as_json, out_path):
     """Forced response to Φ = Φdc + Φac sin Ωt at static pressure (§6, Figs 11, 13).
 
     Amplitude is max − min of the apex height over the run, as in the paper;
@@ -364,69 +78,36 @@ def respond(
     by its dominant frequency against the actual excitation: Ω, or 2Ω when
     Φdc = 0 (eq 25).
     """
-    from ..analyses.response import dynamic_membrane
     from ..analyses.response import respond as run
-    from ..materials import material_by_name
 
     _check_cfl(cfl)
     check_out(out_path)
-    limit = parse_memory(memory_limit)
-    spp = _steps_per_period(steps_per_period)
+    stepping = {"cfl": cfl, "memory_limit": parse_memory(memory_limit)}
+    stepping["steps_per_period"] = _steps_per_period(steps_per_period)
+    omega = inputs.value("omega")
     if omega is None:
         raise click.UsageError("give --omega (or a case with loads.frequency)")
     if not (omega > 0 and omega != float("inf")):
         raise click.BadParameter(f"must be finite and > 0, got {omega:g}", param_hint="--omega")
-    names = case_names(case, case_damping=damping_ratio is None)
+    case = inputs.case
+    names = case_names(case, case_damping=inputs.flags["damping_ratio"] is None)
+    damping, viscoelastic, settle = _dissipation(inputs, names, settle)
     with option_names(names, case):
-        dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
-    _settle_within(dis[2], duration, case)
-    with option_names(names, case):
-        mem = dynamic_membrane(
-            prestretch, material_by_name(material), electrode_mass, elements, order
-        )
+        setup = inputs.setup()
+        loads = setup.loads
         r = run(
-            mem,
-            pressure,
-            voltage,
-            ac,
-            omega,
-            duration,
-            cfl=cfl,
-            steps_per_period=spp,
-            memory_limit=limit,
-            breakdown_field=_breakdown(case),
-            **_dissipation_objects(*dis),
+            setup.membrane.build(),
+            loads.pressure,
+            loads.voltage,
+            loads.ac,
+            loads.omega,
+            loads.duration,
+            breakdown_field=setup.breakdown_field,
+            **stepping,
+            **_dissipation_keywords(damping, viscoelastic, settle),
         )
-    d = r.to_dict()
-    d["stats"] = {k: r.trajectory.stats[k] for k in ("steps", "elapsed_s", "unknowns")} | {
-        "dt": r.trajectory.dt
-    }
-    ds = r.to_xarray()
-    if case is not None:
-        s = case.scales
-        d = {
-            "case": case.name,
-            "frequency_hz": float(s.to_hz(omega)),
-            "excitation_hz": float(s.to_hz(r.excitation_omega)),
-            "amplitude": r.amplitude * s.length,
-            "stretch_amplitude": r.stretch_amplitude,
-            "dominant_frequency_hz": float(s.to_hz(r.dominant_omega)),
-            "response": r.response,
-            "flags": list(r.flags),
-            "normalised": r.to_dict(),
-            "units": {
-                "frequency_hz": "Hz",
-                "excitation_hz": "Hz",
-                "amplitude": "m",
-                "dominant_frequency_hz": "Hz",
-            },
-            "stats": d["stats"] | {"dt_s": r.trajectory.dt * s.time},
-        }
-        ds = ds.assign_coords(time_s=("t", r.trajectory.t * s.time, {"units": "s"}))
-        ds["apex_height_m"] = ("t", r.trajectory.apex_height * s.length, {"units": "m"})
+    d, ds = _respond_record(r, omega, case)
     if out_path:
-        from .app import write_out
-
         if out_path.lower().endswith(".csv"):  # a table of the history: the results on
             # every row too, as in --json (the case's units with --case), not only the t
             n = ds.sizes["t"]
@@ -437,30 +118,94 @@ def respond(
     if as_json:
         echo_json(d)
         return
+    _respond_text(r, d, omega, case)
+
+
+def _dissipation_keywords(damping, viscoelastic, settle) -> dict:
+    """The keywords `damping`, `viscoelastic` and `settle` of a run that are set."""
+    values = {"damping": damping, "viscoelastic": viscoelastic, "settle": settle}
+    return {k: v for k, v in values.items() if v is not None}
+
+
+def _respond_record(r, omega, case):
+    """The --json record and the --out dataset of a response (with a case in SI and Hz)."""
+    d = r.to_dict()
+    d["stats"] = {k: r.trajectory.stats[k] for k in ("steps", "elapsed_s", "unknowns")} | {
+        "dt": r.trajectory.dt
+    }
+    ds = r.to_xarray()
+    if case is None:
+        return d, ds
+    s = case.scales
+
+    def hz(w):
+        return present.quantity("omega", w, s, "Hz")
+
+    record = {
+        "case": case.name,
+        "frequency_hz": hz(omega),
+        "excitation_hz": hz(r.excitation_omega),
+        "amplitude": present.quantity("amplitude", r.amplitude, s),
+        "stretch_amplitude": r.stretch_amplitude,
+        "dominant_frequency_hz": hz(r.dominant_omega),
+        "response": r.response,
+        "flags": list(r.flags),
+        "normalised": r.to_dict(),
+        "units": {
+            "frequency_hz": "Hz",
+            "excitation_hz": "Hz",
+            "amplitude": "m",
+            "dominant_frequency_hz": "Hz",
+        },
+        "stats": d["stats"] | {"dt_s": present.quantity("dt", r.trajectory.dt, s)},
+    }
+    t = r.trajectory
+    ds = ds.assign_coords(time_s=("t", present.quantity("t", t.t, s), {"units": "s"}))
+    ds["apex_height_m"] = ("t", present.quantity("apex_height", t.apex_height, s), {"units": "m"})
+    return record, ds
+
+
+def _respond_text(r, d, omega, case):
     for flag in r.flags:
         click.echo(f"warning: {flag}", err=True)
+    steps = f"{d['stats']['steps']} steps in {d['stats']['elapsed_s']:.2f} s"
     if case is not None:
+        mm = present.quantity("amplitude", r.amplitude, case.scales, "mm")
         click.echo(
             f"{d['frequency_hz']:g} Hz (excitation {d['excitation_hz']:g} Hz): "
-            f"amplitude {d['amplitude'] * 1e3:.4g} mm, stretch amplitude "
+            f"amplitude {mm:.4g} mm, stretch amplitude "
             f"{r.stretch_amplitude:.4g}, dominant {d['dominant_frequency_hz']:.4g} Hz "
-            f"({r.response}); {d['stats']['steps']} steps in "
-            f"{d['stats']['elapsed_s']:.2f} s"
+            f"({r.response}); {steps}"
         )
         return
     click.echo(
         f"omega {omega:g}: amplitude {r.amplitude:.6g} A, stretch amplitude "
         f"{r.stretch_amplitude:.6g}, dominant omega {r.dominant_omega:.5g} "
-        f"({r.response}); {d['stats']['steps']} steps in {d['stats']['elapsed_s']:.2f} s"
+        f"({r.response}); {steps}"
     )
 
 
+def _sweep_omegas(given, omega, frequency_range, names):
+    """The sweep's Ω (normalised): --omega, or with a case --frequency in Hz."""
+    if given.case is not None:
+        if frequency_range is None:
+            raise click.UsageError("with --case give the AC frequencies with --frequency (Hz)")
+        hz = parse_values("frequency", frequency_range)
+        names["omegas"] = names["omega"] = "--frequency"
+        return present.normalised(hz, "sqrt(mu/rho)/A", given.scales, "Hz")
+    if frequency_range is not None:
+        raise click.UsageError("--frequency (Hz) needs --case; without it use --omega")
+    if omega is None:
+        raise click.UsageError("give --omega start:stop:count")
+    return parse_values("omega", omega)
+
+
 @main.command()
-@with_case(*DYN_KEYS, "omega", text=("omega",))
+@inputs("dynamics", *DYN_KEYS)
 @dynamics_options
 @click.option(
     "--omega",
-    "omega",
+    "omega_text",
     default=None,
     help="Excitation frequencies Ω: start:stop:count, a comma list or one value.",
 )
@@ -470,9 +215,7 @@ def respond(
     default=None,
     help="With --case: AC frequencies in Hz, start:stop:count or a list.",
 )
-@click.option(
-    "--workers", type=int, default=None, help="Local worker processes (default: every core)."
-)
+@workers_option
 @click.option(
     "--scheduler",
     default=None,
@@ -480,37 +223,11 @@ def respond(
 )
 @json_flag
 @out_option
-@click.option("--quiet", is_flag=True, help="No progress bar.")
+@quiet_option
 @click.option(
     "--resume", is_flag=True, help="Continue an interrupted sweep from the journal beside --out."
 )
-def sweep(
-    prestretch,
-    pressure,
-    voltage,
-    ac,
-    duration,
-    material,
-    electrode_mass,
-    elements,
-    order,
-    cfl,
-    steps_per_period,
-    memory_limit,
-    damping_ratio,
-    damping_mode,
-    damping_kind,
-    settle,
-    omega,
-    frequency_range,
-    workers,
-    scheduler,
-    as_json,
-    out_path,
-    quiet,
-    resume,
-    case,
-):
+def sweep(inputs, cfl, steps_per_period, memory_limit, settle, omega_text, frequency_range, **run):
     """Frequency sweep of the forced response, in parallel (paper Figure 10).
 
     Each Ω is an independent run from the same static state: a local process
@@ -519,106 +236,104 @@ def sweep(
     finished point goes at once into a journal beside the output (OUT.journal);
     if the sweep is interrupted, --resume continues it without recomputing.
     """
-    import numpy as np
+    from ..analyses.sweep import sweep as run_sweep
 
-    from ..analyses.sweep import sweep as run
-
+    out_path, workers = run["out_path"], run["workers"]
     _check_cfl(cfl)
     check_out(out_path)
-    limit = parse_memory(memory_limit)
-    spp = _steps_per_period(steps_per_period)
+    stepping = {"cfl": cfl, "memory_limit": parse_memory(memory_limit)}
+    stepping["steps_per_period"] = _steps_per_period(steps_per_period)
     if workers is not None and workers < 1:
         raise click.BadParameter(f"must be ≥ 1, got {workers}", param_hint="--workers")
-    names = case_names(case, case_damping=damping_ratio is None)
-    if case is not None:
-        if frequency_range is None:
-            raise click.UsageError("with --case give the AC frequencies with --frequency (Hz)")
-        omegas = case.scales.to_omega_from_hz(np.array(parse_values("frequency", frequency_range)))
-        names["omegas"] = names["omega"] = "--frequency"
-    else:
-        if frequency_range is not None:
-            raise click.UsageError("--frequency (Hz) needs --case; without it use --omega")
-        if omega is None:
-            raise click.UsageError("give --omega start:stop:count")
-        omegas = parse_values("omega", omega)
+    case = inputs.case
+    names = case_names(case, case_damping=inputs.flags["damping_ratio"] is None)
+    omegas = _sweep_omegas(inputs, omega_text, frequency_range, names)
+    damping, viscoelastic, settle = _dissipation(inputs, names, settle)
+    if run["resume"] and not out_path:
+        raise InputError("--resume needs --out (the sweep's journal lives beside it)")
+    names["resume=True"] = "--resume"
     with option_names(names, case):
-        dis = _dissipation(case, damping_ratio, damping_mode, damping_kind, settle)
-    _settle_within(dis[2], duration, case)
-    with option_names(names, case):
-        s = run(
-            prestretch,
-            pressure,
-            voltage,
-            ac,
+        setup = inputs.setup()
+        loads = setup.loads
+        s = run_sweep(
+            setup.membrane.build(),
+            loads.pressure,
+            loads.voltage,
+            loads.ac,
             omegas,
-            duration,
-            material=material,
-            electrode_mass=electrode_mass,
-            elements=elements,
-            order=order,
-            cfl=cfl,
-            steps_per_period=spp,
-            memory_limit=limit,
+            loads.duration,
             workers=workers,
-            scheduler=scheduler,
-            progress=not quiet,
+            scheduler=run["scheduler"],
+            progress=not run["quiet"],
             journal=(out_path + ".journal") if out_path else None,
-            resume=resume,
-            breakdown=_breakdown(case),
-            damping=dis[0],
-            viscoelastic=dis[1],
-            settle=dis[2],
+            resume=run["resume"],
+            breakdown_field=setup.breakdown_field,
+            **stepping,
+            **_dissipation_keywords(damping, viscoelastic, settle),
         )
-    _report_sweep(s, case, as_json, out_path)
+    _report_sweep(s, case, run["as_json"], out_path)
+
+
+#: The entries of a sweep's record (normalised).
+_SWEEP_KEYS = (
+    "omega",
+    "amplitude",
+    "stretch_amplitude",
+    "dominant_omega",
+    "response",
+    "natural_frequencies",
+    "errors",
+    "failed",
+    "flags",
+    "stats",
+)
+
+
+def _sweep_record(s, case):
+    """The --json record and the --out dataset of a sweep (with a case in SI and Hz)."""
+    d = s.to_dict()
+    d["stats"] = s.stats
+    record = {k: d[k] for k in _SWEEP_KEYS}
+    ds = s.to_xarray()
+    if case is None:
+        return record, ds
+    sc = case.scales
+    hz = present.quantity("omega", s.omega, sc, "Hz")
+    record = {
+        "case": case.name,
+        "frequency_hz": hz.tolist(),
+        "amplitude": present.record_to_si(d, sc, ("amplitude",))["amplitude"],
+        "stretch_amplitude": d["stretch_amplitude"],
+        "dominant_frequency_hz": [
+            None if v is None else present.quantity("omega", v, sc, "Hz")
+            for v in d["dominant_omega"]
+        ],
+        "response": d["response"],
+        "natural_frequencies_hz": present.quantity(
+            "omega", s.natural_frequencies, sc, "Hz"
+        ).tolist(),
+        "units": {
+            "frequency_hz": "Hz",
+            "amplitude": "m",
+            "dominant_frequency_hz": "Hz",
+            "natural_frequencies_hz": "Hz",
+        },
+        "errors": d["errors"],
+        "failed": d["failed"],
+        "flags": d["flags"],
+        "normalised": {k: d[k] for k in _SWEEP_KEYS if k != "stats"},
+        "stats": s.stats,
+    }
+    ds = ds.assign_coords(frequency_hz=("omega", hz, {"units": "Hz"}))
+    ds["amplitude_m"] = ("omega", present.quantity("amplitude", s.amplitude, sc), {"units": "m"})
+    return record, ds
 
 
 def _report_sweep(s, case, as_json, out_path):
     """The sweep's outputs: --out, --json or the table, each with the failures and flags."""
-    d = s.to_dict()
-    d["stats"] = s.stats
-    keys = (
-        "omega",
-        "amplitude",
-        "stretch_amplitude",
-        "dominant_omega",
-        "response",
-        "natural_frequencies",
-        "errors",
-        "failed",
-        "flags",
-        "stats",
-    )
-    record = {k: d[k] for k in keys}
-    ds = s.to_xarray()
-    if case is not None:
-        sc = case.scales
-        amp = [None if v is None else v * sc.length for v in d["amplitude"]]
-        dom = [None if v is None else float(sc.to_hz(v)) for v in d["dominant_omega"]]
-        record = {
-            "case": case.name,
-            "frequency_hz": sc.to_hz(s.omega).tolist(),
-            "amplitude": amp,
-            "stretch_amplitude": d["stretch_amplitude"],
-            "dominant_frequency_hz": dom,
-            "response": d["response"],
-            "natural_frequencies_hz": sc.to_hz(s.natural_frequencies).tolist(),
-            "units": {
-                "frequency_hz": "Hz",
-                "amplitude": "m",
-                "dominant_frequency_hz": "Hz",
-                "natural_frequencies_hz": "Hz",
-            },
-            "errors": d["errors"],
-            "failed": d["failed"],
-            "flags": d["flags"],
-            "normalised": {k: d[k] for k in keys if k != "stats"},
-            "stats": s.stats,
-        }
-        ds = ds.assign_coords(frequency_hz=("omega", sc.to_hz(s.omega), {"units": "Hz"}))
-        ds["amplitude_m"] = ("omega", s.amplitude * sc.length, {"units": "m"})
+    record, ds = _sweep_record(s, case)
     if out_path:
-        from ..io import Journal
-        from .app import write_out
+        from ..parallel import Journal
 
         write_out(out_path, ds, record)
         Journal(out_path + ".journal", {}).remove()  # the output now holds every point

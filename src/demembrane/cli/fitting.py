@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import click
 
-from .app import check_plot, echo_json, json_flag, main
+from .app import main
+from .options import json_flag, plot_option
+from .outputs import check_plot, echo_json, save_figure
 
 
 @main.command()
@@ -28,13 +30,7 @@ from .app import check_plot, echo_json, json_flag, main
     type=click.Choice(["shear_modulus", "relative_permittivity"]),
     help="A parameter to fit (repeat for several).",
 )
-@click.option(
-    "--plot",
-    "plot_path",
-    type=click.Path(dir_okay=False),
-    default=None,
-    help="Write a figure of the data against the fit (.png or .pdf).",
-)
+@plot_option("Write a figure of the data against the fit (.png or .pdf).")
 @json_flag
 def fit(data, case_spec, sets, fit, plot_path, as_json):
     """Fit material parameters to measured pressure–volume points (Fig. 12).
@@ -53,15 +49,15 @@ def fit(data, case_spec, sets, fit, plot_path, as_json):
     res = fit_pv(case, read_pv_csv(data), fit=fit)
     d = res.to_dict() | {"case": case.name}
     if plot_path:
-        import matplotlib
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        def draw():
+            import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(figsize=(5.5, 4), constrained_layout=True)
-        res.plot(ax=ax)
-        fig.savefig(plot_path, dpi=120)
-        plt.close(fig)
+            _, ax = plt.subplots(figsize=(5.5, 4), constrained_layout=True)
+            res.plot(ax=ax)
+            return ax
+
+        save_figure(plot_path, draw, dpi=120)
         d["plot"] = plot_path
     if as_json:
         echo_json(d)

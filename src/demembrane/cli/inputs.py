@@ -2,7 +2,7 @@
 
 `inputs(mesh, *case_keys)` adds --case and --set to a command and hands it an `Inputs`
 in place of the membrane and load flags (prestretch, material, electrode mass, elements,
-order, pressure, voltage, ac, omega, duration).  With a case the values of `case_keys`
+order, pressure, voltage, ac, omega, duration, damping).  With a case the values of `case_keys`
 come from `Case.to_setup` (their normalised flags are then refused: use --set), the mesh
 from --elements/--order; without one every value comes from the flags.  `Inputs.setup()`
 is the one place a command's `Setup` is built.
@@ -11,7 +11,7 @@ is the one place a command's `Setup` is built.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import click
 from click.core import ParameterSource
@@ -33,6 +33,9 @@ DEFAULTS = {
     "ac": 0.0,
     "omega": None,
     "duration": None,
+    "damping_ratio": None,
+    "damping_mode": 1,
+    "damping_kind": "stiffness",
 }
 
 #: Where a case's `Setup` holds the value of each flag.
@@ -114,9 +117,26 @@ class Inputs:
         lam = self.value("prestretch") if prestretch is None else prestretch
         return MembraneSpec(lam, material, self.value("electrode_mass"), self.mesh)
 
-    def setup(self, damping=None, **loads):
+    def damping(self):
+        """Viscous damping from --damping-ratio (with --damping-mode and --damping-kind),
+        else the case's [damping] (None without either)."""
+        from ..membrane.dissipation import Damping
+
+        f = self.flags
+        if f.get("damping_ratio") is None:  # a mode or kind alone would be silently dropped
+            for name in ("damping_mode", "damping_kind"):
+                if given_on_command_line(name):
+                    where = " (the case's [damping] is set by --set damping.*)" if self.case else ""
+                    raise click.UsageError(
+                        f"--{name.replace('_', '-')} needs --damping-ratio (0 ≤ ζ < 1){where}"
+                    )
+            own = self.case_setup()
+            return None if own is None else own.damping
+        return Damping(f["damping_ratio"], f["damping_mode"], f["damping_kind"])
+
+    def setup(self, **loads):
         """The `Setup`: the membrane, the loads (`loads` replace some), the dissipation
-        (the case's, or `damping` from the flags) and the case's breakdown field."""
+        (`damping`; a case's viscoelastic branches) and the case's breakdown field."""
         from ..membrane.setup import Loads, Setup
 
         values = {k: self.value(k) for k in ("pressure", "voltage", "ac", "omega", "duration")}
@@ -124,13 +144,10 @@ class Inputs:
         return Setup(
             self.membrane(),
             Loads(**(values | loads)),
-            damping if own is None or damping is not None else own.damping,
+            self.damping(),
             None if own is None else own.viscoelastic,
             self.breakdown_field,
         )
-
-    def with_flags(self, **flags) -> Inputs:
-        return replace(self, flags=self.flags | flags)
 
 
 def given_on_command_line(name: str) -> bool:

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import click
 
-from .app import check_out_dir, in_case_units, main
+from .app import main
+from .messages import mark
+from .outputs import check_out_dir
 
 
 def _check_outputs(out_dir, what):
@@ -92,7 +94,7 @@ def analyze(case_spec, sets, out_dir, count, quick, quiet):
     try:
         s = run(case, out_dir, quick=quick, progress=not quiet, modes=count)
     except DemembraneError as exc:
-        raise in_case_units(exc, case) from None
+        raise mark(exc, case=case) from None
     click.echo(
         f"wrote the analysis of {case.name} to {out_dir}/report.md (and .html), "
         f"with figures and datasets, in {s['elapsed_s']:.1f} s"
