@@ -99,10 +99,9 @@ def stability_chart(inputs, plot_path, omega_text, frequency_text, ac_text, orde
     check_plot(plot_path)
     lo, hi, a1, flag = _ranges(inputs, omega_text, frequency_text, ac_text)
     ks = _orders(orders)
-    if workers is not None and workers < 1:
-        raise click.BadParameter(f"must be ≥ 1, got {workers}", param_hint="--workers")
-    if modes < 1:
-        raise click.BadParameter(f"must be ≥ 1, got {modes}", param_hint="--modes")
+    for value, flag_of_count in ((workers, "--workers"), (modes, "--modes")):
+        if value is not None and value < 1:
+            raise click.BadParameter(f"must be ≥ 1, got {value}", param_hint=flag_of_count)
     s = inputs.scales
     if s is not None:
         lo, hi = (present.normalised(w, "sqrt(mu/rho)/A", s, "Hz") for w in (lo, hi))
@@ -126,18 +125,21 @@ def stability_chart(inputs, plot_path, omega_text, frequency_text, ac_text, orde
             progress=not options["quiet"],
         )
     d = _chart_record(ch, inputs.case, lo, hi, a1)
-    kw = {}
-    if s is not None:
-        kw = {
-            "omega_scale": present.quantity("omega", 1.0, s, "Hz"),
-            "ac_scale": present.quantity("ac", 1.0, s, "kV"),
-            "units": ("AC frequency (Hz)", "AC amplitude (kV)"),
-        }
+    kw = {} if s is None else _plot_in_case_units(s)
     write_outputs(out_path, plot_path, ch.to_xarray(), d, lambda: ch.plot(**kw))
     if options["as_json"]:
         echo_json(d)
         return
     _chart_table(ch, s)
+
+
+def _plot_in_case_units(s) -> dict:
+    """The keywords of `StabilityChart.plot` that draw it in Hz and kV."""
+    return {
+        "omega_scale": present.quantity("omega", 1.0, s, "Hz"),
+        "ac_scale": present.quantity("ac", 1.0, s, "kV"),
+        "units": ("AC frequency (Hz)", "AC amplitude (kV)"),
+    }
 
 
 def _chart_record(ch, case, lo, hi, a1) -> dict:
