@@ -134,7 +134,7 @@ def main(quick=False):
     dt_stable = stable_time_step(m, dm.solve_equilibrium(m, *CASE[:2]).x, *CASE[:2])[0]
     for spp in (STEPS_PER_PERIOD, 40):
         t = time.perf_counter()
-        s = sweep(3.0, *CASE, oms, 300.0, progress=False, steps_per_period=spp)
+        s = sweep(m, *CASE, oms, 300.0, progress=False, steps_per_period=spp)
         wall = time.perf_counter() - t
         steps = sum(int(np.ceil(300.0 / min(dt_stable, 2 * np.pi / (spp * om)))) for om in oms)
         print(

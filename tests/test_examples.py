@@ -95,7 +95,7 @@ def test_periodic_orbits_and_tongues(tmp_path):
     res = load("periodic_orbits_and_tongues").main(tmp_path)
     pngs(tmp_path, ["orbit_2w1", "frequency_response"])
     assert res["orbit_2w1"]["loss"] == "period doubling"
-    assert res["peak"]["mode"] == 1 and res["peak"]["order"] == 1
+    assert res["peak"].mode == 1 and res["peak"].order == 1
     assert res["subharmonic_at_2w1"]
     # the traced tongue and its single-mode (Mathieu) reduction: 1e-4 in Ω at φac = 0.01
     np.testing.assert_allclose(res["tongue_at_0.01"], res["reduction_at_0.01"], atol=1e-4)

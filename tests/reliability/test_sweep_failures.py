@@ -14,6 +14,10 @@ from demembrane.membrane.dissipation import Damping
 from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.analyses.sweep import sweep
 from demembrane.cli import main
+from demembrane.membrane import MembraneSpec
+
+#: The sweeps' membrane: λ0 = 3 on the dynamics mesh.
+DYNAMIC = MembraneSpec(3.0, mesh="dynamics")
 
 
 def run(*args):
@@ -121,7 +125,7 @@ NAN = float("nan")
 def test_sweep_api_validates_every_argument(kw, name):
     args = {"ac": 0.01, "omegas": [1.0, 2.0], "duration": 5.0} | kw
     with pytest.raises(InputError, match=name):
-        sweep(3.0, 0.1, 0.1, args.pop("ac"), args.pop("omegas"), args.pop("duration"),
+        sweep(DYNAMIC, 0.1, 0.1, args.pop("ac"), args.pop("omegas"), args.pop("duration"),
               progress=False, **args)  # fmt: skip
 
 
@@ -159,7 +163,7 @@ def test_every_point_failed_is_exit_1_with_the_first_reason(tmp_path):
         assert stdout == ""
     assert not out.exists() and not (tmp_path / "s.json.journal").exists()
     with pytest.raises(NumericalError, match="every point"):
-        sweep(3.0, 0.1, 0.1, 1.0, [1.0, 2.0], 20.0, workers=1, progress=False)
+        sweep(DYNAMIC, 0.1, 0.1, 1.0, [1.0, 2.0], 20.0, workers=1, progress=False)
 
 
 def test_partly_failed_sweep_reports_the_reasons_in_every_output(tmp_path):

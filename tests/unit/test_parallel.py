@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 from demembrane.analyses.sweep import sweep
+from demembrane.membrane import MembraneSpec
 from demembrane.parallel import map_points
 
 OMEGAS = np.linspace(1.0, 6.0, 6)
-ARGS = (3.0, 0.1, 0.1, 0.01, OMEGAS, 40.0)
+ARGS = (MembraneSpec(3.0, mesh="dynamics"), 0.1, 0.1, 0.01, OMEGAS, 40.0)
 
 
 def _square(x):

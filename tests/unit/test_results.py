@@ -34,7 +34,9 @@ def _results():
         "snap": snap_through(dm.Membrane(1.2, dm.gent(97.2), elements=6), 0.0),
         "response": r,
         "trajectory": r.trajectory,
-        "sweep": sweep(3.0, 0.1, 0.1, 0.01, [1.0, 2.0], 10.0, workers=1, progress=False),
+        "sweep": sweep(
+            dynamic_membrane(3.0), 0.1, 0.1, 0.01, [1.0, 2.0], 10.0, workers=1, progress=False
+        ),
         "fit": fit,
     }
 

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from demembrane.membrane.dissipation import Damping
-from demembrane.analyses.frequency_response import _events, frequency_response
+from demembrane.analyses.frequency_response import frequency_response
+from demembrane.analyses.orbit_events import EventKind, find_events
 from demembrane.analyses.periodic import PeriodMap, classify_multipliers, periodic_orbit
 from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond
 from demembrane.analyses.stability_chart import (
@@ -137,7 +138,7 @@ def test_classify_multipliers():
 
 
 def test_events_locate_folds_and_period_doubling():
-    class Orbit:  # the fields _events reads
+    class Orbit:  # the fields find_events reads
         def __init__(self, om, amp, mu):
             self.omega, self.amplitude, self.multipliers = om, amp, np.array(mu, complex)
 
@@ -147,10 +148,9 @@ def test_events_locate_folds_and_period_doubling():
         Orbit(1.2, 0.3, [0.5, -1.1]),
         Orbit(1.15, 0.4, [0.5, -1.1]),  # dΩ/ds changes sign between 1.2 and 1.15
     ]
-    ev = _events(orbits, [1.0, 1.0, 1.0, -1.0], np.zeros(4, int))
-    types = [e["type"] for e in ev]
-    assert types == ["period doubling", "fold"]
-    assert 1.0 < ev[0]["omega"] < 1.1
+    ev = find_events(orbits, [1.0, 1.0, 1.0, -1.0], np.zeros(4, int))
+    assert [e.kind for e in ev] == [EventKind.PERIOD_DOUBLING, EventKind.FOLD]
+    assert 1.0 < ev[0].omega < 1.1
 
 
 def test_frequency_response_matches_shooting_and_integration(mem):
@@ -161,7 +161,7 @@ def test_frequency_response_matches_shooting_and_integration(mem):
     assert om.min() <= 2.0 + 1e-9 and om.max() >= 2.6 - 0.03
     assert fr.stable.all() and not fr.conservative and not fr.events
     b = fr.bending()
-    assert b["mode"] == 1 and abs(b["peak_omega"] - b["natural_frequency"]) < 0.02
+    assert b.mode == 1 and abs(b.peak_omega - b.natural_frequency) < 0.02
     # a continued point is a periodic orbit: shoot at its Ω and compare the amplitude
     k = len(om) // 2
     o = periodic_orbit(mem, P, DC, AC, om[k], damping=d, steps=fr.stats["steps_per_orbit"])

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, NumericalError
-from ..membrane import Membrane
+from ..membrane import Membrane, MembraneSpec, as_membrane
 from .periodic import PeriodMap
 
 
@@ -71,9 +71,9 @@ class Backbone:
 
 
 def backbone(
-    membrane: Membrane,
+    membrane: Membrane | MembraneSpec,
     pressure: float,
-    dc: float,
+    voltage: float,
     mode: int = 1,
     max_modal: float = 0.3,
     count: int = 12,
@@ -81,21 +81,28 @@ def backbone(
     steps: int | None = None,
     tol: float = 1e-10,
 ) -> Backbone:
-    """The backbone of `mode` from the linear limit up to modal amplitude `max_modal`."""
+    """The backbone of `mode` from the linear limit up to modal amplitude `max_modal`.
+
+    `membrane` is a `Membrane` or a `MembraneSpec`; `pressure` P and `voltage` φdc are
+    normalised (docs/model.md); `count` amplitudes from max_modal/count to max_modal;
+    `steps` time steps per period (default: those of `periodic.PeriodMap`); `tol` the
+    residual of the Gauss–Newton solve, relative to the state.  A family that stops
+    converging ends there, with a note.
+    """
     if not (isinstance(mode, (int, np.integer)) and mode >= 1):
-        raise InputError(f"mode must be an integer ≥ 1, got {mode!r}")
+        raise InputError(f"mode must be an integer ≥ 1, got {mode!r}", parameter="mode")
     if not (max_modal > 0 and count >= 2):
-        raise InputError("backbone needs max_modal > 0 and count ≥ 2")
-    m = membrane
-    pm0 = PeriodMap(m, pressure, dc)
+        raise InputError("backbone needs max_modal > 0 and count ≥ 2", parameter="max_modal")
+    m = as_membrane(membrane, "dynamics")
+    pm0 = PeriodMap(m, pressure, voltage)
     wn = float(pm0.natural[mode - 1])
     psi = pm0.modes[:, mode - 1]
     psiM = psi @ pm0._M
     n = m.n_dof
     # the period enters the map through its "excitation frequency" (φac = 0, so the
-    # forcing is absent): T = 2π/Ω, or π/Ω when Φdc = 0
-    c = np.pi if dc == 0.0 else 2 * np.pi
-    pm = PeriodMap(m, pressure, dc, omega_min=0.8 * wn * c / (2 * np.pi), steps=steps)
+    # forcing is absent): T = 2π/Ω, or π/Ω when φdc = 0
+    c = np.pi if voltage == 0.0 else 2 * np.pi
+    pm = PeriodMap(m, pressure, voltage, omega_min=0.8 * wn * c / (2 * np.pi), steps=steps)
     xs = pm.static.x
     T = 2 * np.pi / wn
     y = np.concatenate([xs + 1e-3 * max_modal * psi, np.zeros(n)])

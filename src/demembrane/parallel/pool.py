@@ -9,8 +9,8 @@ uses every core; with ``scheduler="tcp://host:port"`` (or a
 Nothing is lost when a worker dies: a local pool that breaks (a worker killed)
 is rebuilt and its unfinished points resubmitted, and Dask reschedules the
 tasks of a lost worker (``retries``).  `on_result(k, result)` is called in the
-main process as each point finishes (for journaling), and points listed in
-`done` are not computed again.  Progress goes to stderr.
+main process as each point finishes (for journaling, `journal.Journal`), and points
+listed in `done` are not computed again.  Progress goes to stderr.
 
 Local workers never outlive the main process: each asks the kernel to kill it when its
 parent dies (Linux ``PR_SET_PDEATHSIG``) and also polls its parent every
@@ -32,7 +32,7 @@ import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
-from .errors import InputError, NumericalError
+from ..errors import InputError, NumericalError
 
 #: How often one point may be resubmitted after its worker died.
 RETRIES = 3
@@ -133,7 +133,9 @@ def map_points(
             return results
         n = workers or os.cpu_count() or 1
         if not (isinstance(n, int) and n >= 1):
-            raise InputError(f"workers must be an integer ≥ 1, got {workers!r}")
+            raise InputError(
+                f"workers must be an integer ≥ 1, got {workers!r}", parameter="workers"
+            )
         if n == 1 or len(todo) == 1:
             for k in todo:
                 finish(k, fn(items[k]))
@@ -211,7 +213,7 @@ def _pool_map(fn, items, todo, n, finish):
             if tries[k] > RETRIES:
                 raise NumericalError(
                     f"point {k} ({items[k]!r}) lost its worker {RETRIES + 1} times; "
-                    "the worker may run out of memory: try fewer --workers"
+                    "the worker may run out of memory: try fewer workers"
                 )
 
 
@@ -220,12 +222,16 @@ def _dask_map(fn, items, todo, scheduler, finish, timeout):
         from distributed import Client
         from distributed import as_completed as dask_completed
     except ImportError:
-        raise InputError("--scheduler needs Dask: pip install 'demembrane[dask]'") from None
+        raise InputError(
+            "scheduler needs Dask: pip install 'demembrane[dask]'", parameter="scheduler"
+        ) from None
     own = not isinstance(scheduler, Client)
     try:
         client = Client(scheduler, timeout=timeout) if own else scheduler
     except (OSError, TimeoutError, ValueError) as exc:
-        raise InputError(f"cannot reach the Dask scheduler {scheduler!r}: {exc}") from None
+        raise InputError(
+            f"cannot reach the Dask scheduler {scheduler!r}: {exc}", parameter="scheduler"
+        ) from None
     try:
         futs = client.map(fn, [items[k] for k in todo], pure=False, retries=RETRIES)
         index = {f.key: k for k, f in zip(todo, futs)}

@@ -1,0 +1,9 @@
+"""Execution infrastructure for independent points: run them in parallel (`map_points`, a
+local process pool or a Dask cluster) and record the finished ones so that an interrupted
+run resumes (`Journal`).  It knows nothing of the physics: the analyses hand it picklable
+top-level functions and their inputs (a `MembraneSpec`, loads, dissipation objects)."""
+
+from .journal import Journal
+from .pool import IN_FLIGHT, PARENT_POLL_S, RETRIES, map_points
+
+__all__ = ["IN_FLIGHT", "PARENT_POLL_S", "RETRIES", "Journal", "map_points"]
