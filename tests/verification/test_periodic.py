@@ -4,17 +4,14 @@
 import numpy as np
 import pytest
 
-from demembrane.membrane.dissipation import Damping
+from demembrane.analyses.floquet import MathieuTest, MembraneFloquetTest
 from demembrane.analyses.frequency_response import frequency_response
+from demembrane.analyses.mathieu import single_mode_reduction
 from demembrane.analyses.orbit_events import EventKind, find_events
 from demembrane.analyses.periodic import PeriodMap, classify_multipliers, periodic_orbit
 from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond
-from demembrane.analyses.stability_chart import (
-    MathieuTest,
-    MembraneFloquetTest,
-    single_mode_reduction,
-    trace_tongue,
-)
+from demembrane.analyses.tongue import trace_tongue
+from demembrane.membrane.dissipation import Damping
 
 P, DC, AC = 0.1, 0.1, 0.01  # the paper's §6 case
 
@@ -28,7 +25,7 @@ def mem():
 def principal(mem):
     """The principal (subharmonic) tongue of mode 1 of the paper's case, up to φac = 0.02."""
     w1 = PeriodMap(mem, P, DC).natural[0]
-    g = MembraneFloquetTest(mem, P, DC, 1, 1, 0.8 * 2 * w1)
+    g = MembraneFloquetTest(mem, P, DC, mode=1, k=1, omega_min=0.8 * 2 * w1)
     return w1, trace_tongue(g, 2 * w1, 0.5, 12.0, 0.02, mode=1, k=1)
 
 
@@ -231,7 +228,7 @@ def test_mathieu_tongues_match_the_analytic_expansions(k):
 
 def test_principal_membrane_tongue_against_its_single_mode_reduction(mem, principal):
     w1, t = principal
-    red = single_mode_reduction(mem, P, DC, 1)
+    red = single_mode_reduction(mem, P, DC, mode=1)
     assert abs(red.omega_n - w1) < 1e-9
     for a in (0.005, 0.01, 0.015):
         lo, hi = t.width_at(a)
@@ -263,9 +260,9 @@ def test_damped_tongue_has_the_threshold_of_its_reduction(mem):
     # with damping ζ the principal tongue lifts off the axis: q̈ + 2ζωq̇ + ω²(1 + h cos)q
     # is unstable only for h > 4ζ (to first order), i.e. φac > 4ζ/|h per unit φac|
     z = 0.002
-    red = single_mode_reduction(mem, P, DC, 1)
+    red = single_mode_reduction(mem, P, DC, mode=1)
     tip = 2 * red.omega_n
-    g = MembraneFloquetTest(mem, P, DC, 1, 1, 0.8 * tip, Damping(z))
+    g = MembraneFloquetTest(mem, P, DC, mode=1, k=1, omega_min=0.8 * tip, damping=Damping(z))
     t = trace_tongue(g, tip, 0.5, 12.0, 0.02, mode=1, k=1)
     assert "left boundary: top" in t.notes  # traced round the bottom in one piece
     want = 4 * z / red.modulation(1.0)
