@@ -5,12 +5,15 @@ import pytest
 import xarray as xr
 
 import demembrane as dm
-from demembrane.analyses.critical import critical_curve, critical_pressure, snap_through
+from demembrane.analyses.critical import critical_pressure
+from demembrane.analyses.critical_curve import critical_curve
 from demembrane.analyses.fitting import PVData, fit_pv, model_pressure
-from demembrane.analyses.path import trace_path, volume_path
+from demembrane.analyses.path import trace_path
 from demembrane.analyses.response import dynamic_membrane, respond
+from demembrane.analyses.snap import snap_through
 from demembrane.analyses.sweep import sweep
 from demembrane.analyses.tuning import tune
+from demembrane.analyses.volume import volume_path
 from demembrane.cases import load_case
 
 pytest.importorskip("matplotlib")
@@ -25,12 +28,12 @@ def _results():
     r = respond(dynamic_membrane(3.0), 0.1, 0.1, 0.01, 2.0, 20.0)
     return {
         "equilibrium": eq,
-        "modes": dm.natural_modes(eq, 3),
+        "modes": dm.natural_modes(eq, count=3),
         "critical": critical_pressure(m, 0.1),
-        "curve": critical_curve(m, 4),
-        "path": trace_path(m, "pressure", fixed=0.1, max_steps=5),
+        "curve": critical_curve(m, points=4),
+        "path": trace_path(m, 0.0, 0.1, max_steps=5),
         "volume_path": volume_path(m, [1.0, 2.0], 0.1),
-        "tuning": tune([3.0], [0.0, 0.1], [0.1], elements=4),
+        "tuning": tune(m, [0.0, 0.1], [0.1]),
         "snap": snap_through(dm.Membrane(1.2, dm.gent(97.2), elements=6), 0.0),
         "response": r,
         "trajectory": r.trajectory,
