@@ -346,10 +346,11 @@ def _report_sweep(s, case, as_json, out_path):
     if case is not None:
         click.echo(f"{'f (Hz)':>8} {'amp (mm)':>10} {'stretch':>10} {'dom (Hz)':>9}  response")
         for i in range(len(s.omega)):
-            a = record["amplitude"][i]
+            a = s.amplitude[i] if record["amplitude"][i] else float("nan")  # failed (or 0)
             click.echo(
                 f"{record['frequency_hz'][i]:>8.3f} "
-                f"{(a or float('nan')) * 1e3:>10.4f} {s.stretch_amplitude[i]:>10.5f} "
+                f"{present.quantity('amplitude', a, case.scales, 'mm'):>10.4f} "
+                f"{s.stretch_amplitude[i]:>10.5f} "
                 f"{record['dominant_frequency_hz'][i] or float('nan'):>9.3f}  "
                 f"{_status(s, i)}"
             )
