@@ -4,6 +4,6 @@ run resumes (`Journal`).  It knows nothing of the physics: the analyses hand it 
 top-level functions and their inputs (a `MembraneSpec`, loads, dissipation objects)."""
 
 from .journal import Journal
-from .pool import IN_FLIGHT, PARENT_POLL_S, RETRIES, map_points
+from .pool import map_points
 
-__all__ = ["IN_FLIGHT", "PARENT_POLL_S", "RETRIES", "Journal", "map_points"]
+__all__ = ["Journal", "map_points"]
