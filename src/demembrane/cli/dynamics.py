@@ -188,6 +188,11 @@ def _respond_text(r, d, omega, case):
 def _sweep_omegas(given, omega, frequency_range, names):
     """The sweep's Ω (normalised): --omega, or with a case --frequency in Hz."""
     if given.case is not None:
+        if omega is not None:
+            raise click.UsageError(
+                "--omega takes a normalised value and cannot be combined with --case; "
+                "use --set KEY=VALUE"
+            )
         if frequency_range is None:
             raise click.UsageError("with --case give the AC frequencies with --frequency (Hz)")
         hz = parse_values("frequency", frequency_range)
