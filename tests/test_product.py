@@ -83,7 +83,7 @@ def test_analyze_writes_a_report(tmp_path):
 
 
 def test_distortion_warnings():
-    from demembrane.analyze import distortion_warnings
+    from demembrane.case_analysis import distortion_warnings
 
     assert distortion_warnings(100.0, (40.0, 60.0), 1000.0)[0].startswith("superharmonic")
     assert distortion_warnings(100.0, (150.0, 250.0), 1000.0)[0].startswith("subharmonic")

@@ -83,7 +83,7 @@ def analyze(case_spec, sets, out_dir, count, quick, quiet):
     response around the lowest modes, and warnings when ω1/2 or 2ω1 lies in the
     case's operating band ([operation] band_low, band_high).
     """
-    from ..analyze import analyze as run
+    from ..case_analysis import analyze as run
     from ..cases import load_case
     from ..errors import DemembraneError
 

@@ -10,9 +10,9 @@ band, or when the operating AC amplitude puts band frequencies inside a tongue,
 since superharmonic and subharmonic responses distort the output (paper §6).
 Everything is written as figures, datasets and report.md / report.html.
 
-The steps are in `analyze.steps` (equilibrium, critical state, modes, response) and
-`analyze.resonances` (distortion and parametric resonance); the report's blocks in
-`analyze.report`.
+The steps are in `case_analysis.steps` (equilibrium, critical state, modes, response) and
+`case_analysis.resonances` (distortion and parametric resonance); the report's blocks in
+`case_analysis.report`.
 """
 
 from __future__ import annotations
