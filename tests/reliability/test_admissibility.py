@@ -19,7 +19,6 @@ from demembrane.errors import (
     NoEquilibriumError,
     NumericalError,
 )
-from demembrane.materials import kernels
 from demembrane.materials.base import first_invariant
 
 GENT_FORMULA = "-jm/2*log(1-(I1-3)/jm)"
@@ -46,7 +45,6 @@ MATERIALS = {
         lambda a, b: first_invariant(a, b) - 3 < 3.0,
     ),
 }
-CODES = {"gent": kernels.GENT, "arruda-boyce": kernels.ARRUDA_BOYCE}
 
 rng = np.random.default_rng(13)
 # stretches on both sides of every limit, and some non-positive ones
@@ -88,16 +86,19 @@ def test_kernels_mark_every_inadmissible_point(name, phi):
     assert np.all(np.isfinite(hat[ok]))
 
 
-@pytest.mark.parametrize("name", ["gent jm=3", "gent jm=10", "arruda-boyce λm=1.5"])
+@pytest.mark.parametrize(
+    "name", ["gent jm=3", "gent jm=10", "arruda-boyce λm=1.5", "formula gent jm=3"]
+)
 def test_time_stepping_stresses_are_nan_outside(name):
-    """The force kernel of the time stepping (`stress_point`) returns NaN beyond the limit,
-    so a trajectory that leaves the domain shows it; inside it agrees with `hat_points`."""
+    """The force kernel of the time stepping (the point kernel's `stress`) returns NaN
+    beyond the limit, so a trajectory that leaves the domain shows it; inside it agrees
+    with `hat_points`."""
     mat = MATERIALS[name][0]
-    code = CODES[mat.name]
+    kernel = mat.kernel
     ok = mat.admissible(A, B, 0.1)
     hat = mat.evaluate_raw(A, B, 0.1)
     for k in np.flatnonzero((A > 0) & (B > 0)):
-        s1, s2 = kernels.stress_point(code, mat.kernel_params, A[k], B[k], 0.1)
+        s1, s2 = kernel.module.stress(kernel.law, A[k], B[k], 0.1)
         if ok[k]:
             # the same formula evaluated in another order: round-off of a few ulps of |s|
             np.testing.assert_allclose([s1, s2], hat[k, 1:3], rtol=1e-12, atol=1e-12)

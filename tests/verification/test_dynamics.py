@@ -162,11 +162,11 @@ def test_bad_dynamics_input():
 
 def test_dense_and_banded_mass_solves_agree(monkeypatch):
     """Small meshes apply M⁻¹ densely, large ones by band Cholesky: same trajectory."""
-    import demembrane.analyses.response as resp
+    import demembrane.membrane.mass as mass
 
     m = dynamic_membrane(3.0)
     loads = Loads.sinusoidal(P, PHI, 0.01, 2.0)
     dense = integrate(m, loads, 20.0).apex_height
-    monkeypatch.setattr(resp, "DENSE_MASS_LIMIT", 0)
+    monkeypatch.setattr(mass, "DENSE_MASS_LIMIT", 0)
     band = integrate(m, loads, 20.0).apex_height
     np.testing.assert_allclose(band, dense, rtol=0, atol=1e-11)  # round-off over 2000 steps

@@ -3,7 +3,7 @@
 Under static P and Φ = Φdc + Φac sin Ωt (eq 24) the membrane is forced with the period of
 Φ², the *excitation period* T_e = 2π/Ω (π/Ω when Φdc = 0, eq 25).  A periodic response of
 period k·T_e (k = 1: harmonic; k = 2: the subharmonic route) is a fixed point of the
-discrete period map y = (x, v) ↦ Φ(y) of velocity Verlet (`membrane.variational`), found by
+discrete period map y = (x, v) ↦ Φ(y) of velocity Verlet (`membrane.integrator`), found by
 Newton on Φ(y) − y = 0 with the monodromy matrix ∂Φ/∂y from the compiled variational
 equations.  The eigenvalues of the monodromy are the Floquet multipliers: the orbit is
 stable when all lie inside the unit circle; it loses stability through +1 (a fold of the
@@ -32,21 +32,20 @@ from scipy.linalg import eigh
 
 from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Membrane
-from ..membrane.variational import period_map
+from ..membrane.integrator import Integrator
 from ..solvers import banded
 from .display import SummaryHTML
-from .equilibrium import solve_equilibrium
 from .response import (
     FREQUENCY,
     STEPS_PER_PERIOD,
     _check_admissible,
-    _kernel_material,
     check_cfl,
     motion_flags,
     quantity_error,
     stable_time_step,
     time_step,
 )
+from .solve import solve_equilibrium
 
 #: |μ| − 1 above which a multiplier counts as outside the unit circle.  The period map is
 #: symplectic without damping, so there the multipliers of an elliptic orbit sit on the
@@ -107,10 +106,6 @@ class PeriodMap:
         steps_per_period: int = STEPS_PER_PERIOD,
     ):
         m = membrane
-        if m.material.name not in ("neo-hookean", "gent", "arruda-boyce", "mooney-rivlin"):
-            raise InputError(
-                f"periodic orbits support the built-in materials; {m.material.name!r} is not one"
-            )
         if not (isinstance(periods, (int, np.integer)) and periods >= 1):
             raise InputError(f"periods must be an integer ≥ 1, got {periods!r}")
         omega_min = check_finite("omega", omega_min)
@@ -148,24 +143,21 @@ class PeriodMap:
         if self.steps > MAX_ORBIT_STEPS:
             raise InputError(f"steps must be at most {MAX_ORBIT_STEPS:.0e}, got {steps!r}")
         self.n = m.n_dof
-        self._params, self._model = _kernel_material(m)
         ub = m.bandwidth
-        self._u = ub
-        self._M = banded.to_dense(m.mass(), ub)
-        self._Minv = np.ascontiguousarray(np.linalg.inv(self._M))
+        M = m.mass()
+        self._M = banded.to_dense(M, ub)
         self.damping = damping if damping is not None and damping.ratio > 0 else None
-        K0 = banded.to_dense(m.residual_and_tangent(xs, pressure, dc)[1], ub)
+        K0 = m.residual_and_tangent(xs, pressure, dc)[1]
         #: the tangent at the static state (dense), and its modes: natural frequencies ω_n
         #: and mass-normalised shapes ψ_n (columns)
-        self.stiffness = K0
-        w2, self.modes = eigh(K0, self._M)
+        self.stiffness = banded.to_dense(K0, ub)
+        w2, self.modes = eigh(self.stiffness, self._M)
         self.natural = np.sqrt(np.abs(w2))
+        C = None
         if self.damping is not None:
             alpha, beta = self.damping.coefficients(self.natural)
-            self._C = np.ascontiguousarray(alpha * self._M + beta * K0)
-        else:
-            self._C = np.zeros_like(self._M)
-        self._kicks = {}  # dt -> (B1, B2)
+            C = alpha * M + beta * K0
+        self._integrator = Integrator(m, damping=C)
 
     @property
     def omega_limit(self) -> float:
@@ -193,23 +185,6 @@ class PeriodMap:
     def period(self, omega: float) -> float:
         return self.periods * excitation_period(omega, self.dc)
 
-    def _kick(self, dt):
-        """(B1, B2) of the end-of-step kick v' = B1 v½ − B2 f' (see `period_map`)."""
-        B = self._kicks.get(dt)
-        if B is None:
-            if self.damping is None:
-                B = (np.eye(self.n), np.ascontiguousarray(0.5 * dt * self._Minv))
-            else:
-                A = self._M + 0.5 * dt * self._C
-                if np.linalg.eigvalsh(A)[0] <= 0:
-                    raise NumericalError("M + ½dt C is not positive definite")
-                Ainv = np.linalg.inv(A)
-                B = (np.ascontiguousarray(Ainv @ self._M), np.ascontiguousarray(0.5 * dt * Ainv))
-            if len(self._kicks) > 64:
-                self._kicks.clear()
-            self._kicks[dt] = B
-        return B
-
     def static_state(self) -> np.ndarray:
         """y = (x_s, 0): the static equilibrium at (P, Φdc), at rest."""
         return np.concatenate([self.static.x, np.zeros(self.n)])
@@ -236,39 +211,11 @@ class PeriodMap:
             dV[n + j, j] = 1.0
         N = self.steps
         dt = self.period(omega) / N
-        apex = np.empty(N + 1)
-        xs = np.empty((N + 1 if states else 0, n))
-        mesh = self.membrane.mesh
-        done = period_map(
-            x,
-            v,
-            dX,
-            dV,
-            float(t0),
-            dt,
-            N,
-            self.pressure,
-            self.dc,
-            float(ac),
-            float(omega),
-            self.membrane.prestretch,
-            self._model,
-            self._params,
-            mesh.Rq,
-            mesh.wq,
-            mesh.Nq,
-            mesh.dNq,
-            self.membrane.order,
-            self.membrane.dof_r,
-            self.membrane.dof_z,
-            self._u,
-            self._Minv,
-            self._C,
-            *self._kick(dt),
-            self.damping is not None,
-            apex,
-            xs,
-        )
+        t = t0 + np.arange(N + 1) * dt
+        P = np.full(N + 1, self.pressure)
+        phi = self.dc + ac * np.sin(omega * t)  # as `Loads.sinusoidal` gives it to integrate
+        done, rec = self._integrator.period_map(x, v, dX, dV, dt, P, phi, states=states)
+        apex, xs = rec.apex, rec.samples
         if done < N:
             phi = self.dc + ac * np.sin(omega * (t0 + (done + 1) * dt))
             where = f"t = {t0 + (done + 1) * dt:.4g} of the period at Ω={omega:g}, φac={ac:g}"

@@ -1,7 +1,7 @@
 """Nonlinear dynamics: time integration and forced response (paper §6, Figs 10–11).
 
 The semi-discrete equations M ẍ + ∂Π/∂x(x; P(t), φ(t)) = 0 are integrated by
-compiled velocity Verlet (`membrane.dynamics`) from the static state under
+compiled velocity Verlet (`membrane.integrator`) from the static state under
 the initial loads, at rest.  Loads are arbitrary: constant, sinusoidal
 (eq 24), a step, or a user function, sampled at every step.
 
@@ -17,15 +17,15 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import eigh, lapack
+from scipy.linalg import eigh
 
 from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Membrane
-from ..membrane.dissipative import verlet
+from ..membrane.integrator import Integrator
 from ..membrane.spec import DYNAMIC_ELEMENTS, DYNAMIC_ORDER, DYNAMIC_QUADRATURE
 from ..solvers import banded
 from .display import SummaryHTML
-from .equilibrium import solve_equilibrium
+from .solve import solve_equilibrium
 
 #: Time steps per period 2π/Ω of a periodic excitation, at least.  The step must resolve
 #: the forcing as well as keep velocity Verlet stable (dt < 2/ω_max): far above ω_max the
@@ -275,43 +275,6 @@ def stable_time_step(
     return cfl * 2.0 / wmax, wmax
 
 
-#: Field blocks of at most this many nodes apply M⁻¹ as a dense product (SIMD-
-#: friendly, faster than two triangular band sweeps at these sizes); larger ones
-#: use the banded Cholesky factors, so the cost stays linear in the unknowns.
-DENSE_MASS_LIMIT = 48
-
-
-def _mass_factors(m: Membrane):
-    """M⁻¹ for the z and r blocks of the consistent mass (which couples no r to z).
-
-    Returns (Az, dz, Ar, dr, p, dense): dense inverses when a block has at most
-    `DENSE_MASS_LIMIT` rows, else banded Cholesky factors in the layout of
-    `membrane.dynamics.cho_solve_field` with the reciprocals of their diagonals.
-    """
-    M = banded.to_dense(m.mass(), m.bandwidth)
-    p = m.order
-    out = []
-    dense = (m.n_dof + 1) // 2 <= DENSE_MASS_LIMIT
-    for sl in (slice(0, None, 2), slice(1, None, 2)):
-        B = M[sl, sl]
-        n = B.shape[0]
-        if dense:
-            out += [np.ascontiguousarray(np.linalg.inv(B)), np.ones(n)]
-            continue
-        ab = np.zeros((p + 1, n))
-        for d in range(p + 1):
-            ab[p - d, d:] = np.diagonal(B, d)
-        U, info = lapack.dpbtrf(ab, lower=0)
-        if info != 0:
-            raise NumericalError("mass matrix is not positive definite")
-        Ut = np.zeros((n, p + 1))  # Ut[j, p + i - j] = U[i, j]
-        for j in range(n):
-            for i in range(max(0, j - p), j + 1):
-                Ut[j, p + i - j] = U[p + i - j, j]
-        out += [Ut, 1.0 / U[p]]
-    return (*out, p, dense)
-
-
 def _gib(nbytes: float) -> str:
     """A size in bytes, in GB, MB or kB (decimal)."""
     for unit, scale in (("GB", 1e9), ("MB", 1e6)):
@@ -438,7 +401,8 @@ def integrate(
     start relaxed at the initial state (the long-term equilibrium of the equilibrium
     network) — or, with ``viscoelastic_start="unrelaxed"``, with ξ = 1 (the prestretch
     applied just now, so the branches relax from t = 0).  With neither, the undamped kernel
-    runs as plain velocity Verlet.
+    runs as plain velocity Verlet (`membrane.integrator.Integrator`).  Any material works,
+    a formula (`Material.from_expression`) included.
 
     The time step (units A√(ρ/μ)) is `dt` if given (it must be below the stability limit
     2/ω_max), else the smaller of cfl·2/ω_max and 2π/(N·Ω) for a periodic load of frequency
@@ -452,42 +416,11 @@ def integrate(
     if T <= 0:
         raise InputError(f"duration must be > 0, got {T:g}")
     cfl, memory_limit = _check_step_options(cfl, steps_per_period, memory_limit, sample_every)
-    if m.material.name not in ("neo-hookean", "gent", "arruda-boyce", "mooney-rivlin"):
-        raise InputError(
-            f"time integration supports the built-in materials; {m.material.name!r} is not one"
-        )
+    if viscoelastic_start not in ("relaxed", "unrelaxed"):
+        raise InputError("viscoelastic_start must be 'relaxed' or 'unrelaxed'")
     t0c = time.perf_counter()
-    P0 = float(np.asarray(loads.pressure(np.array([0.0])))[0])
-    phi0 = float(np.asarray(loads.voltage(np.array([0.0])))[0])
-    if not (np.isfinite(P0) and np.isfinite(phi0)):
-        raise InputError("loads must be finite at every time")
-    f_eq = viscoelastic.equilibrium_factor if viscoelastic is not None else 1.0
-    if initial is None:
-        # the equilibrium network alone carries the load (relaxed branches); with modulus
-        # factor f the problem at (P, φ) is the unit-modulus one at (P/f, φ/√f)
-        x = solve_equilibrium(m, P0 / f_eq, abs(phi0) / np.sqrt(f_eq)).x.copy()
-    else:
-        x = np.array(initial, float)
-        if x.shape != (m.n_dof,) or not np.all(np.isfinite(x)):
-            raise InputError(f"initial must be {m.n_dof} finite values (a state of this mesh)")
-        _check_admissible(m, x, abs(phi0), "the initial state")
-    v = np.zeros_like(x) if initial_velocity is None else np.array(initial_velocity, float)
-    if v.shape != x.shape or not np.all(np.isfinite(v)):
-        raise InputError(f"initial_velocity must be {m.n_dof} finite values")
-    dt_stable, wmax = stable_time_step(m, x, P0, abs(phi0), cfl)
-    if viscoelastic is not None:  # the instantaneous response is stiffer
-        inst = viscoelastic.instantaneous_factor
-        dt_stable /= np.sqrt(max(inst, 1.0))
-        wmax *= np.sqrt(max(inst, 1.0))
-    if dt is None:
-        dt = time_step(dt_stable, loads.omega, steps_per_period)
-    else:
-        dt = check_finite("dt", dt)
-        if not 0 < dt < dt_stable / cfl:
-            raise InputError(
-                f"dt must be in (0, {dt_stable / cfl:.4g}) (the stability limit 2/ω_max of "
-                f"velocity Verlet here), got {dt:g}"
-            )
+    x, v, P0, phi0 = _initial_state(m, loads, initial, initial_velocity, viscoelastic)
+    dt, wmax = _step_size(m, x, P0, phi0, dt, cfl, loads.omega, steps_per_period, viscoelastic)
     steps = float(np.ceil(T / dt))  # (as a float: the count of an absurd run is not an int)
     n_samples = steps // (sample_every or max(1, steps // 1000)) + 1
     check_run_size(
@@ -501,86 +434,106 @@ def integrate(
     if not (np.all(np.isfinite(P)) and np.all(np.isfinite(phi))):
         raise InputError("loads must be finite at every time")
     sample_every = sample_every or max(1, nsteps // 1000)
-    samples = np.empty((nsteps // sample_every + 1, x.size))
-    vsamples = np.empty_like(samples)
-    apex = np.empty(nsteps + 1)
-    stretch = np.empty(nsteps + 1)
-    Uz, dUz, Ur, dUr, u, dense = _mass_factors(m)
-    mesh = m.mesh
-    params, model = _kernel_material(m)
-    dN0 = np.ascontiguousarray(mesh.dN_nodes[0, 0])
-    C = None
-    extra = {}
     t1 = time.perf_counter()
-    # one kernel for every case: without damping and branches it is plain velocity
-    # Verlet (the same operations, so the elastic results are unchanged)
+    C, extra = _rayleigh(m, damping, x, P0, phi0)
+    xi = _internal_start(m, x, viscoelastic, viscoelastic_start)
+    stepper = Integrator(m, damping=C, viscoelastic=viscoelastic)
+    done, rec = stepper.trajectory(x, v, dt, P, phi, sample_every=sample_every, xi=xi)
+    if viscoelastic is not None:
+        extra["internal_state"] = xi
+    elapsed = time.perf_counter() - t1
+    _check_motion(m, loads, done, dt, x, phi, t, rec)
+    stats = {
+        "steps": nsteps,
+        "elapsed_s": elapsed,
+        "unknowns": m.n_dof,
+        "omega_max": wmax,
+        "setup_s": t1 - t0c,
+        "step_us": elapsed / max(nsteps, 1) * 1e6,
+        **extra,
+    }
+    samples = (t[::sample_every], rec.samples, rec.vsamples)
+    tr = Trajectory(m, loads, t, rec.apex, rec.stretch, *samples, dt, stats)
+    object.__setattr__(tr, "damping_band", C)
+    return tr
+
+
+def _initial_state(m: Membrane, loads: Loads, initial, initial_velocity, viscoelastic):
+    """(x, v, P0, φ0): the state the run starts from and the loads at t = 0.
+
+    The static equilibrium under the loads at t = 0, carried by the equilibrium network
+    alone (relaxed branches), unless `initial` is given; at rest unless `initial_velocity`.
+    """
+    P0 = float(np.asarray(loads.pressure(np.array([0.0])))[0])
+    phi0 = float(np.asarray(loads.voltage(np.array([0.0])))[0])
+    if not (np.isfinite(P0) and np.isfinite(phi0)):
+        raise InputError("loads must be finite at every time")
+    f_eq = viscoelastic.equilibrium_factor if viscoelastic is not None else 1.0
+    if initial is None:
+        # with modulus factor f the problem at (P, φ) is the unit-modulus one at (P/f, φ/√f)
+        x = solve_equilibrium(m, P0 / f_eq, abs(phi0) / np.sqrt(f_eq)).x.copy()
+    else:
+        x = np.array(initial, float)
+        if x.shape != (m.n_dof,) or not np.all(np.isfinite(x)):
+            raise InputError(f"initial must be {m.n_dof} finite values (a state of this mesh)")
+        _check_admissible(m, x, abs(phi0), "the initial state")
+    v = np.zeros_like(x) if initial_velocity is None else np.array(initial_velocity, float)
+    if v.shape != x.shape or not np.all(np.isfinite(v)):
+        raise InputError(f"initial_velocity must be {m.n_dof} finite values")
+    return x, v, P0, phi0
+
+
+def _step_size(m, x, P0, phi0, dt, cfl, omega, steps_per_period, viscoelastic):
+    """(dt, ω_max): the given `dt`, checked below the stability limit 2/ω_max, or
+    `time_step` (stable and resolving the forcing Ω = `omega`); ω_max at x, raised by the
+    instantaneous stiffening of the Maxwell branches."""
+    dt_stable, wmax = stable_time_step(m, x, P0, abs(phi0), cfl)
+    if viscoelastic is not None:  # the instantaneous response is stiffer
+        inst = viscoelastic.instantaneous_factor
+        dt_stable /= np.sqrt(max(inst, 1.0))
+        wmax *= np.sqrt(max(inst, 1.0))
+    if dt is None:
+        return time_step(dt_stable, omega, steps_per_period), wmax
+    dt = check_finite("dt", dt)
+    if not 0 < dt < dt_stable / cfl:
+        raise InputError(
+            f"dt must be in (0, {dt_stable / cfl:.4g}) (the stability limit 2/ω_max of "
+            f"velocity Verlet here), got {dt:g}"
+        )
+    return dt, wmax
+
+
+def _rayleigh(m: Membrane, damping, x, P0: float, phi0: float):
+    """(C, stats): the Rayleigh damping matrix C = αM + βK₀ in band form (K₀ the tangent at
+    the initial state x, α and β from its modes), with {"alpha", "beta"}; (None, {})
+    without damping."""
+    if damping is None or not damping.ratio > 0:
+        return None, {}
     ub = m.bandwidth
     M = m.mass()
-    damped = damping is not None and damping.ratio > 0
-    Ua = np.zeros((ub + 1, x.size))
-    if damped:
-        K0 = m.residual_and_tangent(x, P0, abs(phi0))[1]
-        w2 = eigh(banded.to_dense(K0, ub), banded.to_dense(M, ub), eigvals_only=True)
-        alpha, beta = damping.coefficients(np.sqrt(np.abs(w2)))
-        C = alpha * M + beta * K0
-        Ua, info = lapack.dpbtrf(np.ascontiguousarray((M + 0.5 * dt * C)[: ub + 1]), lower=0)
-        if info != 0:
-            raise NumericalError(
-                "M + ½dt C is not positive definite; the initial state may be unstable"
-            )
-        extra = {"alpha": alpha, "beta": beta}
-    ve = viscoelastic
-    mus = np.array(ve.moduli if ve else [], float)
-    taus = np.array(ve.times if ve else [], float)
+    K0 = m.residual_and_tangent(x, P0, abs(phi0))[1]
+    w2 = eigh(banded.to_dense(K0, ub), banded.to_dense(M, ub), eigvals_only=True)
+    alpha, beta = damping.coefficients(np.sqrt(np.abs(w2)))
+    return alpha * M + beta * K0, {"alpha": alpha, "beta": beta}
+
+
+def _internal_start(m: Membrane, x, viscoelastic, start: str):
+    """(ξ1, ξ2) of the Maxwell branches at the start (branches × elements × points):
+    relaxed (ξ = λ of the initial state x) or unrelaxed (ξ = 1); none without branches."""
+    nb = len(viscoelastic.moduli) if viscoelastic is not None else 0
     g = m.gauss_state(x, 0.0)
-    if viscoelastic_start == "relaxed":
-        xi1 = np.ascontiguousarray(np.broadcast_to(g.l1, (mus.size, *g.l1.shape))).copy()
-        xi2 = np.ascontiguousarray(np.broadcast_to(g.l2, (mus.size, *g.l2.shape))).copy()
-    elif viscoelastic_start == "unrelaxed":
-        xi1 = np.ones((mus.size, *g.l1.shape))
-        xi2 = np.ones((mus.size, *g.l2.shape))
-    else:
-        raise InputError("viscoelastic_start must be 'relaxed' or 'unrelaxed'")
-    done = verlet(
-        x,
-        v,
-        Uz,
-        dUz,
-        Ur,
-        dUr,
-        u,
-        dense,
-        damped,
-        np.ascontiguousarray(Ua),
-        ub,
-        np.ascontiguousarray(M),
-        dt,
-        P,
-        phi,
-        m.prestretch,
-        model,
-        params,
-        f_eq,
-        mus,
-        taus,
-        xi1,
-        xi2,
-        mesh.Rq,
-        mesh.wq,
-        mesh.Nq,
-        mesh.dNq,
-        m.order,
-        dN0,
-        apex,
-        stretch,
-        sample_every,
-        samples,
-        vsamples,
-    )
-    if viscoelastic is not None:
-        extra["internal_state"] = (xi1, xi2)
-    elapsed = time.perf_counter() - t1
-    if done < nsteps:
+    if start == "relaxed":
+        xi1 = np.ascontiguousarray(np.broadcast_to(g.l1, (nb, *g.l1.shape))).copy()
+        xi2 = np.ascontiguousarray(np.broadcast_to(g.l2, (nb, *g.l2.shape))).copy()
+        return xi1, xi2
+    return np.ones((nb, *g.l1.shape)), np.ones((nb, *g.l2.shape))
+
+
+def _check_motion(m: Membrane, loads: Loads, done: int, dt: float, x, phi, t, rec):
+    """Refuse a run of steps dt at times t that stopped early, after `done` steps (the
+    membrane's InadmissibleStateError where the state x left the material's domain, else
+    NumericalError), or whose recorded states `rec` are not finite or not in the domain."""
+    if done < t.size - 1:
         when = f"t = {(done + 1) * dt:.4g} of the motion under {loads.description}"
         _check_admissible(m, x, abs(phi[done + 1]), when, (done + 1) * dt)
         raise NumericalError(
@@ -588,39 +541,13 @@ def integrate(
             f"material's domain) at {when}; the membrane may have lost stability (dynamic "
             "snap): try smaller loads"
         )
-    ns = done // sample_every + 1
-    if not (np.all(np.isfinite(samples[:ns])) and np.all(np.isfinite(apex))):
+    every = rec.sample_every
+    ns = done // every + 1
+    if not (np.all(np.isfinite(rec.samples[:ns])) and np.all(np.isfinite(rec.apex))):
         raise NumericalError(f"the motion under {loads.description} is not finite")
     for k in range(0, ns, max(1, ns // 200)):  # the recorded states, in the domain
-        _check_admissible(
-            m,
-            samples[k],
-            abs(phi[k * sample_every]),
-            f"t = {t[k * sample_every]:.4g} of the motion",
-            t[k * sample_every],
-        )
-    tr = Trajectory(
-        m,
-        loads,
-        t,
-        apex,
-        stretch,
-        t[::sample_every],
-        samples,
-        vsamples,
-        dt,
-        {
-            "steps": nsteps,
-            "elapsed_s": elapsed,
-            "unknowns": m.n_dof,
-            "omega_max": wmax,
-            "setup_s": t1 - t0c,
-            "step_us": elapsed / max(nsteps, 1) * 1e6,
-            **extra,
-        },
-    )
-    object.__setattr__(tr, "damping_band", C)
-    return tr
+        tk = t[k * every]
+        _check_admissible(m, rec.samples[k], abs(phi[k * every]), f"t = {tk:.4g} of the motion", tk)
 
 
 def _check_admissible(m: Membrane, x, phi: float, where: str, t: float | None = None):
@@ -640,18 +567,6 @@ def _check_admissible(m: Membrane, x, phi: float, where: str, t: float | None = 
             )
             exc.values = {"t": (TIME, float(t))}
         raise
-
-
-def _kernel_material(m: Membrane):
-    from ..materials import kernels
-
-    codes = {
-        "neo-hookean": kernels.NEO_HOOKEAN,
-        "gent": kernels.GENT,
-        "arruda-boyce": kernels.ARRUDA_BOYCE,
-        "mooney-rivlin": kernels.MOONEY_RIVLIN,
-    }
-    return m.material.kernel_params, codes[m.material.name]
 
 
 def dominant_frequency(t: np.ndarray, y: np.ndarray) -> float:
@@ -963,7 +878,9 @@ def respond(
         if kw.get("damping") is not None:
             from .modes import natural_modes
 
-            w1 = float(natural_modes(solve_equilibrium(membrane, pressure, voltage), 1).omega[0])
+            w1 = float(
+                natural_modes(solve_equilibrium(membrane, pressure, voltage), count=1).omega[0]
+            )
         st = traj.stats
         settle = auto_settle(
             duration,

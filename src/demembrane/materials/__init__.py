@@ -1,9 +1,8 @@
 """Free energies of dielectric elastomers (eqs 5–17)."""
 
-from .base import (
+from .base import Material, StateOfPoints
+from .builtin import (
     BUILTIN,
-    Material,
-    StateOfPoints,
     arruda_boyce,
     gent,
     material_by_name,

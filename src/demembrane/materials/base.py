@@ -1,7 +1,7 @@
 """Materials: a material is its free energy.
 
 A `Material` evaluates, at arrays of points (λ1, λ2) and a normalised voltage
-φ, the Legendre-transformed free energy Ŵ = W − Ẽ D̃ (DESIGN.md §1) and its
+φ, the Legendre-transformed free energy Ŵ = W − Ẽ D̃ (docs/model.md) and its
 derivatives.  From them follow the equations of state (eqs 5–9):
 
 * nominal stresses s1 = ∂Ŵ/∂λ1, s2 = ∂Ŵ/∂λ2 (eqs 7–8, 15–16);
@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InadmissibleStateError, InputError
-from . import kernels
+from ..errors import InadmissibleStateError
+from .point import PointKernel
 
 
 def first_invariant(l1, l2):
@@ -109,14 +109,19 @@ class Material:
         Human-readable name, e.g. ``"neo-hookean"``.
     params : dict
         The model parameters (dimensionless), for display and serialisation.
-    evaluate_into : callable
-        ``evaluate_into(l1, l2, phi, out)`` fills ``out`` (n × 6) with
-        (Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22); a compiled kernel.
-    displacement : callable
-        ``displacement(l1, l2, phi)`` gives D̃ = −∂Ŵ/∂φ.
+    kernel : PointKernel
+        The compiled point kernel (`materials.point`): Ŵ and its first and second
+        derivatives at a point (λ1, λ2; φ), which every compiled loop calls.
+    displacement_fn : callable
+        ``displacement_fn(l1, l2, phi)`` gives D̃ = −∂Ŵ/∂φ.
     limit : Limit, optional
         The bound of the admissible domain beyond λ1, λ2 > 0 (e.g. the Gent
         lock), or None.
+    expression : str, optional
+        The formula of a material made by `from_expression`.
+    factory : callable
+        Builds the material again from its parameters (for pickling):
+        ``factory(**params)``, or ``factory(expression, **params)`` for a formula.
 
     Notes
     -----
@@ -129,9 +134,11 @@ class Material:
 
     name: str
     params: dict
-    evaluate_into: Callable = field(repr=False)
+    kernel: PointKernel = field(repr=False)
     displacement_fn: Callable = field(repr=False)
     limit: Limit | None = field(default=None, repr=False)
+    expression: str | None = None
+    factory: Callable | None = field(default=None, repr=False)
 
     # -- the admissible domain ---------------------------------------------------
     @property
@@ -263,11 +270,7 @@ class Material:
     # -- the protocol ---------------------------------------------------------
     def evaluate_raw(self, l1: np.ndarray, l2: np.ndarray, phi: float) -> np.ndarray:
         """(n × 6) array of Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22 at the points."""
-        l1 = np.ascontiguousarray(l1, dtype=float).ravel()
-        l2 = np.ascontiguousarray(l2, dtype=float).ravel()
-        out = np.empty((l1.size, 6))
-        self.evaluate_into(l1, l2, float(phi), out)
-        return out
+        return self.kernel.evaluate_raw(l1, l2, phi)
 
     def evaluate(self, l1, l2, phi: float = 0.0) -> StateOfPoints:
         """Ŵ, nominal stresses and tangent moduli at arrays of stretches."""
@@ -338,9 +341,17 @@ class Material:
         its derivatives must be finite and real at the unloaded state
         λ1 = λ2 = 1; the material's domain is where they are (`domain`).
         """
-        from .expression import material_from_expression
+        from .codegen import compile_formula
 
-        return material_from_expression(expression, params)
+        kernel, values, displacement = compile_formula(expression, params)
+        return Material(
+            "expression",
+            values,
+            kernel,
+            displacement,
+            expression=expression,
+            factory=Material.from_expression,
+        )
 
     def __repr__(self) -> str:
         args = ", ".join(f"{k}={v:g}" for k, v in self.params.items())
@@ -356,7 +367,7 @@ class Material:
         cache, in the process that unpickles it), so a `MembraneSpec` can be sent to
         worker processes.
         """
-        return (self.name, getattr(self, "expression", None), tuple(sorted(self.params.items())))
+        return (self.name, self.expression, tuple(sorted(self.params.items())))
 
     def __eq__(self, other) -> bool:
         return isinstance(other, Material) and self.key == other.key
@@ -365,168 +376,13 @@ class Material:
         return hash(self.key)
 
     def __reduce__(self):
-        return (_rebuild, self.key)
+        if self.factory is None:
+            raise TypeError(f"{self!r} has no factory to rebuild it from, so it cannot pickle")
+        return (_rebuild, (self.factory, self.expression, self.params))
 
 
-def _rebuild(name: str, expression: str | None, params: tuple) -> Material:
-    """The material of `Material.key` (used by pickle)."""
+def _rebuild(factory: Callable, expression: str | None, params: dict) -> Material:
+    """The material `factory` builds from `params` (and the formula `expression`): pickle."""
     if expression is not None:
-        return Material.from_expression(expression, **dict(params))
-    return BUILTIN[name][0](**dict(params))
-
-
-def _ideal_displacement(l1, l2, phi):
-    return phi * (l1 * l2) ** 2
-
-
-def _builtin(name: str, model: int, params: dict, kernel_params, limit=None) -> Material:
-    p = np.ascontiguousarray(kernel_params, dtype=float)
-
-    def evaluate_into(l1, l2, phi, out, _model=model, _p=p):
-        kernels.hat_points(_model, _p, l1, l2, phi, out)
-
-    mat = Material(name, params, evaluate_into, _ideal_displacement, limit)
-    object.__setattr__(mat, "kernel_params", p)  # for the fused time-stepping kernel
-    return mat
-
-
-def neo_hookean() -> Material:
-    """Ideal dielectric neo-Hookean elastomer (eq 14): W/μ = ½(I1 − 3)."""
-    return _builtin("neo-hookean", kernels.NEO_HOOKEAN, {}, [0.0])
-
-
-def gent(jm: float) -> Material:
-    """Gent elastomer: W/μ = −½ Jm ln(1 − (I1 − 3)/Jm), ideal dielectric.
-
-    Parameters
-    ----------
-    jm : float
-        Limit of I1 − 3 (dimensionless, > 0); neo-Hookean as Jm → ∞.
-    """
-    jm = _parameter("gent", "jm", jm)
-    if not jm > 0:
-        raise InputError(f"gent jm must be a finite number > 0, got {jm!r}")
-    limit = Limit(
-        "I1 − 3",
-        "jm",
-        jm,
-        lambda a, b: first_invariant(a, b) - 3.0,
-        "the Gent lock",
-        equibiaxial_stretch(3.0 + jm),
-    )
-    return _builtin("gent", kernels.GENT, {"jm": jm}, [jm], limit)
-
-
-#: The largest Arruda–Boyce locking stretch accepted: its series terms N^(1−i) are then
-#: below 1e-12 of the neo-Hookean one (and N^i would overflow for λm ≳ 1e38).
-AB_MAX_STRETCH_LIMIT = 1e6
-
-
-def arruda_boyce(stretch_limit: float) -> Material:
-    """Arruda–Boyce eight-chain elastomer (five-term series), ideal dielectric.
-
-    W/μ = k Σᵢ Cᵢ N^(1−i) (I1ⁱ − 3ⁱ) with N = λm², the series coefficients
-    of Arruda & Boyce (1993) and k chosen so that the small-strain shear
-    modulus is exactly μ.
-
-    The admissible domain is below the locking stretch: the chain stretch of
-    the eight-chain cell λ_chain = √(I1/3) < λm, i.e. I1 < 3N.  The truncated
-    series is finite beyond it, but the model it approximates (inverse
-    Langevin) is not, so such states are refused.
-
-    Parameters
-    ----------
-    stretch_limit : float
-        Chain locking stretch λm (dimensionless, > 1).
-    """
-    lm = _parameter("arruda-boyce", "stretch_limit", stretch_limit)
-    if not 1 < lm <= AB_MAX_STRETCH_LIMIT:
-        raise InputError(
-            f"arruda-boyce stretch_limit must be a finite number in (1, "
-            f"{AB_MAX_STRETCH_LIMIT:g}], got {stretch_limit!r} (beyond it the series is "
-            "neo-Hookean to rounding: use neo-hookean)"
-        )
-    n = lm**2
-    factor = sum(2 * (i + 1) * c * 3.0**i / n**i for i, c in enumerate(kernels.AB_C))
-    limit = Limit(
-        "chain stretch √(I1/3)",
-        "stretch_limit",
-        lm,
-        lambda a, b: np.sqrt(first_invariant(a, b) / 3.0),
-        "the locking stretch λm",
-        equibiaxial_stretch(3.0 * n),
-    )
-    return _builtin(
-        "arruda-boyce",
-        kernels.ARRUDA_BOYCE,
-        {"stretch_limit": lm},
-        [n, 1.0 / factor],
-        limit,
-    )
-
-
-def mooney_rivlin(alpha: float) -> Material:
-    """Mooney–Rivlin elastomer: W/μ = ½(1 − α)(I1 − 3) + ½α(I2 − 3), ideal dielectric.
-
-    Parameters
-    ----------
-    alpha : float
-        C2/(C1 + C2), in [0, 1); α = 0 is neo-Hookean.
-    """
-    alpha = _parameter("mooney-rivlin", "alpha", alpha)
-    if not (0 <= alpha < 1):
-        raise InputError(f"mooney-rivlin alpha must be in [0, 1), got {alpha!r}")
-    return _builtin("mooney-rivlin", kernels.MOONEY_RIVLIN, {"alpha": alpha}, [alpha])
-
-
-def _parameter(material: str, name: str, value) -> float:
-    """A material parameter as a finite float; bools, strings and NaN/inf are refused."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
-        raise InputError(f"{material} {name} must be a number, got {value!r}")
-    v = float(value)
-    if not np.isfinite(v):
-        raise InputError(f"{material} {name} must be a finite number, got {value!r}")
-    return v
-
-
-#: name -> (constructor, default parameters).  Defaults are illustrative values
-#: of the order reported for acrylic elastomers; pass your own for real work.
-BUILTIN = {
-    "neo-hookean": (neo_hookean, {}),
-    "gent": (gent, {"jm": 100.0}),
-    "arruda-boyce": (arruda_boyce, {"stretch_limit": 5.99}),
-    "mooney-rivlin": (mooney_rivlin, {"alpha": 0.1}),
-}
-
-
-def material_by_name(spec: str) -> Material:
-    """A built-in material from ``"name"`` or ``"name:key=value,key=value"``.
-
-    Examples: ``"neo-hookean"``, ``"gent:jm=97.2"``, ``"arruda-boyce:stretch_limit=6"``.
-    """
-    if not isinstance(spec, str):
-        raise InputError(
-            f"material name must be a string such as 'gent:jm=97.2', got {spec!r}; "
-            f"choose one of {', '.join(BUILTIN)}"
-        )
-    name, _, rest = spec.strip().partition(":")
-    name = name.strip().lower().replace("_", "-")
-    if name not in BUILTIN:
-        raise InputError(
-            f"unknown material {spec!r}; choose one of {', '.join(BUILTIN)} "
-            "(parameters as name:key=value)"
-        )
-    ctor, defaults = BUILTIN[name]
-    kwargs = dict(defaults)
-    for item in filter(None, (s.strip() for s in rest.split(","))):
-        key, eq, val = item.partition("=")
-        key = key.strip()
-        if not eq or key not in defaults:
-            raise InputError(
-                f"material {name!r} takes parameters {', '.join(defaults) or 'none'}; got {item!r}"
-            )
-        try:
-            kwargs[key] = float(val)
-        except ValueError:
-            raise InputError(f"material parameter {key} must be a number, got {val!r}") from None
-    return ctor(**kwargs)
+        return factory(expression, **params)
+    return factory(**params)

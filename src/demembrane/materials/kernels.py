@@ -7,13 +7,17 @@ and λ2 by construction.  Energies are per reference volume in units of the
 small-strain shear modulus μ.
 
 The dielectric part under voltage control is the Legendre transform
-Ŵ = W − Ẽ D̃ (DESIGN.md §1).  For an ideal dielectric (eq 14) it is
+Ŵ = W − Ẽ D̃ (docs/model.md).  For an ideal dielectric (eq 14) it is
 −½ e φ² λ1²λ2², with φ the normalised nominal field Ẽ/√(μ/ε) and e the
 permittivity relative to the reference permittivity ε (e = 1 for an ideal
 dielectric).  A stretch-dependent permittivity e(λ1, λ2) keeps this closed
 form, since the energy stays quadratic in D̃; it enters through `_dielectric`.
 
-Model codes (`ELASTIC_MODELS`) select f; `params` holds their parameters.
+This module is the point kernel of the built-in laws (`materials.point`): `point`,
+`stress` and `hat_points`, called with a `Law` whose model code (`NEO_HOOKEAN`, `GENT`,
+`ARRUDA_BOYCE`, `MOONEY_RIVLIN`) selects f and whose parameter array holds its parameters.
+The law f(I1, I2) and its derivatives are coded once, in `_elastic_f`; `stress` uses its
+first derivatives only (inlined, so the compiler drops the rest).
 """
 
 from __future__ import annotations
@@ -82,97 +86,68 @@ def _dielectric(l1, l2, phi):
     )
 
 
-@nb.njit(cache=True)
-def hat_points(model, params, l1, l2, phi, out):
-    """Legendre-transformed energy Ŵ(λ1, λ2; φ) and derivatives at points.
+@nb.njit(cache=True, inline="always")
+def point(law, a, b, phi):
+    """(Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22) at the point (λ1, λ2) = (a, b) under φ, units of μ.
 
-    Writes ``out[k] = (Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22)`` for each point k, where
-    Ŵ1 = s1 and Ŵ2 = s2 are the nominal stresses (eqs 7–8, 15–16) and the
-    second derivatives are the tangent moduli, all in units of μ.
-    Points outside the admissible domain (λ ≤ 0, the Gent lock I1 − 3 ≥ Jm,
-    the Arruda–Boyce locking I1 ≥ 3λm², or any non-finite result) get
-    Ŵ = inf and NaN derivatives.
+    Ŵ1 = s1 and Ŵ2 = s2 are the nominal stresses (eqs 7–8, 15–16) and the second
+    derivatives the tangent moduli.  A point outside the admissible domain (λ ≤ 0, the
+    Gent lock I1 − 3 ≥ Jm, the Arruda–Boyce locking I1 ≥ 3λm², or any non-finite result)
+    gives Ŵ = inf and NaN derivatives.
     """
-    for k in range(l1.size):
-        a = l1[k]
-        b = l2[k]
-        if not (a > 0.0 and b > 0.0):
-            out[k, 0] = np.inf
-            for j in range(1, 6):
-                out[k, j] = np.nan
-            continue
-        ia2 = 1.0 / (a * a)
-        ib2 = 1.0 / (b * b)
-        j2 = ia2 * ib2  # λ3²
-        i1 = a * a + b * b + j2
-        i2 = ia2 + ib2 + a * a * b * b
-        # invariant derivatives
-        i1a = 2.0 * a - 2.0 * j2 / a
-        i1b = 2.0 * b - 2.0 * j2 / b
-        i1aa = 2.0 + 6.0 * j2 * ia2
-        i1ab = 4.0 * j2 / (a * b)
-        i1bb = 2.0 + 6.0 * j2 * ib2
-        i2a = -2.0 * ia2 / a + 2.0 * a * b * b
-        i2b = -2.0 * ib2 / b + 2.0 * b * a * a
-        i2aa = 6.0 * ia2 * ia2 + 2.0 * b * b
-        i2ab = 4.0 * a * b
-        i2bb = 6.0 * ib2 * ib2 + 2.0 * a * a
-        f, f1, f2, f11, f12, f22 = _elastic_f(model, i1, i2, params)
-        d0, d1, d2, d11, d12, d22 = _dielectric(a, b, phi)
-        out[k, 0] = f + d0
-        out[k, 1] = f1 * i1a + f2 * i2a + d1
-        out[k, 2] = f1 * i1b + f2 * i2b + d2
-        out[k, 3] = (
-            f11 * i1a * i1a + 2.0 * f12 * i1a * i2a + f22 * i2a * i2a + f1 * i1aa + f2 * i2aa + d11
-        )
-        out[k, 4] = (
-            f11 * i1a * i1b
-            + f12 * (i1a * i2b + i1b * i2a)
-            + f22 * i2a * i2b
-            + f1 * i1ab
-            + f2 * i2ab
-            + d12
-        )
-        out[k, 5] = (
-            f11 * i1b * i1b + 2.0 * f12 * i1b * i2b + f22 * i2b * i2b + f1 * i1bb + f2 * i2bb + d22
-        )
-        for j in range(6):
-            if not np.isfinite(out[k, j]):
-                out[k, 0] = np.inf
-                for i in range(1, 6):
-                    out[k, i] = np.nan
-                break
+    if not (a > 0.0 and b > 0.0):
+        return np.inf, np.nan, np.nan, np.nan, np.nan, np.nan
+    ia2 = 1.0 / (a * a)
+    ib2 = 1.0 / (b * b)
+    j2 = ia2 * ib2  # λ3²
+    i1 = a * a + b * b + j2
+    i2 = ia2 + ib2 + a * a * b * b
+    # invariant derivatives
+    i1a = 2.0 * a - 2.0 * j2 / a
+    i1b = 2.0 * b - 2.0 * j2 / b
+    i1aa = 2.0 + 6.0 * j2 * ia2
+    i1ab = 4.0 * j2 / (a * b)
+    i1bb = 2.0 + 6.0 * j2 * ib2
+    i2a = -2.0 * ia2 / a + 2.0 * a * b * b
+    i2b = -2.0 * ib2 / b + 2.0 * b * a * a
+    i2aa = 6.0 * ia2 * ia2 + 2.0 * b * b
+    i2ab = 4.0 * a * b
+    i2bb = 6.0 * ib2 * ib2 + 2.0 * a * a
+    f, f1, f2, f11, f12, f22 = _elastic_f(law.model, i1, i2, law.params)
+    d0, d1, d2, d11, d12, d22 = _dielectric(a, b, phi)
+    w0 = f + d0
+    w1 = f1 * i1a + f2 * i2a + d1
+    w2 = f1 * i1b + f2 * i2b + d2
+    w11 = f11 * i1a * i1a + 2.0 * f12 * i1a * i2a + f22 * i2a * i2a + f1 * i1aa + f2 * i2aa + d11
+    w12 = (
+        f11 * i1a * i1b
+        + f12 * (i1a * i2b + i1b * i2a)
+        + f22 * i2a * i2b
+        + f1 * i1ab
+        + f2 * i2ab
+        + d12
+    )
+    w22 = f11 * i1b * i1b + 2.0 * f12 * i1b * i2b + f22 * i2b * i2b + f1 * i1bb + f2 * i2bb + d22
+    if not (
+        np.isfinite(w0)
+        and np.isfinite(w1)
+        and np.isfinite(w2)
+        and np.isfinite(w11)
+        and np.isfinite(w12)
+        and np.isfinite(w22)
+    ):
+        return np.inf, np.nan, np.nan, np.nan, np.nan, np.nan
+    return w0, w1, w2, w11, w12, w22
 
 
 @nb.njit(cache=True, inline="always")
-def _elastic_df(model, i1, i2, p):
-    """(∂f/∂I1, ∂f/∂I2) only, for force evaluations in time stepping."""
-    if model == NEO_HOOKEAN:
-        return 0.5, 0.0
-    if model == GENT:
-        g = 1.0 - (i1 - 3.0) / p[0]
-        if not g > 0.0:  # the Gent lock
-            return np.nan, np.nan
-        return 0.5 / g, 0.0
-    if model == ARRUDA_BOYCE:
-        n = p[0]
-        if not i1 < 3.0 * n:  # beyond the locking stretch
-            return np.nan, np.nan
-        f1 = 0.0
-        scale = 1.0
-        for k in range(5):
-            f1 += AB_C[k] / scale * (k + 1) * i1**k
-            scale *= n
-        return p[1] * f1, 0.0
-    return 0.5 * (1.0 - p[0]), 0.5 * p[0]
-
-
-@nb.njit(cache=True, inline="always")
-def stress_point(model, params, a, b, phi):
+def stress(law, a, b, phi):
     """Nominal stresses (s1, s2) = (∂Ŵ/∂λ1, ∂Ŵ/∂λ2) at one point (eqs 15–16).
 
-    NaN outside the admissible domain (the Gent lock, the Arruda–Boyce locking
-    stretch), so that a trajectory leaving it shows it.
+    The first derivatives of the same law `_elastic_f` as `point` (inlined: the compiler
+    drops f and its second derivatives), with the stretch derivatives of the invariants
+    written for the force alone.  NaN outside the admissible domain (the Gent lock, the
+    Arruda–Boyce locking stretch), so that a trajectory leaving it shows it.
     """
     ia = 1.0 / a
     ib = 1.0 / b
@@ -182,8 +157,17 @@ def stress_point(model, params, a, b, phi):
     ab2 = a * a * b * b
     i1 = a * a + b * b + j2
     i2 = ia2 + ib2 + ab2
-    f1, f2 = _elastic_df(model, i1, i2, params)
+    _, f1, f2, _, _, _ = _elastic_f(law.model, i1, i2, law.params)
     c = phi * phi
     s1 = 2.0 * (f1 * (a - j2 * ia) + f2 * (ab2 * ia - ia2 * ia)) - c * ab2 * ia
     s2 = 2.0 * (f1 * (b - j2 * ib) + f2 * (ab2 * ib - ib2 * ib)) - c * ab2 * ib
     return s1, s2
+
+
+@nb.njit(cache=True)
+def hat_points(law, l1, l2, phi, out):
+    """`point` at every point k of the arrays (l1, l2), into ``out[k] = (Ŵ, …, Ŵ22)``."""
+    for k in range(l1.size):
+        w = point(law, l1[k], l2[k], phi)
+        for j in range(6):
+            out[k, j] = w[j]

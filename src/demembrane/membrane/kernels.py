@@ -1,6 +1,6 @@
 """Compiled element loops of the axisymmetric membrane (numba, cache=True).
 
-Per unit 2πμHA², the potential energy is (DESIGN.md §1)
+Per unit 2πμHA², the potential energy is (docs/model.md)
 
     Π[r, z] = ∫₀¹ Ŵ(λ1, λ2; φ) R dR + ½ P ∫₀¹ r² z' dR,
 
@@ -15,6 +15,25 @@ from __future__ import annotations
 
 import numba as nb
 import numpy as np
+
+#: Floating-point licence for the hot loops of the time stepping: reassociation,
+#: contraction (FMA) and reciprocal approximations, but not "no NaN/inf", so
+#: admissibility checks hold.
+FAST = {"reassoc", "contract", "arcp"}
+
+
+@nb.njit(cache=True, inline="always")
+def fields(x, lam0, r, z):
+    """Nodal r and z (into `r`, `z`) of the state vector x, with the boundary values
+    r(0) = 0, r(1) = λ0 = `lam0`, z(1) = 0 (`Membrane.fields`, compiled)."""
+    n = r.size
+    r[0] = 0.0
+    r[n - 1] = lam0
+    z[n - 1] = 0.0
+    z[0] = x[0]
+    for k in range(1, n - 1):
+        r[k] = x[2 * k - 1]
+        z[k] = x[2 * k]
 
 
 @nb.njit(cache=True)

@@ -2,7 +2,7 @@
 
 State vector x holds the free nodal values, interleaved by node:
 z(0), r(R₁), z(R₁), …, r(R_{n−2}), z(R_{n−2}).  The boundary conditions
-r(0) = 0, r(1) = λ0 and z(1) = 0 are built in (DESIGN.md §1); z'(0) = 0
+r(0) = 0, r(1) = λ0 and z(1) = 0 are built in (docs/model.md); z'(0) = 0
 holds naturally.  All quantities are normalised: lengths by A, energy by
 2πμHA², pressure P = pA/(μH), voltage φ = Φ/(H√(μ/ε)).
 """
