@@ -362,10 +362,10 @@ class Material:
     def key(self) -> tuple:
         """What defines this material: its name, its formula (if any) and its parameters.
 
-        Two materials with equal keys have the same energy; `==` and `hash` use it, and a
-        material pickles as its key (its compiled kernels are rebuilt, from numba's disk
-        cache, in the process that unpickles it), so a `MembraneSpec` can be sent to
-        worker processes.
+        Two materials with equal keys have the same energy; `==` and `hash` use it.  A
+        material pickles as its `factory`, formula and parameters (its compiled kernels are
+        rebuilt, from numba's disk cache, in the process that unpickles it), so a
+        `MembraneSpec` can be sent to worker processes.
         """
         return (self.name, self.expression, tuple(sorted(self.params.items())))
 

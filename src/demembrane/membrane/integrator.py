@@ -45,13 +45,13 @@ _STEPPING: dict[str, ModuleType] = {}
 
 
 def _dependencies_digest(source: str) -> str:
-    """A hash of the sources of the demembrane modules `source` imports (bar the point
-    kernel), so that a copy is compiled anew when one of them changes."""
+    """A hash of the sources of the demembrane modules `source` imports (the compiled
+    helpers it calls), so that a copy is compiled anew when one of them changes: numba's
+    cache of a module follows that module's own file only."""
     h = hashlib.sha256()
     for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("demembrane."):
-            if node.module != "demembrane.materials.kernels":
-                h.update(Path(importlib.util.find_spec(node.module).origin).read_bytes())
+            h.update(Path(importlib.util.find_spec(node.module).origin).read_bytes())
     return h.hexdigest()[:16]
 
 
