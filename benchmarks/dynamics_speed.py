@@ -14,21 +14,17 @@ import numpy as np
 from scipy.linalg import cho_solve_banded
 
 import demembrane as dm
-from demembrane.analyses.response import (
-    STEPS_PER_PERIOD,
-    Loads,
-    dynamic_membrane,
-    integrate,
-    respond,
-    stable_time_step,
-)
+from demembrane.analyses.integrate import integrate
+from demembrane.analyses.load_history import LoadHistory
+from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.analyses.sweep import sweep
+from demembrane.analyses.time_steps import STEPS_PER_PERIOD, stable_time_step
 
 CASE = (0.1, 0.1, 0.01)  # P, φdc, φac of the paper's §6
 
 
 def step_cost(m, repeats=7, duration=100.0):
-    loads = Loads.sinusoidal(CASE[0], CASE[1], CASE[2], 2.0)
+    loads = LoadHistory.sinusoidal(CASE[0], CASE[1], CASE[2], 2.0)
     integrate(m, loads, 1.0)
     best = np.inf
     for _ in range(repeats):
@@ -153,7 +149,7 @@ def dissipative_cost():
     from demembrane.membrane.dissipation import Damping, Viscoelastic
 
     m = dynamic_membrane(3.0)
-    loads = Loads.sinusoidal(CASE[0], CASE[1], CASE[2], 2.0)
+    loads = LoadHistory.sinusoidal(CASE[0], CASE[1], CASE[2], 2.0)
     ve = Viscoelastic(0.61, (1.04, 1.06, 0.43), (209.6, 2263.9, 21137.7))
     runs = {
         "elastic": {},

@@ -77,9 +77,9 @@ _LAZY = {
     # dynamics (§6)
     "respond": "analyses.response",
     "Response": "analyses.response",
-    "integrate": "analyses.response",
-    "Trajectory": "analyses.response",
-    "LoadHistory": "analyses.response",
+    "integrate": "analyses.integrate",
+    "Trajectory": "analyses.trajectory",
+    "LoadHistory": "analyses.load_history",
     "sweep": "analyses.sweep",
     "Sweep": "analyses.sweep_result",
     "periodic_orbit": "analyses.periodic",

@@ -8,7 +8,9 @@ from click.testing import CliRunner
 
 from demembrane import InputError
 from demembrane.analyses.frequency_response import frequency_response
-from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond
+from demembrane.analyses.integrate import integrate
+from demembrane.analyses.load_history import LoadHistory
+from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.analyses.sweep import sweep
 from demembrane.cli import main
 
@@ -62,8 +64,8 @@ def test_sweep_steps_beyond_the_memory_budget_name_the_options(omega):
 @pytest.mark.parametrize(
     "call",
     [
-        lambda m: integrate(m, Loads.sinusoidal(0.0, 0.1, 0.01, 2.0), 20.0, cfl=1e-6),
-        lambda m: integrate(m, Loads.constant(0.0, 0.1), 1e7),
+        lambda m: integrate(m, LoadHistory.sinusoidal(0.0, 0.1, 0.01, 2.0), 20.0, cfl=1e-6),
+        lambda m: integrate(m, LoadHistory.constant(0.0, 0.1), 1e7),
         lambda m: respond(m, 0.0, 0.1, 0.01, 1e6, 300.0),
         lambda m: respond(m, 0.0, 0.1, 0.01, 2.0, 20.0, memory_limit=1e5),
         lambda m: sweep(m, 0.0, 0.1, 0.01, [1.0, 2.0], 20.0, memory_limit=1e5),

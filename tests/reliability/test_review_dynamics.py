@@ -9,12 +9,8 @@ import re
 import pytest
 
 from demembrane import InputError
-from demembrane.analyses.response import (
-    MIN_MEASURED_PERIODS,
-    SPECTRUM_PERIODS,
-    dynamic_membrane,
-    respond,
-)
+from demembrane.analyses.response import MIN_MEASURED_PERIODS, dynamic_membrane, respond
+from demembrane.analyses.spectrum import SPECTRUM_PERIODS
 
 from ._cli import one_line_error, run
 

@@ -7,8 +7,10 @@ from scipy.linalg import eigh
 from scipy.optimize import brentq
 
 import demembrane as dm
+from demembrane.analyses.integrate import integrate
+from demembrane.analyses.load_history import LoadHistory
+from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.membrane.dissipation import Damping, Viscoelastic
-from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond
 from demembrane.solvers.banded import to_dense
 
 P, PHI = 0.1, 0.1
@@ -50,7 +52,7 @@ def test_energy_balance_over_steady_periods(case):
     settle = 36 * period  # ≈ 100: whole periods, and 400 steps to each (1e-12: ceil exact)
     tr = integrate(
         m,
-        Loads.sinusoidal(P, PHI, 1e-3, Om),
+        LoadHistory.sinusoidal(P, PHI, 1e-3, Om),
         settle + 5 * period,
         damping=d,
         sample_every=1,
@@ -70,7 +72,7 @@ def test_energy_balance_over_steady_periods(case):
 
 def test_zero_damping_is_bitwise_the_undamped_integrator(case):
     m = case[0]
-    loads = Loads.sinusoidal(P, PHI, 0.01, 2.0)
+    loads = LoadHistory.sinusoidal(P, PHI, 0.01, 2.0)
     a = integrate(m, loads, 30.0)
     b = integrate(m, loads, 30.0, damping=Damping(0.0))
     assert np.array_equal(a.apex_height, b.apex_height)
@@ -107,7 +109,7 @@ def test_creep_under_constant_pressure_matches_single_branch_solution():
     # inertial ringing, so the apex follows the quasi-static creep
     tr = integrate(
         m,
-        Loads.constant(Pc, 0.0),
+        LoadHistory.constant(Pc, 0.0),
         120.0,
         viscoelastic=ve,
         viscoelastic_start="unrelaxed",

@@ -6,15 +6,11 @@ from scipy.linalg import eigh
 from scipy.optimize import curve_fit
 
 import demembrane as dm
-from demembrane.analyses.response import (
-    Loads,
-    classify,
-    dominant_frequency,
-    dynamic_membrane,
-    integrate,
-    respond,
-    stable_time_step,
-)
+from demembrane.analyses.integrate import integrate
+from demembrane.analyses.load_history import LoadHistory
+from demembrane.analyses.response import dynamic_membrane, respond
+from demembrane.analyses.spectrum import classify, dominant_frequency
+from demembrane.analyses.time_steps import stable_time_step
 from demembrane.solvers.banded import to_dense
 
 from ..conftest import fitted_order
@@ -35,7 +31,7 @@ def case():
 def test_free_vibration_rings_at_eigenfrequency(case):
     m, eq, _, _, w2, V = case
     x0 = eq.x + 1e-4 * V[:, 0] / np.abs(V[0, 0])  # small displacement along mode 1
-    tr = integrate(m, Loads.constant(P, PHI), 120.0, initial=x0)
+    tr = integrate(m, LoadHistory.constant(P, PHI), 120.0, initial=x0)
     z = tr.apex_height - eq.apex_height
 
     def f(t, a, w, ph, c):
@@ -56,7 +52,9 @@ def test_energy_is_conserved_with_second_order_fluctuation(case):
     dt0 = stable_time_step(m, x0, P, PHI)[0]
     spread, drift = [], []
     for f in (1.0, 0.5, 0.25):
-        tr = integrate(m, Loads.constant(P, PHI), 60.0, initial=x0, dt=f * dt0, sample_every=5)
+        tr = integrate(
+            m, LoadHistory.constant(P, PHI), 60.0, initial=x0, dt=f * dt0, sample_every=5
+        )
         E = tr.energy()
         Ev = E[0] - m.energy(eq.x, P, PHI)  # energy of the vibration itself
         spread.append(np.ptp(E) / Ev)
@@ -75,7 +73,7 @@ def test_observed_order_in_time_step(case):
     # asymptotic from the default step on
     x0 = eq.x + 0.05 * V[:, 0] / np.abs(V[0, 0]) + 0.02 * V[:, 1] / np.abs(V[:, 1]).max()
     dt0 = stable_time_step(m, x0, P, PHI)[0]
-    loads = Loads.sinusoidal(P, PHI, 0.01, 1.7)
+    loads = LoadHistory.sinusoidal(P, PHI, 0.01, 1.7)
 
     def final(f):
         tr = integrate(m, loads, 10.0, initial=x0, dt=f * dt0)
@@ -91,7 +89,7 @@ def test_observed_order_in_time_step(case):
 def test_weak_forcing_matches_linear_modal_solution(case):
     m, eq, K, M, w2, V = case
     ac, Om = 1e-5, 1.7  # off resonance
-    tr = integrate(m, Loads.sinusoidal(P, PHI, ac, Om), 40.0)
+    tr = integrate(m, LoadHistory.sinusoidal(P, PHI, ac, Om), 40.0)
     h = 1e-6
     # δφ(t) = ac sin Ωt forces M δẍ + K δx = −(∂f/∂φ) δφ(t); from rest, each mode gives
     # q_n = g_n ac/(ω_n² − Ω²) (sin Ωt − (Ω/ω_n) sin ω_n t)
@@ -142,18 +140,18 @@ def test_classify_and_spectrum():
 
 def test_step_and_user_loads():
     m = dynamic_membrane(3.0)
-    tr = integrate(m, Loads.step(P, PHI, 0.15, PHI, at=1.0), 20.0)
+    tr = integrate(m, LoadHistory.step(P, PHI, 0.15, PHI, at=1.0), 20.0)
     eq2 = dm.solve_equilibrium(m, 0.15, PHI)
     # an undamped step response oscillates about the new equilibrium, overshooting it
     assert tr.apex_height.max() > eq2.apex_height > tr.apex_height[0]
-    tr2 = integrate(m, Loads.function(lambda t: P + 0 * t, lambda t: PHI + 0 * t), 5.0)
+    tr2 = integrate(m, LoadHistory.function(lambda t: P + 0 * t, lambda t: PHI + 0 * t), 5.0)
     assert np.ptp(tr2.apex_height) < 1e-10  # a static load keeps the static state
 
 
 def test_bad_dynamics_input():
     m = dynamic_membrane(3.0)
     with pytest.raises(dm.InputError, match="duration"):
-        integrate(m, Loads.constant(P, PHI), -1.0)
+        integrate(m, LoadHistory.constant(P, PHI), -1.0)
     with pytest.raises(dm.InputError, match="omega"):
         respond(m, P, PHI, 0.01, 0.0, 10.0)
     with pytest.raises(dm.InputError, match="ac"):
@@ -165,7 +163,7 @@ def test_dense_and_banded_mass_solves_agree(monkeypatch):
     import demembrane.membrane.mass as mass
 
     m = dynamic_membrane(3.0)
-    loads = Loads.sinusoidal(P, PHI, 0.01, 2.0)
+    loads = LoadHistory.sinusoidal(P, PHI, 0.01, 2.0)
     dense = integrate(m, loads, 20.0).apex_height
     monkeypatch.setattr(mass, "DENSE_MASS_LIMIT", 0)
     band = integrate(m, loads, 20.0).apex_height

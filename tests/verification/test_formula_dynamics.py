@@ -16,8 +16,10 @@ import numpy as np
 import pytest
 
 import demembrane as dm
+from demembrane.analyses.integrate import integrate
+from demembrane.analyses.load_history import LoadHistory
 from demembrane.analyses.periodic import periodic_orbit
-from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond
+from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.errors import InadmissibleStateError
 from demembrane.membrane import Damping, MembraneSpec, Viscoelastic
 
@@ -58,7 +60,7 @@ def test_respond_agrees_with_the_builtin(name):
 def test_damped_viscoelastic_integrate_agrees_with_the_builtin():
     """The damped kick and the Maxwell branches act on the formula's stresses too."""
     formula, builtin = _pair("gent")
-    loads = Loads.sinusoidal(P, PHI, AC, OMEGA)
+    loads = LoadHistory.sinusoidal(P, PHI, AC, OMEGA)
     ve = Viscoelastic(0.61, (1.04, 1.06, 0.43), (209.6, 2263.9, 21137.7))
     kw = {"damping": Damping(0.05), "viscoelastic": ve}
     tf = integrate(dynamic_membrane(3.0, formula), loads, 10.0, **kw)
@@ -121,7 +123,7 @@ def test_a_formula_leaving_its_domain_is_refused_as_the_builtin_is():
     """A step load drives a Gent membrane past the lock: both refuse at the same step,
     naming the material (the formula's domain is where its energy is finite and real)."""
     formula = dm.Material.from_expression("-jm/2*log(1-(I1-3)/jm)", jm=10.0)
-    loads = Loads.step(0.0, 0.0, 2.0, 0.0, at=0.01)
+    loads = LoadHistory.step(0.0, 0.0, 2.0, 0.0, at=0.01)
     errors = []
     for mat in (formula, dm.gent(10.0)):
         with pytest.raises(InadmissibleStateError) as err:

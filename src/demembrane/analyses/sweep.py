@@ -20,20 +20,20 @@ from ..errors import InputError, NumericalError, check_finite
 from ..membrane import Damping, Membrane, MembraneSpec, Viscoelastic, as_membrane, as_spec
 from ..parallel import Journal, map_points
 from .modes import natural_modes
-from .response import (
-    DEFAULT_MEMORY_LIMIT,
-    MAX_STEPS,
-    STEPS_PER_PERIOD,
-    _gib,
-    check_cfl,
-    check_measured_time,
-    check_memory_limit,
-    run_bytes,
-    stable_time_step,
-)
+from .response import check_measured_time
 from .solve import solve_equilibrium
 from .sweep_points import SweepPoint, SweepSettings, run_point
 from .sweep_result import Sweep
+from .time_steps import (
+    DEFAULT_MEMORY_LIMIT,
+    MAX_STEPS,
+    STEPS_PER_PERIOD,
+    check_cfl,
+    check_memory_limit,
+    format_bytes,
+    run_bytes,
+    stable_time_step,
+)
 
 #: The most excitation frequencies one sweep may have.
 MAX_POINTS = 1_000_000
@@ -279,9 +279,9 @@ def _check_size(m, x, s: SweepSettings, omegas, concurrent):
     need = concurrent * run_bytes(int(worst), 1001, m.n_dof) + BYTES_PER_POINT * omegas.size
     if need > s.memory_limit:
         raise InputError(
-            f"the sweep needs about {_gib(need)} ({omegas.size} points, up to {worst:.3g} "
-            f"time steps each, {concurrent} at once), over memory_limit = "
-            f"{_gib(s.memory_limit)}: use fewer points (omegas), a shorter duration, fewer "
-            "workers, or raise memory_limit",
+            f"the sweep needs about {format_bytes(need)} ({omegas.size} points, up to "
+            f"{worst:.3g} time steps each, {concurrent} at once), over memory_limit = "
+            f"{format_bytes(s.memory_limit)}: use fewer points (omegas), a shorter duration, "
+            "fewer workers, or raise memory_limit",
             parameter="memory_limit",
         )

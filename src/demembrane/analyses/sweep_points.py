@@ -16,7 +16,8 @@ import numpy as np
 from ..errors import DemembraneError
 from ..materials import Material
 from ..membrane import Damping, MembraneSpec, Viscoelastic
-from .response import DEFAULT_MEMORY_LIMIT, STEPS_PER_PERIOD, respond
+from .response import respond
+from .time_steps import DEFAULT_MEMORY_LIMIT, STEPS_PER_PERIOD
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ DYN_KEYS = ("prestretch", "pressure", "voltage", "ac", "duration", "material", "
 
 
 def _steps_per_period(n):
-    from ..analyses.response import STEPS_PER_PERIOD
+    from ..analyses.time_steps import STEPS_PER_PERIOD
 
     if n is None:
         return STEPS_PER_PERIOD
