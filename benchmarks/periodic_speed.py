@@ -14,11 +14,11 @@ import time
 
 import numpy as np
 
-from demembrane.membrane.dissipation import Damping
 from demembrane.analyses.frequency_response import frequency_response
-from demembrane.analyses.periodic import PeriodMap
+from demembrane.analyses.period_map import PeriodMap
 from demembrane.analyses.response import dynamic_membrane
 from demembrane.analyses.stability_chart import stability_chart
+from demembrane.membrane.dissipation import Damping
 
 P, DC, AC = 0.1, 0.1, 0.01  # the paper's §6 case
 

@@ -4,12 +4,9 @@ stability limit, in `respond`, `sweep` and the period maps."""
 import numpy as np
 import pytest
 
-from demembrane.analyses.periodic import PeriodMap, excitation_period
-from demembrane.analyses.response import (
-    STEPS_PER_PERIOD,
-    dynamic_membrane,
-    respond,
-)
+from demembrane.analyses.period_map import PeriodMap, excitation_period
+from demembrane.analyses.response import dynamic_membrane, respond
+from demembrane.analyses.time_steps import STEPS_PER_PERIOD
 
 #: (P, Φdc, Φac): a DC bias (excitation at Ω) and none (excitation at 2Ω, eq 25).
 LOADS = [(0.1, 0.1, 0.01), (0.1, 0.0, 0.05)]

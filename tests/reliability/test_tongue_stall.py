@@ -18,7 +18,7 @@ from click.testing import CliRunner
 from scipy.optimize import brentq
 
 from demembrane.analyses.floquet import MathieuTest, MembraneFloquetTest
-from demembrane.analyses.periodic import PeriodMap
+from demembrane.analyses.period_map import PeriodMap
 from demembrane.analyses.response import dynamic_membrane
 from demembrane.analyses.stability_chart import stability_chart, tongue_tips
 from demembrane.analyses.tongue import Tongue, trace_tongue

@@ -6,10 +6,13 @@ import pytest
 
 from demembrane.analyses.floquet import MathieuTest, MembraneFloquetTest
 from demembrane.analyses.frequency_response import frequency_response
+from demembrane.analyses.integrate import integrate
+from demembrane.analyses.load_history import LoadHistory
 from demembrane.analyses.mathieu import single_mode_reduction
 from demembrane.analyses.orbit_events import EventKind, find_events
-from demembrane.analyses.periodic import PeriodMap, classify_multipliers, periodic_orbit
-from demembrane.analyses.response import Loads, dynamic_membrane, integrate, respond
+from demembrane.analyses.period_map import PeriodMap
+from demembrane.analyses.periodic import classify_multipliers, periodic_orbit
+from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.analyses.tongue import trace_tongue
 from demembrane.membrane.dissipation import Damping
 
@@ -54,7 +57,7 @@ def test_shooting_agrees_with_a_long_damped_integration(mem):
     # the same time step; 60 periods ≈ 20 decay times of mode 1 (ζω1T ≈ 0.36 per period)
     tr = integrate(
         mem,
-        Loads.sinusoidal(P, DC, AC, om),
+        LoadHistory.sinusoidal(P, DC, AC, om),
         60 * T,
         dt=T / N * (1 + 1e-12),
         sample_every=N,
@@ -274,7 +277,7 @@ def test_damped_tongue_has_the_threshold_of_its_reduction(mem):
 
 def test_backbone_against_free_vibration(mem):
     from demembrane.analyses.backbone import backbone
-    from demembrane.analyses.response import dominant_frequency
+    from demembrane.analyses.spectrum import dominant_frequency
 
     b = backbone(mem, P, DC, 1, 0.4, 4)
     wn = b.natural_frequency
@@ -286,10 +289,11 @@ def test_backbone_against_free_vibration(mem):
     assert abs(w0 / wn - 1) < 1.5 * (wn * dt) ** 2 / 24
     # the largest orbit, released and left to vibrate freely for 40 periods: its dominant
     # frequency is the backbone's (the FFT peak fit resolves ~1e-4 of 2π/duration)
-    from demembrane.analyses.response import Loads, integrate
+    from demembrane.analyses.integrate import integrate
+    from demembrane.analyses.load_history import LoadHistory
 
     T = 2 * np.pi / b.omega[-1]
     x0 = pm.static.x + b.modal[-1] * pm.modes[:, 0]
-    tr = integrate(mem, Loads.constant(P, DC), 40 * T, initial=x0, dt=dt)
+    tr = integrate(mem, LoadHistory.constant(P, DC), 40 * T, initial=x0, dt=dt)
     assert abs(dominant_frequency(tr.t, tr.apex_height) / b.omega[-1] - 1) < 2e-3
     assert b.bending in ("nearly linear", "hardening", "softening")

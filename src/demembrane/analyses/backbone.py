@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import InputError, NumericalError
 from ..membrane import Membrane, MembraneSpec, as_membrane
-from .periodic import PeriodMap
+from .period_map import PeriodMap
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +85,7 @@ def backbone(
 
     `membrane` is a `Membrane` or a `MembraneSpec`; `pressure` P and `voltage` φdc are
     normalised (docs/model.md); `count` amplitudes from max_modal/count to max_modal;
-    `steps` time steps per period (default: those of `periodic.PeriodMap`); `tol` the
+    `steps` time steps per period (default: those of `period_map.PeriodMap`); `tol` the
     residual of the Gauss–Newton solve, relative to the state.  A family that stops
     converging ends there, with a note.
     """
@@ -97,7 +97,7 @@ def backbone(
     pm0 = PeriodMap(m, pressure, voltage)
     wn = float(pm0.natural[mode - 1])
     psi = pm0.modes[:, mode - 1]
-    psiM = psi @ pm0._M
+    psiM = psi @ pm0.mass
     n = m.n_dof
     # the period enters the map through its "excitation frequency" (φac = 0, so the
     # forcing is absent): T = 2π/Ω, or π/Ω when φdc = 0

@@ -27,7 +27,8 @@ from scipy.integrate import solve_ivp
 from ..errors import NumericalError
 from ..membrane import Damping, Membrane, MembraneSpec, as_membrane
 from ..solvers import banded
-from .periodic import PeriodMap, shoot_or_ramp
+from .period_map import PeriodMap
+from .shooting import shoot_or_ramp
 
 
 def pair_test(mu, weight, target):

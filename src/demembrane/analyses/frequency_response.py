@@ -18,8 +18,10 @@ from ..membrane import Damping, Membrane, MembraneSpec, as_membrane
 from .display import SummaryHTML
 from .omega_continuation import continue_branch
 from .orbit_events import Bending, Event, Jumps, find_events, find_jumps, peak_bending, resonance
-from .periodic import PeriodMap, _orbit_from, shoot_or_ramp
-from .response import DEFAULT_MEMORY_LIMIT, _gib, check_memory_limit
+from .period_map import PeriodMap
+from .periodic import orbit_from
+from .shooting import shoot_or_ramp
+from .time_steps import DEFAULT_MEMORY_LIMIT, check_memory_limit, format_bytes
 
 #: The most points asked of one frequency response (`count`); the continuation may take up
 #: to five times as many orbits.
@@ -180,7 +182,7 @@ def frequency_response(
     stats = {
         "elapsed_s": time.perf_counter() - t0,
         "steps_per_orbit": pm.steps,
-        "dc": pm.dc,
+        "dc": pm.voltage,
         "pressure": pm.pressure,
         "points": len(orbits),
     }
@@ -192,7 +194,7 @@ def frequency_response(
         pm.natural,
         pm.conservative,
         a,
-        pm.dc,
+        pm.voltage,
         stats,
         notes,
         bb,
@@ -238,8 +240,8 @@ def _check_memory(pm, max_points, memory_limit):
     if need > memory_limit:
         raise InputError(
             f"the frequency response may keep {max_points} orbits of {pm.steps} steps, about "
-            f"{_gib(need)}, over memory_limit = {_gib(memory_limit)}: lower count, raise "
-            "omega_start, or raise memory_limit",
+            f"{format_bytes(need)}, over memory_limit = {format_bytes(memory_limit)}: lower "
+            "count, raise omega_start, or raise memory_limit",
             parameter="memory_limit",
         )
 
@@ -265,7 +267,7 @@ def _trace(pm, a, lo, hi, hmax, max_points, max_amplitude, breakdown_field):
             if not (lo - 1e-12 <= om <= hi + 1e-12):
                 continue
             orbits.append(
-                _orbit_from(pm, y, om, a, mon, 0, 0.0, 0.0, breakdown_field=breakdown_field)
+                orbit_from(pm, y, om, a, mon, 0, 0.0, 0.0, breakdown_field=breakdown_field)
             )
             branch.append(b)
             tom.append(t_om)
@@ -285,7 +287,7 @@ def _backbone_of_peak(membrane, pressure, voltage, orbits, pm):
 
     amp = np.array([o.amplitude for o in orbits])
     k = int(np.argmax(amp))
-    exc = orbits[k].omega * (2 if pm.dc == 0.0 else 1)
+    exc = orbits[k].omega * (2 if pm.voltage == 0.0 else 1)
     n = resonance(pm.natural, exc)[0] + 1
     psi = pm.modes[:, n - 1]
     if abs(psi[0]) < 1e-3:  # an in-plane mode: the apex hardly moves

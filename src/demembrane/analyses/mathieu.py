@@ -14,7 +14,7 @@ import numpy as np
 
 from ..membrane import Damping, Membrane, MembraneSpec, as_membrane
 from ..solvers import banded
-from .periodic import PeriodMap
+from .period_map import PeriodMap
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """Pseudo-arclength continuation of periodic orbits in the AC frequency Ω: one branch.
 
 The unknowns are the orbit's start state y and Ω; the equations are Φ(y; Ω) − y = 0
-(`periodic.PeriodMap`) and the arclength condition, whose bordered Jacobian
+(`period_map.PeriodMap`) and the arclength condition, whose bordered Jacobian
 [[∂Φ/∂y − I, ∂Φ/∂Ω], [tᵀ]] stays regular at folds, so the curve is followed through them.
 ∂Φ/∂Ω is a central difference of the period map (two plain integrations, cheap beside the
 monodromy).

@@ -34,7 +34,7 @@ from ..solvers.tongue import SEARCH_WIDTH
 from .display import SummaryHTML
 from .floquet import MembraneFloquetTest
 from .mathieu import single_mode_reduction
-from .periodic import PeriodMap, excitation_period
+from .period_map import PeriodMap, excitation_period
 from .tongue import Tongue, trace_tongue
 
 

@@ -35,6 +35,17 @@ FLAG_NAMES = {
     "periods": "--periods",
 }
 
+#: Library phrases in the notes of a result → the command line's words for them.
+NOTE_NAMES = {"guess='integrate', settle_periods": "guess='integrate', or --settle-periods"}
+
+
+def restate_note(note: str) -> str:
+    """A note of a library result as the command line says it (`NOTE_NAMES`)."""
+    for phrase, words in NOTE_NAMES.items():
+        note = note.replace(phrase, words)
+    return note
+
+
 #: With --case: the library parameters set by the case's keys (SI units), and the options
 #: that stay (--settle is in seconds there).
 CASE_NAMES = {

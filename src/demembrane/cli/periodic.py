@@ -10,7 +10,7 @@ import click
 from .. import present
 from .app import main
 from .inputs import inputs
-from .messages import FLAG_NAMES, case_names, option_names
+from .messages import FLAG_NAMES, case_names, option_names, restate_note
 from .options import json_flag, memory_option, orbit_options, out_option
 from .outputs import check_out, check_plot, echo_json, save_figure, write_out
 from .values import parse_memory, parse_range
@@ -167,11 +167,13 @@ def _one_orbit(given, setup, mem, text, plot_path, periods, settle_periods, as_j
         **kw,
     )
     d = o.to_dict(multipliers=None if out_path else 8)
+    d["notes"] = [restate_note(note) for note in o.notes]
     s = given.scales
     if s is not None:
         d["frequency_hz"] = present.quantity("omega", om, s, "Hz")
         d["amplitude_m"] = present.quantity("amplitude", o.amplitude, s)
     ds = o.to_xarray()
+    ds.attrs["notes"] = d["notes"]
     if out_path and out_path.lower().endswith(".csv"):  # the results on every row too
         for k, v in d.items():
             if isinstance(v, (int, float, str)) and k not in ds:
@@ -188,7 +190,7 @@ def _one_orbit(given, setup, mem, text, plot_path, periods, settle_periods, as_j
         f"{where}, {o.stability}, max |μ| "
         f"{o.max_modulus:.6f}; {o.iterations} Newton steps in {o.elapsed_s:.3f} s"
     )
-    for note in o.notes:
+    for note in d["notes"]:
         click.echo("note: " + note)
     for flag in o.flags:
         click.echo(f"warning: {flag}", err=True)
