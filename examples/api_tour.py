@@ -31,7 +31,9 @@ def main(quick: bool = True) -> dict:
     print(f"critical pressure at φ = 0: P = {crit.pressure:.5f}")
 
     tuning = dm.tune(spec, [0.05], [0.0, 0.05], prestretches=[2.0, 3.0])
-    out["tuning"] = tuning
+    out["tuning"] = tuning.to_xarray()
+    omega1 = np.squeeze(out["tuning"]["omega"].values)  # (λ0, φ)
+    print("ω1 at P = 0.05, λ0 = 2, 3 (rows) and φ = 0, 0.05 (columns):", np.round(omega1, 4))
 
     # %% [markdown]
     # ## A material by formula, in the statics and the dynamics
@@ -45,7 +47,7 @@ def main(quick: bool = True) -> dict:
     a = dm.respond(dyn, 0.1, 0.1, 0.01, 2.0, duration)
     b = dm.respond(builtin, 0.1, 0.1, 0.01, 2.0, duration)
     out["formula_vs_builtin"] = float(
-        np.max(np.abs(a.trajectory.apex - b.trajectory.apex))
+        np.max(np.abs(a.trajectory.apex_height - b.trajectory.apex_height))
     )
     print(f"formula vs built-in Gent, apex history: max difference {out['formula_vs_builtin']:.1e}")
 

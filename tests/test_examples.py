@@ -99,3 +99,23 @@ def test_periodic_orbits_and_tongues(tmp_path):
     assert res["subharmonic_at_2w1"]
     # the traced tongue and its single-mode (Mathieu) reduction: 1e-4 in Ω at φac = 0.01
     np.testing.assert_allclose(res["tongue_at_0.01"], res["reduction_at_0.01"], atol=1e-4)
+
+
+def test_api_tour():
+    # the notebook-style tour of the public API uses `import demembrane as dm` only
+    import ast
+
+    tree = ast.parse((EXAMPLES / "api_tour.py").read_text())
+    imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
+    names = {a.name for n in imports if isinstance(n, ast.Import) for a in n.names}
+    assert names == {"numpy", "demembrane"}
+    assert not [n for n in imports if isinstance(n, ast.ImportFrom)]
+    res = load("api_tour").main(quick=True)
+    # the paper's two-digit §4 values, within its rounding
+    np.testing.assert_allclose(res["omega"], [2.3, 3.7, 5.2, 6.7, 8.2, 9.7, 11.2], atol=0.06)
+    # a formula written as the Gent energy steps like the built-in Gent: the same
+    # arithmetic up to the order of floating-point operations (round-off, 1e-10 allowed)
+    assert res["formula_vs_builtin"] < 1e-10
+    assert res["orbit_stable"]
+    # the paper's §7 computes 58.7 Hz for mode 1 of VHB 4905 (its mesh; ours agrees to 0.5%)
+    assert res["case_hz"][0] == pytest.approx(58.7, rel=5e-3)
