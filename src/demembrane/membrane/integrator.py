@@ -199,7 +199,7 @@ class Integrator:
             self._mass,
             kick,
             maxwell,
-            LoadSamples(P, phi),
+            LoadSamples(_readonly(P), _readonly(phi)),
             rec,
             tangents,
             x,
@@ -259,6 +259,14 @@ class Integrator:
                 self._kicks.clear()
             self._kicks[dt] = out
         return out
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    """A read-only view of `a` (loads reach the kernel read-only, whoever made them, so
+    trajectories and period maps share one compiled `verlet`)."""
+    view = np.ascontiguousarray(a, dtype=float).view()
+    view.flags.writeable = False
+    return view
 
 
 _NO_TANGENTS = Tangents(
