@@ -22,15 +22,15 @@ from ..errors import InputError
 from . import kernels
 from .cache import load_module
 from .expression import (
-    _NAME,
-    _NOT_SMOOTH,
     CONSTANTS,
     FUNCTIONS,
     INVARIANTS,
     MAX_OPERATIONS,
+    NOT_SMOOTH,
+    PARAMETER_NAME,
     STATE,
-    _reject,
     parse_formula,
+    refusal,
 )
 from .point import PointKernel, law
 
@@ -94,7 +94,7 @@ def _generate(expr_text: str, names: list[str]):
     local.update(zip(names, psyms))
     W = parse_formula(expr_text, local)
     if not isinstance(W, sp.Expr):
-        raise _reject(expr_text, "not a scalar expression")
+        raise refusal(expr_text, "not a scalar expression")
     if phi not in W.free_symbols:
         W = W - phi**2 * l1**2 * l2**2 / 2  # ideal dielectric, eq (14) transformed
     d1, d2 = sp.diff(W, l1), sp.diff(W, l2)
@@ -102,16 +102,16 @@ def _generate(expr_text: str, names: list[str]):
     dexpr = -sp.diff(W, phi)
     for e in [*exprs, dexpr]:
         if e.has(sp.I):
-            raise _reject(expr_text, "the energy is not real for positive stretches")
+            raise refusal(expr_text, "the energy is not real for positive stretches")
         if e.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-            raise _reject(expr_text, "the energy or its derivatives are infinite or undefined")
+            raise refusal(expr_text, "the energy or its derivatives are infinite or undefined")
     printer = PythonCodePrinter({"fully_qualified_modules": True})
 
     def body(exprs, target):
         subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_t"))
         ops = sum(sp.count_ops(e) for _, e in subs) + sum(sp.count_ops(e) for e in reduced)
         if ops > MAX_OPERATIONS:
-            raise _reject(
+            raise refusal(
                 expr_text,
                 f"its derivatives are too large to compile ({ops} operations, "
                 f"at most {MAX_OPERATIONS})",
@@ -137,10 +137,10 @@ def _generate(expr_text: str, names: list[str]):
 
 def _check_params(params: dict) -> dict:
     """Parameter names (identifiers, not reserved) and values (finite numbers)."""
-    reserved = set(STATE) | set(INVARIANTS) | set(FUNCTIONS) | set(CONSTANTS) | _NOT_SMOOTH
+    reserved = set(STATE) | set(INVARIANTS) | set(FUNCTIONS) | set(CONSTANTS) | NOT_SMOOTH
     out = {}
     for name, value in params.items():
-        if not (isinstance(name, str) and _NAME.match(name)) or keyword.iskeyword(name):
+        if not (isinstance(name, str) and PARAMETER_NAME.match(name)) or keyword.iskeyword(name):
             raise InputError(
                 f"material parameter name {name!r} must be a letter followed by letters, "
                 "digits or _"
@@ -199,7 +199,7 @@ def _check_reference_state(kernel: PointKernel, expression: str) -> None:
     """
     out = kernel.evaluate_raw(np.ones(1), np.ones(1), 0.0)[0]
     if not np.all(np.isfinite(out)):
-        raise _reject(
+        raise refusal(
             expression,
             "the energy or its derivatives are not finite and real at the unloaded state "
             "l1 = l2 = 1, phi = 0",
@@ -207,7 +207,7 @@ def _check_reference_state(kernel: PointKernel, expression: str) -> None:
     _, s1, s2, c11, c12, c22 = out
     mu = (c11 + c12) / 6.0
     if not (c11 > abs(c12) and c22 > abs(c12) and mu > 0):
-        raise _reject(
+        raise refusal(
             expression,
             # + 0.0: no "-0" for a zero modulus
             f"its small-strain moduli at l1 = l2 = 1 are not positive definite (c11 = "
@@ -215,14 +215,14 @@ def _check_reference_state(kernel: PointKernel, expression: str) -> None:
             "stiffness",
         )
     if max(abs(s1), abs(s2)) > 1e-8 * max(c11, 1.0):
-        raise _reject(
+        raise refusal(
             expression,
             f"the unloaded state l1 = l2 = 1 is not stress-free (s1 = {s1:.6g}): W must have "
             "zero slope there (e.g. write I1 - 3, not I1 + l1)",
         )
     lo, hi = MODULUS_RANGE
     if not lo <= mu <= hi:
-        raise _reject(
+        raise refusal(
             expression,
             f"its small-strain shear modulus is {mu:.6g} in units of mu, outside [{lo:g}, {hi:g}]: "
             "the formula is W/mu (modulus 1), e.g. (I1 - 3)/2 for neo-Hookean",

@@ -100,7 +100,8 @@ _CHAR_HINTS = {
     "\n": "the formula must be one line",
     ";": "the formula must be one expression",
 }
-_NOT_SMOOTH = {
+#: Names of non-smooth functions, refused (the energy must be smooth), and reserved.
+NOT_SMOOTH = {
     "Abs",
     "abs",
     "Max",
@@ -115,11 +116,13 @@ _NOT_SMOOTH = {
     "re",
     "im",
 }
-_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+#: A parameter name: a letter followed by letters, digits or _.
+PARAMETER_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 
 
 # -- parsing under a whitelist ------------------------------------------------------------
-def _reject(text: str, why: str) -> InputError:
+def refusal(text: str, why: str) -> InputError:
+    """The one-line InputError refusing the formula `text` (shortened), saying `why`."""
     shown = text if len(text) <= 60 else text[:57] + "..."
     return InputError(f"material expression {shown!r}: {why}")
 
@@ -127,21 +130,21 @@ def _reject(text: str, why: str) -> InputError:
 def _precheck(text: str) -> None:
     """Length, characters and bracket depth, before `ast.parse` sees the text."""
     if len(text) > MAX_LENGTH:
-        raise _reject(text, f"longer than {MAX_LENGTH} characters ({len(text)})")
+        raise refusal(text, f"longer than {MAX_LENGTH} characters ({len(text)})")
     for i, ch in enumerate(text):
         if ch not in _ALLOWED_CHARS:
             hint = _CHAR_HINTS.get(ch, "only letters, digits, _ + - * / ( ) . , are allowed")
-            raise _reject(text, f"character {ch!r} at position {i} is not allowed ({hint})")
+            raise refusal(text, f"character {ch!r} at position {i} is not allowed ({hint})")
     depth = 0
     for ch in text:
         depth += ch == "("
         depth -= ch == ")"
         if depth > MAX_DEPTH:
-            raise _reject(text, f"parentheses nested deeper than {MAX_DEPTH}")
+            raise refusal(text, f"parentheses nested deeper than {MAX_DEPTH}")
         if depth < 0:
-            raise _reject(text, "unbalanced parentheses")
+            raise refusal(text, "unbalanced parentheses")
     if depth:
-        raise _reject(text, "unbalanced parentheses")
+        raise refusal(text, "unbalanced parentheses")
 
 
 _CHAIN = {ast.Add: 0, ast.Sub: 0, ast.Mult: 1, ast.Div: 1}
@@ -205,7 +208,7 @@ class _Builder:
         self.functions = {name: getattr(sp, name) for name in FUNCTIONS}
 
     def fail(self, why: str) -> InputError:
-        return _reject(self.text, why)
+        return refusal(self.text, why)
 
     def build(self, node):
         if isinstance(node, ast.Expression):
@@ -274,7 +277,7 @@ class _Builder:
                 f"{name} is not a known name (no imaginary unit or sympy constants; "
                 "the energy must be real); give it as a parameter if it is one"
             )
-        if name in self.functions or name in _NOT_SMOOTH:
+        if name in self.functions or name in NOT_SMOOTH:
             raise self.fail(f"{name} is a function: call it with one argument")
         known = ", ".join(STATE + INVARIANTS + CONSTANTS)
         raise self.fail(f"unknown name {name!r}; use {known} or give it as a parameter")
@@ -284,7 +287,7 @@ class _Builder:
         if not isinstance(func, ast.Name):
             raise self.fail("only calls of the named functions are allowed")
         name = func.id
-        if name in _NOT_SMOOTH:
+        if name in NOT_SMOOTH:
             raise self.fail(
                 f"{name} is not allowed (the energy must be smooth); "
                 f"the functions are {', '.join(FUNCTIONS)}"
@@ -364,13 +367,13 @@ def parse_formula(text: str, symbols: dict):
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
-        raise _reject(text, f"not a formula ({exc.msg})") from None
+        raise refusal(text, f"not a formula ({exc.msg})") from None
     except (ValueError, RecursionError, MemoryError):
-        raise _reject(text, "not a formula (too complex to parse)") from None
+        raise refusal(text, "not a formula (too complex to parse)") from None
     if _tree_depth(tree) > MAX_DEPTH:
-        raise _reject(text, f"nested deeper than {MAX_DEPTH}")
+        raise refusal(text, f"nested deeper than {MAX_DEPTH}")
     if _function_depth(tree) > MAX_FUNCTION_DEPTH:
-        raise _reject(
+        raise refusal(
             text,
             f"function calls and symbolic powers nested deeper than {MAX_FUNCTION_DEPTH}",
         )

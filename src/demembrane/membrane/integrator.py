@@ -120,7 +120,7 @@ class Integrator:
         self.damping = damping
         self.viscoelastic = viscoelastic
         self._mass = mass_inverse(membrane)
-        self._dense = None  # (M⁻¹, C), dense, for the tangent vectors
+        self._dense = None  # (M, M⁻¹, C), dense, for the tangent vectors
         self._kicks = {}  # dt -> (DampedKick, B1ᵀ, B2ᵀ)
 
     def trajectory(self, x, v, dt, P, phi, *, sample_every: int, xi=None):
@@ -155,7 +155,7 @@ class Integrator:
         """
         n = x.size
         kick, B1t, B2t = self._dense_kick(dt)
-        Minv, C = self._dense_matrices()
+        _, Minv, C = self._dense_matrices()
         m = self.membrane
         ne, nq = m.mesh.Rq.shape
         nn = m.mesh.n_nodes
@@ -225,7 +225,7 @@ class Integrator:
         return DampedKick(True, U, dU, ub, M, C)
 
     def _dense_matrices(self):
-        """(M⁻¹, C), dense (C zero without damping)."""
+        """(M, M⁻¹, C), dense (C zero without damping)."""
         if self._dense is None:
             m = self.membrane
             n, u = m.n_dof, m.bandwidth
@@ -234,16 +234,15 @@ class Integrator:
             C = np.zeros((n, n))
             if self.damping is not None:
                 band_to_dense(np.ascontiguousarray(self.damping), u, C)
-            self._dense = (np.ascontiguousarray(np.linalg.inv(M)), C, M)
-        return self._dense[:2]
+            self._dense = (M, np.ascontiguousarray(np.linalg.inv(M)), C)
+        return self._dense
 
     def _dense_kick(self, dt: float):
         """(kick of the state, B1ᵀ, B2ᵀ) at step dt: the tangents' kick is
         v' = B1 v½ − B2 f', B1 = (M + ½dt C)⁻¹M, B2 = ½dt (M + ½dt C)⁻¹ (`tangents`)."""
         out = self._kicks.get(dt)
         if out is None:
-            Minv, C = self._dense_matrices()
-            M = self._dense[2]
+            M, Minv, C = self._dense_matrices()
             if self.damping is None:
                 kick = self._undamped()
                 B1, B2 = np.eye(M.shape[0]), 0.5 * dt * Minv
