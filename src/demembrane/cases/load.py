@@ -19,6 +19,7 @@ from .schema import MODEL_PARAMS, MODELS, SCHEMA, all_keys, did_you_mean
 
 
 def preset_names() -> list[str]:
+    """The names of the bundled case presets (e.g. ``"vhb4905"``), for `load_case`."""
     return sorted(
         p.stem for p in resources.files("demembrane.presets").iterdir() if p.name.endswith(".toml")
     )
