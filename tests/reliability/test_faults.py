@@ -117,7 +117,16 @@ def test_resume_refuses_a_journal_of_other_settings(tmp_path):
     sweep(DYNAMIC, 0.1, 0.1, 0.01, [1.0, 2.0], 7.0, workers=1, progress=False, journal=j)
     with pytest.raises(dm.InputError, match="other settings"):
         sweep(
-            DYNAMIC, 0.1, 0.1, 0.02, [1.0, 2.0], 7.0, workers=1, progress=False, journal=j, resume=True
+            DYNAMIC,
+            0.1,
+            0.1,
+            0.02,
+            [1.0, 2.0],
+            7.0,
+            workers=1,
+            progress=False,
+            journal=j,
+            resume=True,
         )
     # a torn last line (a kill while writing) is ignored: that point is computed again
     j.write_text(j.read_text() + '{"k": 1, "resu')
@@ -142,6 +151,8 @@ def test_loss_of_tension_and_breakdown_are_flagged():
 def test_sweep_marks_flagged_points_instead_of_aborting():
     from demembrane.analyses.sweep import sweep
 
-    s = sweep(DYNAMIC.with_prestretch(1.2), 0.0, 0.4, 0.4, [1.0, 2.0], 10.0, workers=1, progress=False)
+    s = sweep(
+        DYNAMIC.with_prestretch(1.2), 0.0, 0.4, 0.4, [1.0, 2.0], 10.0, workers=1, progress=False
+    )
     assert len(s.flags) == 2 and all(any("loss of tension" in f for f in fl) for fl in s.flags)
     assert np.all(np.isfinite(s.amplitude))

@@ -236,9 +236,9 @@ def test_case_damping_ratio_out_of_range_names_the_case_key(ratio):
 
 @pytest.mark.parametrize("text", ["4:6:4", "4:6:3"])
 def test_a_curve_ending_short_of_the_stop_says_where(text):
-    from demembrane.membrane.dissipation import Damping
     from demembrane.analyses.frequency_response import frequency_response
     from demembrane.analyses.response import dynamic_membrane
+    from demembrane.membrane.dissipation import Damping
 
     lo, hi, n = (float(v) for v in text.split(":"))
     fr = frequency_response(

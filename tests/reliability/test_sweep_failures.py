@@ -10,11 +10,11 @@ import pytest
 from click.testing import CliRunner
 
 from demembrane import InputError, NumericalError
-from demembrane.membrane.dissipation import Damping
 from demembrane.analyses.response import dynamic_membrane, respond
 from demembrane.analyses.sweep import sweep
 from demembrane.cli import main
 from demembrane.membrane import MembraneSpec
+from demembrane.membrane.dissipation import Damping
 
 #: The sweeps' membrane: λ0 = 3 on the dynamics mesh.
 DYNAMIC = MembraneSpec(3.0, mesh="dynamics")
