@@ -27,6 +27,7 @@ from .time_steps import (
     FREQUENCY,
     STEPS_PER_PERIOD,
     check_cfl,
+    check_steps_per_period,
     quantity_error,
     stable_time_step,
     time_step,
@@ -90,15 +91,7 @@ class PeriodMap:
         if omega_min <= 0:
             raise InputError(f"omega must be > 0, got {omega_min:g}", parameter="omega")
         cfl = check_cfl(cfl)
-        if not (
-            isinstance(steps_per_period, (int, np.integer))
-            and not isinstance(steps_per_period, bool)
-            and steps_per_period >= 40
-        ):
-            raise InputError(
-                f"steps_per_period must be an integer ≥ 40, got {steps_per_period!r}",
-                parameter="steps_per_period",
-            )
+        check_steps_per_period(steps_per_period)
         if steps is not None and not (
             isinstance(steps, (int, np.integer)) and not isinstance(steps, bool) and steps >= 1
         ):

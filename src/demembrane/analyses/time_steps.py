@@ -150,10 +150,8 @@ def check_run_size(
         )
 
 
-def check_step_options(cfl, steps_per_period, memory_limit, sample_every=None):
-    """(cfl, memory_limit) checked, with steps_per_period and sample_every (InputError)."""
-    cfl = check_cfl(cfl)
-    memory_limit = check_memory_limit(memory_limit)
+def check_steps_per_period(steps_per_period) -> int:
+    """Time steps per AC period: an integer ≥ 40 (InputError naming steps_per_period)."""
     if not (
         isinstance(steps_per_period, (int, np.integer))
         and not isinstance(steps_per_period, bool)
@@ -163,6 +161,14 @@ def check_step_options(cfl, steps_per_period, memory_limit, sample_every=None):
             f"steps_per_period must be an integer ≥ 40, got {steps_per_period!r}",
             parameter="steps_per_period",
         )
+    return steps_per_period
+
+
+def check_step_options(cfl, steps_per_period, memory_limit, sample_every=None):
+    """(cfl, memory_limit) checked, with steps_per_period and sample_every (InputError)."""
+    cfl = check_cfl(cfl)
+    memory_limit = check_memory_limit(memory_limit)
+    check_steps_per_period(steps_per_period)
     if sample_every is not None and not (
         isinstance(sample_every, (int, np.integer))
         and not isinstance(sample_every, bool)
