@@ -15,7 +15,7 @@ import numpy as np
 from scipy.sparse.linalg import ArpackError, LinearOperator, eigsh
 
 from ..errors import NumericalError
-from . import banded
+from . import banded, lanczos
 
 #: Below this many unknowns the dense solver is used outright (exact, fast).
 DENSE_SIZE = 40
@@ -84,6 +84,43 @@ def lowest_eigenpairs(K, M, u, k, sigma=-1.0, tol=1e-13):
                 "use a coarser mesh"
             ) from None
         return _dense(K, M, u, k)
+
+
+def lowest_eigenpairs_compiled(K, M, u, k):
+    """The k lowest eigenpairs (values ascending, M-orthonormal vectors as columns).
+
+    Compiled shift-invert Lanczos with a Sturm-count check (`solvers.lanczos`), O(n) per
+    call; the dense solver where the check fails (a repeated eigenvalue, no convergence).
+    Same arguments and errors as `lowest_eigenpairs`; k is clipped to n.
+    """
+    K = np.asarray(K, float)
+    M = np.asarray(M, float)
+    n = K.shape[1]
+    k = max(1, min(int(k), n))
+    if not (np.all(np.isfinite(K)) and np.all(np.isfinite(M))):
+        raise NumericalError(
+            "the stiffness or mass matrix has non-finite entries (the state is outside the "
+            "material's domain or the solution diverged)"
+        )
+    if not lanczos.band_cholesky(lanczos.lower_rows(M, u, 0.0, M), u):
+        raise NumericalError("the mass matrix is not positive definite")
+    sigma = -1e-3
+    for _ in range(200):  # a shift below the spectrum: K − σM positive definite
+        if lanczos.band_cholesky(lanczos.lower_rows(K, u, sigma, M), u):
+            break
+        sigma = 4.0 * sigma - 1.0
+    else:
+        raise NumericalError("no shift below the spectrum found (the eigenvalues are unbounded)")
+    ok, vals, vecs, _ = lanczos.lowest_pairs(K, M, u, k, sigma)
+    if ok:
+        return vals, vecs
+    if n > DENSE_FALLBACK_SIZE:
+        raise NumericalError(
+            f"the eigen-solver (compiled Lanczos) did not converge or failed its Sturm check "
+            f"for {n} unknowns, too many for the dense fallback (at most "
+            f"{DENSE_FALLBACK_SIZE}); use a coarser mesh"
+        )
+    return _dense(K, M, u, k)
 
 
 def _shift_below_spectrum(K, M, u, sigma):
