@@ -94,7 +94,10 @@ class Modes:
 
 
 def natural_modes(eq: Equilibrium, *, count: int = 7) -> Modes:
-    """The `count` lowest natural modes about `eq` (eq 23): K x̂ = ω² M x̂.
+    """The `count` lowest axisymmetric (n = 0, r–z) natural modes about `eq` (eq 23).
+
+    These are the paper's modes, K x̂ = ω² M x̂, only: the modes with n nodal diameters
+    and the torsional ones lie between them — `mode_spectrum` gives the whole spectrum.
 
     Parameters
     ----------
