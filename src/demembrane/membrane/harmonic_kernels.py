@@ -75,6 +75,32 @@ def _strain_coefficients(n, R, A, B, L1, Pm, Qm):
     Pm[5, 2] = -A * n * iRL
 
 
+@nb.njit(cache=True, inline="always")
+def _moduli_products(C, Pm, Qm, wR, CP, CQ, al, be, ga):
+    """al = wR·PmᵀC Pm, be = wR·PmᵀC Qm, ga = wR·QmᵀC Qm, in place (no allocation)."""
+    for a in range(6):
+        for f in range(3):
+            sp = 0.0
+            sq = 0.0
+            for c in range(6):
+                sp += C[a, c] * Pm[c, f]
+                sq += C[a, c] * Qm[c, f]
+            CP[a, f] = sp
+            CQ[a, f] = sq
+    for f in range(3):
+        for g in range(3):
+            sa = 0.0
+            sb = 0.0
+            sc = 0.0
+            for a in range(6):
+                sa += Pm[a, f] * CP[a, g]
+                sb += Pm[a, f] * CQ[a, g]
+                sc += Qm[a, f] * CQ[a, g]
+            al[f, g] = wR * sa
+            be[f, g] = wR * sb
+            ga[f, g] = wR * sc
+
+
 @nb.njit(cache=True)
 def assemble_harmonic(n, hat, rq, a, b, l1, l2, Rq, wq, Nq, dNq, p, P, dof, sgn, K, M, u, mf):
     """Stiffness K_n and consistent mass M_n of harmonic `n`, in band form.
@@ -94,6 +120,8 @@ def assemble_harmonic(n, hat, rq, a, b, l1, l2, Rq, wq, Nq, dNq, p, P, dof, sgn,
     al = np.zeros((3, 3))
     be = np.zeros((3, 3))
     ga = np.zeros((3, 3))
+    CP = np.empty((6, 3))
+    CQ = np.empty((6, 3))
     loc = np.empty((p + 1, 3), np.int64)
     sg = np.empty((p + 1, 3))
     for e in range(ne):
@@ -125,11 +153,7 @@ def assemble_harmonic(n, hat, rq, a, b, l1, l2, Rq, wq, Nq, dNq, p, P, dof, sgn,
             C[5, 5] = w2 / L2
             _strain_coefficients(n, R, A, B, L1, Pm, Qm)
             wR = w * R
-            CP = C @ Pm
-            CQ = C @ Qm
-            al[:, :] = wR * (Pm.T @ CP)
-            be[:, :] = wR * (Pm.T @ CQ)
-            ga[:, :] = wR * (Qm.T @ CQ)
+            _moduli_products(C, Pm, Qm, wR, CP, CQ, al, be, ga)
             # pressure (follower) load, weight w: P[r(u_r v_z' + v_r u_z')
             #   + z'(u_r v_r + u_θ v_θ + n(u_r v_θ + u_θ v_r)) − n r'(u_θ v_z + v_θ u_z)]
             wP = w * P

@@ -106,12 +106,13 @@ def lowest_eigenpairs_compiled(K, M, u, k):
         raise NumericalError("the mass matrix is not positive definite")
     sigma = -1e-3
     for _ in range(200):  # a shift below the spectrum: K − σM positive definite
-        if lanczos.band_cholesky(lanczos.lower_rows(K, u, sigma, M), u):
+        factor = lanczos.lower_rows(K, u, sigma, M)
+        if lanczos.band_cholesky(factor, u):
             break
         sigma = 4.0 * sigma - 1.0
     else:
         raise NumericalError("no shift below the spectrum found (the eigenvalues are unbounded)")
-    ok, vals, vecs, _ = lanczos.lowest_pairs(K, M, u, k, sigma)
+    ok, vals, vecs, _ = lanczos.lowest_pairs(K, M, u, k, sigma, factor=factor)
     if ok:
         return vals, vecs
     if n > DENSE_FALLBACK_SIZE:

@@ -129,9 +129,58 @@ def symmetric_product(T, u, x, y):
 
 
 @nb.njit(cache=True)
+def band_nonzeros(T, u):
+    """The nonzero entries of a lower band by rows T (`lower_rows`), column by column:
+    (start, offset, value), entries start[j] … start[j + 1] − 1 of column j being
+    T[j, offset] = value.  A mass matrix couples each field to itself only, so most of
+    its band is zero (two thirds for three interleaved fields)."""
+    n = T.shape[0]
+    start = np.zeros(n + 1, np.int64)
+    for j in range(n):
+        c = 0
+        for d in range(min(u, n - 1 - j) + 1):
+            if T[j, d] != 0.0:
+                c += 1
+        start[j + 1] = start[j] + c
+    offset = np.empty(start[n], np.int64)
+    value = np.empty(start[n])
+    for j in range(n):
+        c = start[j]
+        for d in range(min(u, n - 1 - j) + 1):
+            if T[j, d] != 0.0:
+                offset[c] = d
+                value[c] = T[j, d]
+                c += 1
+    return start, offset, value
+
+
+@nb.njit(cache=True)
+def sparse_symmetric_product(start, offset, value, x, y):
+    """y = A x for A symmetric, given by the nonzeros of its lower band (`band_nonzeros`).
+
+    The same sums as `symmetric_product` without the exact zeros (which add nothing)."""
+    n = x.size
+    for i in range(n):
+        y[i] = 0.0
+    for j in range(n):
+        xj = x[j]
+        s = 0.0
+        for c in range(start[j], start[j + 1]):
+            d = offset[c]
+            t = value[c]
+            if d == 0:
+                s += t * xj
+            else:
+                y[j + d] += t * xj
+                s += t * x[j + d]
+        y[j] += s
+
+
+@nb.njit(cache=True, fastmath={"reassoc", "contract"})
 def _orthogonalise(Q, P, m, w):
     """w ← w − Qᵀ(P w) over the first m rows (P = Q M), modified Gram–Schmidt; returns the
-    M-norm² of the part removed, |c|² (M-orthonormal rows)."""
+    M-norm² of the part removed, |c|² (M-orthonormal rows).  The dot products may be
+    reassociated (SIMD): a change of round-off only, ≈ 1e-16 of each coefficient."""
     n = w.size
     total = 0.0
     for i in range(m):
@@ -145,10 +194,11 @@ def _orthogonalise(Q, P, m, w):
 
 
 @nb.njit(cache=True)
-def lanczos_steps(L, Mt, u, Q, P, alpha, beta, j0, j1):
+def lanczos_steps(L, Ms, u, Q, P, alpha, beta, j0, j1):
     """Lanczos steps j0 … j1 − 1 of (K − σM)⁻¹M in the M inner product, in place.
 
-    L is the Cholesky factor of K − σM (`band_cholesky`), Mt the lower band of M by rows;
+    L is the Cholesky factor of K − σM (`band_cholesky`), Ms = (start, offset, value) the
+    nonzeros of M's lower band (`band_nonzeros`);
     rows 0 … j0 of Q (P = Q M) hold the M-orthonormal Lanczos vectors so far, alpha and
     beta the tridiagonal matrix (beta[j] couples rows j − 1 and j).  Returns the number of
     vectors reached; fewer than j1 when an invariant subspace is found (β ≈ 0).
@@ -163,11 +213,11 @@ def lanczos_steps(L, Mt, u, Q, P, alpha, beta, j0, j1):
         # full reorthogonalisation in the M inner product (Qᵀ M w = P w), repeated once
         # when it removed most of w (the "twice is enough" criterion of Daniel et al.)
         removed = _orthogonalise(Q, P, j + 1, w)
-        symmetric_product(Mt, u, w, z)
+        sparse_symmetric_product(Ms[0], Ms[1], Ms[2], w, z)
         b2 = np.dot(w, z)
         if b2 < removed:  # ‖w‖ fell below 1/√2 of its value before
             _orthogonalise(Q, P, j + 1, w)
-            symmetric_product(Mt, u, w, z)
+            sparse_symmetric_product(Ms[0], Ms[1], Ms[2], w, z)
             b2 = np.dot(w, z)
         b = np.sqrt(b2) if b2 > 0.0 else 0.0
         beta[j + 1] = b
@@ -179,7 +229,7 @@ def lanczos_steps(L, Mt, u, Q, P, alpha, beta, j0, j1):
     return j1
 
 
-def lowest_pairs(K, M, u, k, sigma, tol=RESIDUAL_TOL):
+def lowest_pairs(K, M, u, k, sigma, tol=RESIDUAL_TOL, factor=None):
     """The k lowest eigenpairs of K x = λ M x: (ok, values, vectors as columns, steps).
 
     K, M are symmetric band matrices in full band form (M positive definite).  `sigma`
@@ -187,16 +237,23 @@ def lowest_pairs(K, M, u, k, sigma, tol=RESIDUAL_TOL):
     Converged when the residual bound |β_{m+1} s_m| of each wanted Ritz pair is below
     `tol`·θ (the eigenvalue error is then of order tol²/gap relative), then checked by the
     Sturm count; the vectors are M-orthonormal.  ok = False asks for the dense solver.
+    `factor`, if given, is the Cholesky factor of K − σM already computed by the caller
+    (`band_cholesky` of `lower_rows(K, u, sigma, M)`), which is then not computed again.
     """
     from scipy.linalg import eigh_tridiagonal
 
     n = K.shape[1]
     k = int(k)
     fail = (False, np.zeros(k), np.zeros((n, k)), 0)
-    L = lower_rows(K, u, sigma, M)
-    if k > n or not band_cholesky(L, u):
+    if k > n:
         return fail
-    Mt = lower_rows(M, u, 0.0, M)
+    if factor is None:
+        L = lower_rows(K, u, sigma, M)
+        if not band_cholesky(L, u):
+            return fail
+    else:
+        L = factor
+    Ms = band_nonzeros(lower_rows(M, u, 0.0, M), u)
     mmax = min(n, MAX_STEPS_PER_PAIR * k + 100)
     Q = np.zeros((mmax + 1, n))
     P = np.zeros((mmax + 1, n))
@@ -204,12 +261,12 @@ def lowest_pairs(K, M, u, k, sigma, tol=RESIDUAL_TOL):
     beta = np.zeros(mmax + 2)
     w = 1.0 + 0.5 * np.sin(1.7 * np.arange(n) + 0.3)  # weight in every mode, deterministic
     z = np.empty(n)
-    symmetric_product(Mt, u, w, z)
+    sparse_symmetric_product(*Ms, w, z)
     nrm = np.sqrt(w @ z)
     Q[0], P[0] = w / nrm, z / nrm
     m, target = 0, min(mmax, 2 * k + 15)
     while True:
-        reached = lanczos_steps(L, Mt, u, Q, P, alpha, beta, m, target)
+        reached = lanczos_steps(L, Ms, u, Q, P, alpha, beta, m, target)
         m = reached
         if m < k:
             return fail
