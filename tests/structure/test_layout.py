@@ -38,12 +38,16 @@ def _modules():
         yield ".".join(["demembrane", *parts]), path
 
 
+#: A result's convenience methods that hand the data it holds to `demembrane.plotting`.
+PLOT_METHODS = {"plot", "animate", "to_vtu"}
+
+
 def _plot_methods(tree) -> set[int]:
-    """ids of the import nodes inside a function named ``plot`` (a result's convenience
-    method, which hands the data it holds to `demembrane.plotting`)."""
+    """ids of the import nodes inside a function named as one of `PLOT_METHODS` (a
+    result's convenience method, which hands the data it holds to `demembrane.plotting`)."""
     out = set()
     for f in ast.walk(tree):
-        if isinstance(f, ast.FunctionDef) and f.name == "plot":
+        if isinstance(f, ast.FunctionDef) and f.name in PLOT_METHODS:
             out |= {id(n) for n in ast.walk(f) if isinstance(n, (ast.Import, ast.ImportFrom))}
     return out
 

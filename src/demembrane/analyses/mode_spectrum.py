@@ -186,6 +186,22 @@ class ModeSpectrum:
             return plot_ladder(self, ax=ax)
         return plot_mode_surface(self, self.select(*mode), ax=ax)
 
+    def animate(self, path, mode, frames: int = 36, fps: float = 12, amplitude=None):
+        """Write an animation (.gif, or .mp4 with ffmpeg) of `mode` = (n, k), or (0, k,
+        "torsion"), oscillating about the inflated shape; see
+        `demembrane.plotting.animation.animate_mode`.  The path is checked first."""
+        from ..plotting.animation import animate_mode, check_animation_path
+
+        check_animation_path(path)
+        return animate_mode(self, self.select(*mode), path, frames, fps, amplitude)
+
+    def to_vtu(self, path, theta_samples: int = 72):
+        """Write the revolved equilibrium surface with every mode as point data (.vtu, for
+        ParaView; needs meshio); see `demembrane.plotting.vtu.write_vtu`."""
+        from ..plotting.vtu import write_vtu
+
+        return write_vtu(self, path, theta_samples)
+
     def _repr_html_(self) -> str:
         rows = "".join(
             f"<tr><td>{n}</td><td>{k}</td><td>{kd}</td><td>{m}</td><td>{w:.6g}</td></tr>"
