@@ -9,7 +9,12 @@ from click.testing import CliRunner
 
 from demembrane.cli import main
 
-FIGS = [f"fig{n:02d}" for n in range(2, 15)] + ["fig13_damped", "chart_paper", "chart_vhb4905"]
+FIGS = [f"fig{n:02d}" for n in range(2, 15)] + [
+    "fig13_damped",
+    "chart_paper",
+    "chart_vhb4905",
+    "spectrum",
+]
 
 
 @pytest.fixture(scope="module")

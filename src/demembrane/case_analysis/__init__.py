@@ -1,16 +1,22 @@
 """`demembrane analyze CASE`: one report on a user's own membrane.
 
 It gives the equilibrium shape and stretches at the case's loads, the distance
-to the critical state, the natural frequencies and modes (in-plane and
-out-of-plane marked), the frequency response over a band around the lowest
-modes, the principal tongues of parametric (subharmonic) resonance of the
-lowest modes in the (signal frequency, AC amplitude) plane, and — for a
-loudspeaker-type use — warnings when ω1/2 or 2ω1 falls in the case's operating
-band, or when the operating AC amplitude puts band frequencies inside a tongue,
-since superharmonic and subharmonic responses distort the output (paper §6).
+to the critical state, the natural frequencies and modes — every mode of every
+harmonic n (n nodal diameters) and the torsional modes up to the highest r–z mode
+computed (or as far as the operating band reaches), each marked as driven by the
+case's axisymmetric loads (the n = 0 r–z modes) or only by imperfections and
+parametric excitation (n ≥ 1, torsional), and as reached by band signals or not —
+the frequency response over a band around the lowest r–z modes, the principal
+tongues of parametric (subharmonic) resonance of the lowest r–z modes in the
+(signal frequency, AC amplitude) plane, and — for a loudspeaker-type use —
+warnings when ω1/2 or 2ω1 falls in the case's operating band, when the operating
+AC amplitude puts band frequencies inside a tongue, since superharmonic and
+subharmonic responses distort the output (paper §6), and when band signals reach
+modes that only imperfections or parametric excitation drive.
 Everything is written as figures, datasets and report.md / report.html.
 
-The steps are in `case_analysis.steps` (equilibrium, critical state, modes, response) and
+The steps are in `case_analysis.steps` (equilibrium, critical state, modes, response),
+`case_analysis.spectrum` (the whole spectrum and its band check) and
 `case_analysis.resonances` (distortion and parametric resonance); the report's blocks in
 `case_analysis.report`.
 """
@@ -25,6 +31,7 @@ from ..present import si
 from ..reports import Progress, write_report
 from .report import TITLE, report_blocks
 from .resonances import distortion_warnings, parametric_step
+from .spectrum import spectrum_step
 from .steps import (
     critical_step,
     equilibrium_step,
@@ -49,8 +56,10 @@ def analyze(
 ) -> dict:
     """Analyse a case; write figures, datasets and a report into the folder `out_dir`.
 
-    `case` is a `Case` (`load_case`); `modes` natural modes are computed; `quick` computes
-    a coarser frequency response.  Returns the summary (SI units), also written as
+    `case` is a `Case` (`load_case`); `modes` natural r–z modes are computed, and the
+    modes table lists every mode of every harmonic up to the highest of them (further when
+    the operating band reaches further, up to twice it); `quick` computes a coarser
+    frequency response.  Returns the summary (SI units), also written as
     ``summary.json``.
 
     The folder is written as a whole (`io.atomic_folder`): everything goes into a
@@ -79,6 +88,7 @@ def _analyze(case, out: Path, quick: bool, progress: bool, count: int) -> dict:
     crit = critical_step(case, setup, membrane)
     bar.step("critical state")
     md, f_hz = modes_step(case, eq, count, out)
+    spectrum, spectrum_warnings = spectrum_step(case, eq, float(md.omega[-1]), out)
     bar.step("modes")
     band = response_band(case, setup, f_hz, count, quick)
     response_step(case, setup, md, f_hz, band, quick, out)
@@ -86,6 +96,7 @@ def _analyze(case, out: Path, quick: bool, progress: bool, count: int) -> dict:
     tongues, tongue_warnings = parametric_step(case, setup, band.ac, band.signal_hz, out)
     bar.step("parametric resonance")
     warnings = state_flags(eq, case) + distortion_warnings(float(f_hz[0]), case.band, case.voltage)
+    warnings += spectrum_warnings
     summary = {
         "case": case.name,
         "prestretch": case.prestretch,
@@ -95,6 +106,7 @@ def _analyze(case, out: Path, quick: bool, progress: bool, count: int) -> dict:
         **crit,
         "frequencies_hz": f_hz.tolist(),
         "kinds": md.kind,
+        **spectrum,
         "warnings": warnings + tongue_warnings,
         "response_ac_v": si(band.ac, "H*sqrt(mu/epsilon)", case.scales),
         "parametric_tongues": tongues,

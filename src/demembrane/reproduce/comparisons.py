@@ -151,6 +151,36 @@ def _beyond(numbers):
         )
 
 
+def _spectrum(numbers):
+    """The whole spectrum of the §4 case (beyond the paper): complete below ω7, and its
+    n = 0 r–z rows the paper's modes."""
+    sp = numbers.get("spectrum")
+    if sp is None:
+        return
+    w7, top = sp["omega7"], sp["complete_below"]
+    yield Comparison(
+        "beyond the paper: every mode up to §4 ω7 listed (all n, torsional)",
+        "n = 0 only",
+        f"{len(sp['rows'])} frequencies, complete below {top:.4f}",
+        f"{top - w7:+.4f}",
+        top > w7,
+        f"complete below > ω7 = {w7:.4f}",
+    )
+    rz = [r["omega"] for r in sp["rows"] if r["n"] == 0 and r["family"] == "rz"]
+    if "fig06" in numbers:
+        w = numbers["fig06"]["omega"]
+        gap = max(abs(a / b - 1) for a, b in zip(rz, w)) if len(rz) == len(w) else np.inf
+        yield Comparison(
+            "beyond the paper: the spectrum's n = 0 r–z rows are the §4 modes",
+            f"{len(w)} modes",
+            f"{len(rz)} modes",
+            f"{gap:.1e}",
+            gap <= 1e-10,
+            # the same matrices on the same mesh, by two eigensolvers: round-off apart
+            "1e-10 relative (same mesh)",
+        )
+
+
 def comparisons(numbers, fit) -> list[Comparison]:
     """Every comparison of the report, from the figures' `numbers` and the modulus `fit`."""
     return [
@@ -160,4 +190,5 @@ def comparisons(numbers, fit) -> list[Comparison]:
         *_critical(numbers),
         *_fit(fit),
         *_beyond(numbers),
+        *_spectrum(numbers),
     ]

@@ -4,8 +4,9 @@ numbers).  `quick=True` uses coarser sweeps (fewer points, shorter runs) with th
 figures.
 
 The builders live by figure group: `statics` (Figs 2–5), `frequencies` (Figs 6–9 and the
-§7 frequencies), `dynamics` (Figs 10–11), `experiments` (Figs 12–14 and the viscoelastic
-Fig. 13) and `charts` (the maps of parametric resonance).
+§7 frequencies), `whole_spectrum` (every mode up to ω7 of the §4 case, beyond the paper),
+`dynamics` (Figs 10–11), `experiments` (Figs 12–14 and the viscoelastic Fig. 13) and
+`charts` (the maps of parametric resonance).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from .dynamics import fig10, fig11
 from .experiments import fig12, fig13, fig13_damped, fig14
 from .frequencies import fig06, fig07, fig08, fig09
 from .statics import fig02, fig03, fig04, fig05
+from .whole_spectrum import spectrum
 
 #: name -> builder, in the order of the report.
 BUILDERS = {
@@ -27,6 +29,7 @@ BUILDERS = {
         fig05,
         fig06,
         fig07,
+        spectrum,
         fig08,
         fig09,
         fig10,

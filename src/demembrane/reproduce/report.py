@@ -21,6 +21,7 @@ from ..reports import (
 from .comparisons import comparisons, fit_check
 from .figures import BUILDERS
 from .frequencies import section7_frequencies
+from .whole_spectrum import spectrum_blocks
 
 NOTES = [
     "Fig. 12 uses 2 kV and 4 kV: the paper does not list its DC voltages.",
@@ -124,8 +125,8 @@ def _settings(quick, elapsed):
 
 
 def _report(rows, titles, numbers, settings, names) -> list:
-    """The report's blocks: the comparisons, the electrode-mass table, the figures, the
-    notes and the settings."""
+    """The report's blocks: the comparisons, the electrode-mass table, the whole spectrum
+    of the §4 case (when its figure was built), the figures, the notes and the settings."""
     header = ("quantity", "paper", "demembrane", "difference", "within tolerance", "tolerance")
     table = [(q, p, o, d, "yes" if ok else "**no**", tol) for q, p, o, d, ok, tol in rows]
     mass = [
@@ -141,6 +142,7 @@ def _report(rows, titles, numbers, settings, names) -> list:
             ("electrode mass / membrane mass", "mode 1 (Hz)", "mode 3 (Hz)", "mode 5 (Hz)"),
             tuple(mass),
         ),
+        *(spectrum_blocks(numbers["spectrum"]) if "spectrum" in numbers else ()),
         Heading("Figures"),
     ]
     for n in names:
