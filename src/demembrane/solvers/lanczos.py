@@ -26,8 +26,9 @@ STURM_OFFSET = 1e-7
 #: spectrum converges in about 2–3 per pair; the cap bounds memory for large meshes.
 MAX_STEPS_PER_PAIR = 10
 #: Residual bound |β s_m| ≤ RESIDUAL_TOL·θ of a converged Ritz pair: the eigenvalue error
-#: is of order RESIDUAL_TOL²/(relative gap), ≈ 1e-14 for gaps of 1e-2 (measured ≤ 1e-15
-#: against the dense solver on the paper's §4 case), the mode shape's of order 1e-8/gap.
+#: is of order RESIDUAL_TOL²/(relative gap), ≈ 1e-14 for gaps of 1e-2 (measured on the
+#: paper's §4 case, n ≤ 8: ≤ 9e-14 from the Rayleigh quotients of the vectors in extended
+#: precision; the dense solver is off by up to 7e-13), the mode shape's of order 1e-8/gap.
 RESIDUAL_TOL = 1e-8
 #: β below this fraction of α: the Krylov space is invariant (exact eigenpairs found).
 BREAKDOWN = 1e-14
