@@ -224,8 +224,11 @@ def test_degenerate_formula_message_has_no_negative_zero(expression):
 def test_tune_case_table_gives_hz_like_modes():
     code, out, _ = run("tune", "--case", "vhb4905", "--count", "2")
     assert code == 0 and "Hz" in out.splitlines()[0], out
-    code, mout, _ = run("modes", "--case", "vhb4905", "--count", "2")
-    hz_modes = [float(line.split()[2]) for line in mout.splitlines() if line.split()[:1] == ["1"]]
+    code, mout, _ = run("modes", "--case", "vhb4905", "--count", "2", "--harmonics", "0")
+    # the row n = 0, k = 1 (columns n, k, kind, mult, omega, f (Hz)): tune's mode 1
+    hz_modes = [
+        float(line.split()[5]) for line in mout.splitlines() if line.split()[:2] == ["0", "1"]
+    ]
     hz_tune = float(out.splitlines()[1].split("(")[1].split(",")[0])
     # the same equilibrium and eigensolve; both printed to 6 significant digits: 1e-5
     assert hz_tune == pytest.approx(hz_modes[0], rel=1e-5)

@@ -27,12 +27,15 @@ def test_modes_json():
         "0.1",
         "--count",
         "7",
+        "--harmonics",
+        "0",
         "--json",
     )
     assert code == 0
     d = json.loads(out)
+    # --harmonics 0: the paper's axisymmetric list; kinds by the surface frame (issue 15)
     assert len(d["omega"]) == 7 and d["omega"] == sorted(d["omega"])
-    assert d["kind"][:2] == ["out-of-plane", "in-plane"]
+    assert d["kind"][:2] == ["out-of-plane", "radial"]
     assert d["apex_height"] > 0 and d["volume"] > 0
     assert d["stats"]["unknowns"] > 0 and d["stats"]["elapsed_s"] > 0
 

@@ -186,7 +186,7 @@ class ModeSpectrum:
             return plot_ladder(self, ax=ax)
         return plot_mode_surface(self, self.select(*mode), ax=ax)
 
-    def animate(self, path, mode, frames: int = 36, fps: float = 12, amplitude=None):
+    def animate(self, path, mode, frames: int = 24, fps: float = 12, amplitude=None):
         """Write an animation (.gif, or .mp4 with ffmpeg) of `mode` = (n, k), or (0, k,
         "torsion"), oscillating about the inflated shape; see
         `demembrane.plotting.animation.animate_mode`.  The path is checked first."""

@@ -1,4 +1,5 @@
-"""Commands for equilibrium and natural modes (paper §3–4): modes, equilibrium, demo."""
+"""Commands for equilibrium and natural modes (paper §3–4): modes (the whole spectrum),
+equilibrium, demo."""
 
 from __future__ import annotations
 
@@ -7,10 +8,12 @@ import time
 import click
 
 from .. import present
+from ..errors import InputError
 from .app import main, warm_up
 from .inputs import inputs
 from .options import json_flag, out_option, static_options
 from .outputs import check_out, echo_json, fmt, write_out
+from .spectrum import check_animation, modes_out_option, shown, span
 
 # The paper's §4 case and its seven frequencies (Zhu, Cai & Suo 2010, §4).
 PAPER_S4 = {
@@ -64,62 +67,107 @@ def _state(eq, case) -> dict:
 @main.command()
 @inputs("static", *CASE_KEYS)
 @static_options
-@click.option("--count", type=int, default=7, show_default=True, help="Number of modes.")
+@click.option(
+    "--harmonics",
+    default="0:8",
+    show_default=True,
+    metavar="N|A:B",
+    help="Harmonics n (nodal diameters) to compute, 0 ≤ n ≤ 200.  0 alone gives the "
+    "paper's axisymmetric list (eq 23, r–z modes only).",
+)
+@click.option(
+    "--count",
+    type=int,
+    default=7,
+    show_default=True,
+    help="Modes per harmonic family (n = 0 has two: r–z and torsional).",
+)
 @json_flag
-@out_option
-def modes(inputs, count, as_json, out_path):
-    """Natural frequencies and modes about the equilibrium (eq 23).
+@modes_out_option
+@click.option(
+    "--animate",
+    "animate_path",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write an animation of --mode about the inflated shape (.gif, or .mp4 with ffmpeg).",
+)
+@click.option(
+    "--mode",
+    "mode_text",
+    default=None,
+    metavar="N,K",
+    help="The mode to animate: harmonic n and index k (0,k,torsion: n = 0 torsional).",
+)
+def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text):
+    """Natural frequencies of every harmonic n about the equilibrium, sorted by ω.
 
-    Each mode is marked out-of-plane or in-plane by its larger share of
-    kinetic energy.  With --case the frequencies are also given in Hz.
+    A mode with n nodal diameters moves as (u_r cos nθ, u_θ sin nθ, u_z cos nθ);
+    n ≥ 1 modes come in pairs (multiplicity 2).  Kinds, by the kinetic energy along
+    the surface's normal and tangents: out-of-plane, radial, torsional or mixed.
+    The list is complete below the ω it states: above it, modes of harmonics
+    beyond --harmonics or beyond --count may be missing.  --harmonics 0 alone
+    lists the paper's axisymmetric (r–z) modes; the n = 0 torsional modes (u_θ
+    alone) come with any range, e.g. --harmonics 0:1.  With --case, also in Hz.
     """
-    from ..analyses import natural_modes
+    from ..analyses import harmonic_numbers, mode_spectrum
     from ..cases import state_flags
 
-    check_out(out_path)
+    ns = harmonic_numbers(harmonics, name="harmonics")
+    mode = check_animation(animate_path, mode_text, ns, count)
     warm_up()
+    _warm_spectrum()
     t0 = time.perf_counter()
     eq = _equilibrium(inputs)
-    md = natural_modes(eq, count=count)
+    sp, left_out = shown(mode_spectrum(eq, harmonics=ns, count=count), ns)
     elapsed = time.perf_counter() - t0
     case = inputs.case
     flags = state_flags(eq, case)
     stats = {
         "elapsed_s": elapsed,
         "unknowns": eq.membrane.n_dof,
+        "unknowns_per_harmonic": sp.stats.get("unknowns"),
         "elements": eq.membrane.elements,
         "order": eq.membrane.order,
         "newton_iterations": eq.stats.newton_iterations,
     }
-    out = _modes_record(eq, md, case, flags, stats)
+    out = _modes_record(eq, sp, case, flags, stats) | {"torsion_left_out": left_out}
     if out_path:
-        ds = md.to_xarray()
-        ds.attrs["flags"] = flags
-        if case is not None:
-            ds = ds.assign(frequency_hz=("mode", out["frequency_hz"], {"units": "Hz"}))
-        write_out(out_path, ds, out)
+        _write_modes(out_path, sp, out, case, flags)
+    if mode is not None:
+        sp.animate(animate_path, mode)
     if as_json:
         echo_json(out)
         return
-    _modes_table(eq, md, case, flags, elapsed)
+    _modes_table(eq, sp, case, flags, elapsed, left_out)
 
 
-def _modes_record(eq, md, case, flags, stats) -> dict:
-    """The --json record of `modes`: normalised, or with a case in SI (and Hz)."""
+def _warm_spectrum():
+    """Load the compiled harmonic kernels on a tiny problem (timings exclude start-up)."""
+    from ..analyses import mode_spectrum, solve_equilibrium
+    from ..membrane import Membrane
+
+    eq = solve_equilibrium(Membrane(2.0, elements=4, order=6), 0.01, 0.01)
+    mode_spectrum(eq, harmonics=(0, 1), count=2)
+
+
+def _modes_record(eq, sp, case, flags, stats) -> dict:
+    """The --json record of `modes`: per mode one entry of each array (harmonic, index,
+    family, kind, multiplicity, omega, the shares), normalised or with a case in SI (and
+    Hz), and `complete_below`."""
     state = _state(eq, case)
     out = {"prestretch": eq.prestretch, "pressure": state["pressure"]}
     out["voltage"] = state["voltage"]
+    d = sp.to_dict()
     if case is None:
-        out |= {"material": eq.membrane.material.name, "omega": md.omega.tolist()}
+        out |= {"material": eq.membrane.material.name}
     else:
-        s = case.scales
         out = {"case": case.name} | out
         out["material"] = case.material_spec()
-        out["omega"] = present.quantity("omega", md.omega, s).tolist()
-        out["frequency_hz"] = present.quantity("omega", md.omega, s, "Hz").tolist()
+    out |= {k: d[k] for k in ("harmonic", "index", "family", "kind", "multiplicity")}
+    out |= _frequencies(sp, case)
+    out |= {k: d[k] for k in ("surface_shares", "cylindrical_shares", "harmonics")}
     out |= {
-        "kind": md.kind,
-        "out_of_plane_share": md.out_of_plane_share.tolist(),
+        "count_per_family": sp.count,
         "apex_height": state["apex_height"],
         "volume": state["volume"],
         "stable": eq.stable,
@@ -127,29 +175,116 @@ def _modes_record(eq, md, case, flags, stats) -> dict:
     }
     if case is not None:
         out["normalised"] = {
-            "omega": md.omega.tolist(),
+            "omega": sp.omega.tolist(),
+            "complete_below": sp.complete_below,
             "pressure": eq.pressure,
             "voltage": eq.voltage,
         }
-        out["units"] = {"omega": "rad/s", "frequency_hz": "Hz"} | present.si_units_of(_STATE_KEYS)
+        units = {"omega": "rad/s", "frequency_hz": "Hz", "complete_below": "rad/s"}
+        units["complete_below_hz"] = "Hz"
+        out["units"] = units | present.si_units_of(_STATE_KEYS)
+    else:
+        out["units"] = {"omega": "sqrt(mu/rho)/A", "complete_below": "sqrt(mu/rho)/A"}
     return out | {"stats": stats}
 
 
-def _modes_table(eq, md, case, flags, elapsed):
+def _frequencies(sp, case) -> dict:
+    """ω of every mode and `complete_below`, normalised, or with a case in rad/s and Hz."""
+    if case is None:
+        return {"omega": sp.omega.tolist(), "complete_below": sp.complete_below}
+    s = case.scales
+    return {
+        "omega": present.quantity("omega", sp.omega, s).tolist(),
+        "frequency_hz": present.quantity("omega", sp.omega, s, "Hz").tolist(),
+        "complete_below": present.quantity("omega", sp.complete_below, s),
+        "complete_below_hz": present.quantity("omega", sp.complete_below, s, "Hz"),
+    }
+
+
+def _write_modes(path, sp, record, case, flags):
+    """--out: .vtu the revolved surface with every mode (ParaView); .nc the spectrum's
+    dataset (shapes included); .csv one row per mode; .json the record.  Every one
+    states `complete_below`."""
+    ext = path.lower().rsplit(".", 1)[-1]
+    if ext == "vtu":
+        from ..plotting.vtu import write_vtu
+
+        extra = {}
+        if case is not None:
+            extra = {"frequency_hz": record["frequency_hz"]}
+            extra["complete_below_hz"] = record["complete_below_hz"]
+        try:
+            write_vtu(sp, path, field_data=extra)
+        except OSError as exc:
+            raise InputError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
+        return
+    if ext == "nc":
+        ds = sp.to_xarray()
+        ds.attrs["flags"] = flags
+        if case is not None:
+            ds = ds.assign(frequency_hz=("mode", record["frequency_hz"], {"units": "Hz"}))
+            ds.attrs["complete_below_hz"] = record["complete_below_hz"]
+        write_out(path, ds, record)
+        return
+    write_out(path, _mode_table(record) if ext == "csv" else None, record)
+
+
+def _mode_table(record):
+    """The per-mode table of --out .csv, `complete_below` (and its Hz) on every row."""
+    import numpy as np
+
+    from ..io import dataset_from_record
+
+    per_mode = {k: v for k, v in record.items() if k not in ("normalised", "harmonics")}
+    ds = dataset_from_record(per_mode).rename({"point": "mode"})
+    ds = ds.assign_coords(mode=np.arange(1, ds.sizes["mode"] + 1))
+    for key in ("complete_below", "complete_below_hz"):
+        if key in record:
+            ds[key] = ("mode", np.full(ds.sizes["mode"], record[key]))
+    return ds
+
+
+def _modes_table(eq, sp, case, flags, elapsed, left_out):
     click.echo(_header(eq, case))
     for flag in flags:
         click.echo(f"warning: {flag}")
-    if case is not None:
-        hz = present.quantity("omega", md.omega, case.scales, "Hz")
-        click.echo(f"{'mode':>4}  {'omega':>12}  {'f (Hz)':>10}  kind")
-        for i, (w, f, k) in enumerate(zip(md.omega, hz, md.kind), 1):
-            click.echo(f"{i:>4}  {fmt(w, '>12.7f')}  {fmt(f, '>10.4f')}  {k}")
-    else:
-        click.echo(f"{'mode':>4}  {'omega':>12}  kind")
-        for i, (w, k) in enumerate(zip(md.omega, md.kind), 1):
-            click.echo(f"{i:>4}  {fmt(w, '>12.7f')}  {k}")
+    hz = None if case is None else present.quantity("omega", sp.omega, case.scales, "Hz")
+    click.echo(_scope(sp, case, left_out))
+    head = f"{'n':>3} {'k':>3}  {'kind':<12}  {'mult':>4}  {'omega':>12}"
+    click.echo(head + (f"  {'f (Hz)':>10}" if hz is not None else ""))
+    line_drawn = left_out  # the paper's list: its scope line says where it is complete
+    for i in range(len(sp)):
+        if not line_drawn and sp.omega[i] >= sp.complete_below:
+            click.echo(
+                f"  --- complete below omega = {fmt(sp.complete_below)}; above, "
+                "modes may be missing between these ---"
+            )
+            line_drawn = True
+        row = (
+            f"{sp.harmonic[i]:>3} {sp.index[i]:>3}  {sp.kind[i]:<12}  "
+            f"{sp.multiplicity[i]:>4}  {fmt(sp.omega[i], '>12.7f')}"
+        )
+        click.echo(row + (f"  {fmt(hz[i], '>10.4f')}" if hz is not None else ""))
     click.echo(
-        f"({eq.membrane.n_dof} unknowns, {elapsed * 1e3:.1f} ms; omega in units of sqrt(mu/rho)/A)"
+        f"({eq.membrane.n_dof} unknowns, {elapsed * 1e3:.1f} ms; omega in units of "
+        "sqrt(mu/rho)/A; mult 2: a pair, cos n theta and sin n theta)"
+    )
+
+
+def _scope(sp, case, left_out) -> str:
+    """The line that says what the list holds and below which ω it is complete."""
+    below = f"omega = {fmt(sp.complete_below)}"
+    if case is not None:
+        below += f" ({fmt(present.quantity('omega', sp.complete_below, case.scales, 'Hz'))} Hz)"
+    if left_out:
+        return (
+            f"the paper's axisymmetric r–z modes (n = 0), {sp.count} lowest; the spectrum "
+            f"of every n is complete only below {below} (n ≥ 1 and n = 0 torsional modes "
+            "lie between these: --harmonics 0:8 lists them)"
+        )
+    return (
+        f"harmonics {span(sp.harmonics)}, {sp.count} modes per family, sorted by omega; "
+        f"complete below {below}: every mode below it is listed"
     )
 
 

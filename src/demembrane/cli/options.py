@@ -209,15 +209,22 @@ def _valid_out(ctx, param, value):
     return value
 
 
-def out_option(f):
+def checked_out_option(callback, help: str):
+    """--out FILE, checked by `callback` (a click callback) before any work."""
     return click.option(
         "--out",
         "out_path",
         type=click.Path(dir_okay=False),
         default=None,
-        callback=_valid_out,
-        help="Write the result to .nc, .csv or .json (by extension).",
-    )(f)
+        callback=callback,
+        help=help,
+    )
+
+
+def out_option(f):
+    return checked_out_option(_valid_out, "Write the result to .nc, .csv or .json (by extension).")(
+        f
+    )
 
 
 #: --case and --set (read by `cli.inputs.inputs`).

@@ -69,7 +69,7 @@ def _check_timing(frames, fps):
         raise InputError(f"fps must be a number in (0, 120], got {fps!r}", parameter="fps")
 
 
-def animate_mode(spectrum, i, path, frames: int = 36, fps: float = 12, amplitude=None, dpi=90):
+def animate_mode(spectrum, i, path, frames: int = 24, fps: float = 12, amplitude=None, dpi=90):
     """Write an animation of mode i (a position in the spectrum's list) to `path` (.gif or
     .mp4): the inflated shape with the mode's displacement × sin(2πj/frames), frame j, one
     period; largest displacement `amplitude` (units A, default 0.15 of the ring radius);

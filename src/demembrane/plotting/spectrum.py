@@ -172,7 +172,7 @@ def frame_axes(ax, spectrum, i, theta, amplitude):
     ax.plot(ring * np.cos(t), ring * np.sin(t), np.zeros_like(t), color="k", lw=1.2)
     ax.set_xlabel("$x/A$")
     ax.set_ylabel("$y/A$")
-    ax.set_zlabel("$z/A$" + (f" (stretched ×{stretch:.2g})" if stretch > 1.01 else ""))
+    ax.set_zlabel("$z/A$" + (f" (×{stretch:.2g})" if stretch > 1.01 else ""))
     ax.zaxis.set_major_locator(MaxNLocator(4))
     ax.view_init(elev=28, azim=-60)
     c = mode_scale(spectrum, i, amplitude)
