@@ -255,7 +255,8 @@ def mode_spectrum(eq: Equilibrium, *, harmonics=None, count: int = DEFAULT_COUNT
             lay = layout(m, n, fam)
             w2, vecs = _family(m, g, eq, lay, count)
             tops.append(w2[-1])
-            rows += [(n, fam, k + 1, w2[k], lay.nodal(vecs[:, k])) for k in range(len(w2))]
+            shapes = lay.nodal(vecs)
+            rows += [(n, fam, k + 1, w2[k], shapes[k]) for k in range(len(w2))]
     nxt = ns[-1] + 1
     lay = layout(m, nxt, FULL)
     tops.append(_family(m, g, eq, lay, 1)[0][0])

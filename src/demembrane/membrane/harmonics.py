@@ -56,9 +56,14 @@ class HarmonicLayout:
     bandwidth: int
 
     def nodal(self, v: np.ndarray) -> np.ndarray:
-        """(3 × nodes) nodal u_r, u_θ, u_z of a vector in this layout (zero where fixed)."""
-        out = np.where(self.dof >= 0, v[np.maximum(self.dof, 0)], 0.0) * self.sign
-        return out.T.copy()
+        """Nodal u_r, u_θ, u_z (zero where fixed) of a vector in this layout, (3 × nodes);
+        of the columns of a matrix (n_dof × k), (k × 3 × nodes)."""
+        v = np.asarray(v, float)
+        cols = v.reshape(len(v), -1)
+        fixed = (self.dof < 0)[..., None]
+        out = np.where(fixed, 0.0, cols[np.maximum(self.dof, 0)]) * self.sign[..., None]
+        out = np.moveaxis(out, 2, 0).transpose(0, 2, 1)  # (k, 3, nodes)
+        return out[0].copy() if v.ndim == 1 else np.ascontiguousarray(out)
 
 
 def families(n: int) -> tuple[str, ...]:
