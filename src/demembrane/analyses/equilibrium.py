@@ -9,12 +9,18 @@ finds the state.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from ..errors import NumericalError
 from ..membrane import Membrane
-from ..solvers import banded
+from .harmonic_stability import (
+    DEFAULT_HARMONICS,
+    HarmonicStability,
+    harmonic_numbers,
+    harmonic_stability,
+)
 
 #: Values of `Equilibrium.branch`.
 BRANCHES = ("loading", "upper", "initial", "unloaded")
@@ -60,7 +66,15 @@ class Equilibrium:
     sigma1, sigma2 : true stresses λ1 s1, λ2 s2 (eqs 18–19, units μ).
     apex_height : z(0), units A.
     volume : v (eq 3), units A³.
-    stable : whether the tangent is positive definite (pressure control).
+    harmonics : the harmonic numbers n its stability is checked against (default
+        0 … 8, `harmonic_stability`).
+    stable : stable against every harmonic checked, under pressure control: K_n
+        positive definite for each n in `harmonics` (n = 0: the paper's r–z tangent
+        and the torsional stiffness).  Computed on first use (a banded Cholesky per
+        harmonic, a few ms in all), or the verdict given to `build_equilibrium`.
+    unstable_harmonics : the harmonics checked whose stiffness is not positive definite
+        (empty when stable); a harmonic n ≥ 1 here with n = 0 stable is a
+        non-axisymmetric bifurcation (bulging, wrinkling) already passed.
     branch : which equilibrium this is, where several may exist at one load:
         "loading" (reached by loading s·(P, φ) from the flat state without a
         jump), "upper" (reached by loading after a snap-through: the loading
@@ -89,10 +103,28 @@ class Equilibrium:
     sigma2: np.ndarray = field(repr=False)
     apex_height: float = 0.0
     volume: float = 0.0
-    stable: bool = True
     stats: SolveStats | None = field(default=None, repr=False)
     branch: str = "loading"
     note: str = ""
+    harmonics: tuple = tuple(range(DEFAULT_HARMONICS + 1))
+    verdict: bool | None = field(default=None, repr=False)
+
+    @cached_property
+    def stability(self) -> HarmonicStability:
+        """`HarmonicStability` of this state against `harmonics` (computed once)."""
+        return harmonic_stability(
+            self.membrane, self.x, self.pressure, self.voltage, self.harmonics
+        )
+
+    @property
+    def stable(self) -> bool:
+        """Stable against every harmonic checked (see the class docstring)."""
+        return self.stability.stable if self.verdict is None else bool(self.verdict)
+
+    @property
+    def unstable_harmonics(self) -> tuple:
+        """The harmonics checked whose stiffness K_n is not positive definite."""
+        return self.stability.unstable
 
     @property
     def tension_lost(self) -> np.ndarray:
@@ -162,6 +194,8 @@ class Equilibrium:
             "volume": self.volume,
             "apex_stretch": self.apex_stretch,
             "stable": self.stable,
+            "harmonics": span(self.harmonics),
+            "unstable_harmonics": list(self.unstable_harmonics),
             "branch": self.branch,
             "note": self.note,
             "flags": self.flags(),
@@ -189,8 +223,14 @@ class Equilibrium:
             coords={"R": ("R", t["R"], {"units": "A", "long_name": "reference radius"})},
         )
         ds.attrs.update(
-            {k: (str(v) if isinstance(v, (bool, str)) else v) for k, v in self.summary().items()}
+            {
+                k: (str(v) if isinstance(v, (bool, str)) else v)
+                for k, v in self.summary().items()
+                if k != "unstable_harmonics"
+            }
         )
+        # netCDF attributes hold no empty lists: the unstable harmonics as a text
+        ds.attrs["unstable_harmonics"] = ",".join(map(str, self.unstable_harmonics))
         return ds
 
     def plot(self, ax=None):
@@ -214,20 +254,24 @@ def build_equilibrium(
     stats: SolveStats | None = None,
     branch: str = "loading",
     note: str = "",
+    *,
+    harmonics=None,
 ) -> Equilibrium:
     """Post-process a solved state vector x at loads P, φ into an `Equilibrium`.
 
-    `stable` (whether the tangent is positive definite) is computed when not given.
-    Raises `InadmissibleStateError` when the state leaves the material's domain.
+    `harmonics` (`harmonic_numbers`; default 0 … 8): what `Equilibrium.stable` is
+    checked against, on first use.  `stable`, when given, is the caller's verdict,
+    taken as is (e.g. False at a critical state, which is only marginally stable);
+    `unstable_harmonics` is still computed from the K_n.  Raises
+    `InadmissibleStateError` when the state leaves the material's domain.
     """
+    ns = harmonic_numbers(range(DEFAULT_HARMONICS + 1) if harmonics is None else harmonics)
     m.check_admissible(x, phi, where="the equilibrium")
     r, z = m.fields(x)
     l1, l2 = m.nodal_stretches(x)
     if not (np.all(np.isfinite(l1)) and np.all(l1 > 0)):
         raise NumericalError("equilibrium has a non-positive stretch; refine the mesh")
     st = m.material.evaluate(l1, l2, phi)
-    if stable is None:
-        stable = banded.is_positive_definite(m.residual_and_tangent(x, P, phi)[1], m.bandwidth)
     # + 0.0 turns a negative zero (the flat state's volume, −0.0) into 0.0: no "-0" in outputs
     r, z, l1, l2 = r + 0.0, z + 0.0, l1 + 0.0, l2 + 0.0
     s1, s2 = st.s1 + 0.0, st.s2 + 0.0
@@ -248,8 +292,20 @@ def build_equilibrium(
         sigma2=l2 * s2 + 0.0,
         apex_height=float(m.apex_height(x)) + 0.0,
         volume=float(m.volume(x)) + 0.0,
-        stable=bool(stable),
         stats=stats,
         branch=branch,
         note=note,
+        harmonics=ns,
+        verdict=None if stable is None else bool(stable),
     )
+
+
+def span(ns) -> str:
+    """Harmonic numbers as text, runs as a:b: (0, 1, 2, 5) -> "0:2,5"."""
+    runs, ns = [], sorted(ns)
+    for n in ns:
+        if runs and n == runs[-1][1] + 1:
+            runs[-1][1] = n
+        else:
+            runs.append([n, n])
+    return ",".join(f"{a}:{b}" if b > a else str(a) for a, b in runs)

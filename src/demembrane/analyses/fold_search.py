@@ -5,6 +5,10 @@ continuation from a stable state to its first maximum of μ, which is refined by
 minimally augmented system of `solvers.fold` (docs/numerics.md, Continuation).  A path
 that rises without one up to the material's limit, or for a material without one up to
 an apex stretch of max(10, 3λ0), has no limit point: `NoLimitPointError`.
+
+`first_instability` follows the same path and watches every harmonic family on the way
+(`bifurcation`): the first instability is the fold or, where one comes before it, a
+bifurcation into a harmonic n ≥ 1 or the n = 0 torsional family.
 """
 
 from __future__ import annotations
@@ -13,10 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError, NumericalError
+from ..errors import DemembraneError, InputError, NumericalError
 from ..membrane import Membrane
 from ..solvers.continuation import continue_path
 from ..solvers.fold import FoldResult, refine_fold
+from .bifurcation import Bifurcation, HarmonicWatch, refine
 from .problem import default_stretch_limit, load_problem, locking_stretch
 
 #: Continuation steps a search for the first limit point may take.
@@ -64,6 +69,62 @@ def first_fold(
     without one, up to the apex stretch max(10, 3λ0); `NumericalError` when
     the continuation cannot be followed or its step budget runs out first.
     """
+    return _search(m, parameter, fixed, x0, ds, mu0, None)
+
+
+@dataclass(frozen=True)
+class Instability:
+    """The first instability of a path: its fold and the first bifurcation before it.
+
+    `fold` is the refined fold (None where the path has none, `fold_error` says why);
+    `bifurcation` the first bifurcation into a watched family before the fold (None if
+    none); `first` is "bifurcation" or "fold".  `tension_lost` is the load at the first
+    continuation step with a compressive principal stress (None if none up to the end).
+    """
+
+    fold: FoldResult | None
+    bifurcation: Bifurcation | None
+    fold_error: Exception | None = None
+    tension_lost: float | None = None
+
+    @property
+    def first(self) -> str:
+        return "fold" if self.bifurcation is None else "bifurcation"
+
+
+def first_instability(
+    m: Membrane, parameter: str, fixed: float, x0, harmonics, ds: float = 0.05, mu0: float = 0.0
+) -> Instability:
+    """`first_fold`, watching the harmonic families of `harmonics` at every step.
+
+    The path's start must be stable against them (`InputError` naming the families
+    otherwise).  A bifurcation found before the fold is refined (`bifurcation.refine`);
+    the fold is still located, for reference.  Where the path has no fold but a
+    bifurcation, the bifurcation is the answer (the fold's error is kept); without
+    either, the fold's error is raised.
+    """
+    watch = HarmonicWatch(m, parameter, fixed, tuple(harmonics))
+    fold, error = None, None
+    try:
+        fold = _search(m, parameter, fixed, x0, ds, mu0, watch)
+    except DemembraneError as exc:
+        if watch.bracket is None:
+            raise
+        error = exc
+    bif = None
+    if watch.bracket is not None:
+        problem = load_problem(m, parameter, fixed)
+        bif = refine(watch, problem, _xw(m, x0))
+    return Instability(fold, bif, error, watch.tension_lost)
+
+
+def _xw(m: Membrane, x0) -> float:
+    """The weight of x in the arclength metric (λ0-invariant, see `first_fold`)."""
+    return 1.0 / (np.sqrt(len(x0)) * max(1.0, m.prestretch) ** 2)
+
+
+def _search(m, parameter, fixed, x0, ds, mu0, watch: HarmonicWatch | None) -> FoldResult:
+    """The loop of `first_fold`; `watch`, when given, sees every step and the fold."""
     problem = load_problem(m, parameter, fixed)
     top = _Top(mu0, float(m.nodal_stretches(x0)[1][0]))
     locked = locking_stretch(m)
@@ -91,8 +152,10 @@ def first_fold(
         ds_max=8 * ds / scale,
         max_steps=MAX_STEPS,
         stop=stop,
-        xw=1.0 / (np.sqrt(len(x0)) * scale**2),
+        xw=_xw(m, x0),
     ):
+        if watch is not None and prev is None:
+            _check_start(watch, step, parameter)
         top.steps += 1
         if step.mu >= top.mu:
             top.mu = step.mu
@@ -102,9 +165,27 @@ def first_fold(
             res = refine_fold(*problem, m.bandwidth, j.x, j.mu, j.tangent[:-1])
             if not res.converged:
                 break
+            if watch is not None:
+                watch.see_end(res.x, res.mu)  # the steps past the fold are not watched
             return res
+        if watch is not None and prev is not None:
+            watch.see(step)
         prev = step
     raise _no_fold(m, parameter, fixed, top, locked, cap)
+
+
+def _check_start(watch: HarmonicWatch, step, parameter: str) -> None:
+    """Refuse a path whose start is already unstable against a watched family."""
+    lost = watch.start(step)
+    if lost:
+        names = ", ".join(f"n = {n}" + (" (torsion)" if n == 0 else "") for n, _ in lost[:4])
+        raise InputError(
+            f"the {parameter} path starts at {parameter}={step.mu:.6g} from a state already "
+            f"unstable against harmonic {names}"
+            + (" (the membrane has lost tension: it wrinkles)" if watch.tension_lost else "")
+            + ", so no first instability can be located along it",
+            parameter="harmonics",
+        )
 
 
 def _no_fold(m: Membrane, parameter: str, fixed: float, top: _Top, locked, cap) -> Exception:

@@ -2,10 +2,10 @@
 
 Newton's method with a line search on the exact discrete residual, and automatic load
 stepping along the proportional path s·(P, φ), s: 0 → 1, from the flat prestretched
-state.  Each accepted step must be a stable state (positive-definite tangent), so the
-solution stays on the branch reached by loading.  When the steps shrink below `min_step`
-before s = 1 (a limit point of the loading path, or a hard stretch of it), arclength
-continuation takes over (`through_limit.continue_to_load`).
+state.  Each accepted step must be a stable state of the axisymmetric (r–z) problem
+(positive-definite tangent), so the solution stays on the branch reached by loading.
+When the steps shrink below `min_step` before s = 1 (a limit point of the loading path,
+or a hard stretch of it), arclength continuation takes over (`through_limit.continue_to_load`).
 
 Where no state is found, the refusal names the critical state the load is beyond; that
 needs the critical states (analyses.critical), which themselves start from equilibria,
@@ -84,9 +84,12 @@ def equilibrium_by_loading(
     initial=None,
     min_step: float = 1e-3,
     stretch_limit: float | None = None,
+    harmonics=None,
 ) -> Equilibrium:
     """The stable equilibrium at (P, φ) reached by loading (see `solve.solve_equilibrium`,
-    which checks the arguments; here they are taken as valid)."""
+    which checks the arguments; here they are taken as valid).  The steps follow the
+    axisymmetric branch (r–z tangent positive definite); `harmonics` is what the
+    result's `Equilibrium.stable` checks."""
     t0 = time.perf_counter()
     path = Loading(m, P, phi)
     x = None
@@ -102,7 +105,9 @@ def equilibrium_by_loading(
     if x is None:
         x, branch, note = _load_from_flat(path, min_step, stretch_limit, explain)
     elapsed = time.perf_counter() - t0
-    return build_equilibrium(m, x, P, phi, stats=path.stats(elapsed), branch=branch, note=note)
+    return build_equilibrium(
+        m, x, P, phi, stats=path.stats(elapsed), branch=branch, note=note, harmonics=harmonics
+    )
 
 
 def _load_from_flat(path: Loading, min_step: float, stretch_limit, explain: Explain):

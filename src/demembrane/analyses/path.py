@@ -3,7 +3,9 @@
 The path F(x; μ) = ∂Π/∂x = 0 is traced in one load parameter μ — the pressure P, the
 voltage φ or the prestretch λ0 (`problem.load_problem`) — through and past limit points.
 Every point carries the loads, volume, apex height and stretch, the lowest natural
-frequencies under pressure control, and whether it is stable (K positive definite).
+frequencies under pressure control, and whether it is stable: K_n positive definite for
+every harmonic n checked (`harmonic_stability`, n = 0 … 8 by default), with the harmonics
+that are not.
 Limit points (sign changes of dμ/ds) are refined with the minimally augmented system of
 `solvers.fold` (docs/numerics.md, Continuation).  Paths under volume control are in
 `volume`.  All values are normalised (docs/model.md, Normalisation).
@@ -17,12 +19,13 @@ import numpy as np
 
 from ..errors import InadmissibleStateError, InputError, NumericalError
 from ..membrane import Membrane, MembraneSpec, as_membrane
-from ..solvers import banded
 from ..solvers.continuation import continue_path
 from ..solvers.eigen import lowest_eigenpairs, signed_sqrt
 from ..solvers.fold import refine_fold
 from .checks import above, finite, integer_in, loads
 from .display import SummaryHTML
+from .equilibrium import span
+from .harmonic_stability import DEFAULT_HARMONICS, harmonic_numbers, harmonic_stability
 from .path_stop import LIMIT_FRACTION, PathEnd, PathStop
 from .problem import PARAMETERS, load_problem, setting
 from .solve import solve_equilibrium
@@ -52,7 +55,9 @@ class LimitPoint:
 class Path(SummaryHTML):
     """Points of an equilibrium path (arrays over the points).
 
-    `end` says why the path ends (`PathEnd`), `note` says it in words.
+    `stable` is stability against every harmonic of `harmonics` under pressure control;
+    `unstable_harmonics` holds, per point, the tuple of those that are not.  `end` says
+    why the path ends (`PathEnd`), `note` says it in words.
     """
 
     membrane: Membrane
@@ -65,16 +70,21 @@ class Path(SummaryHTML):
     apex_stretch: np.ndarray
     omega: np.ndarray  # (points, count); negative = −√|ω²| (unstable)
     stable: np.ndarray
+    unstable_harmonics: list
     limit_points: list
     states: list = field(repr=False, default_factory=list)
     note: str = ""
     end: PathEnd | None = None
+    harmonics: tuple = tuple(range(DEFAULT_HARMONICS + 1))
 
     @staticmethod
-    def from_rows(m, parameter, rows, limits, states, note="", end=None) -> Path:
-        """A Path from rows (λ0, P, φ, volume, apex height, apex stretch, ω, stable)."""
-        cols = [np.array(c) for c in zip(*rows)]
-        return Path(m, parameter, *cols, limits, states, note, end)
+    def from_rows(m, parameter, rows, limits, states, note="", end=None, harmonics=None) -> Path:
+        """A Path from rows (λ0, P, φ, volume, apex height, apex stretch, ω, stable,
+        unstable harmonics)."""
+        cols = list(zip(*rows))
+        cols = [np.array(c) for c in cols[:-1]] + [list(cols[-1])]
+        ns = harmonic_numbers(range(DEFAULT_HARMONICS + 1) if harmonics is None else harmonics)
+        return Path(m, parameter, *cols, limits, states, note, end, ns)
 
     def _summary_fields(self) -> dict:
         return {
@@ -102,10 +112,18 @@ class Path(SummaryHTML):
                 "apex_stretch": ("point", self.apex_stretch, {"units": "1"}),
                 "omega": (("point", "mode"), self.omega, {"units": "sqrt(mu/rho)/A"}),
                 "stable": ("point", self.stable),
+                "unstable_harmonics": (
+                    "point",
+                    np.array([",".join(map(str, u)) for u in self.unstable_harmonics], str),
+                ),
             },
             coords={"point": np.arange(n), "mode": np.arange(1, self.omega.shape[1] + 1)},
         )
-        ds.attrs.update(parameter=self.parameter, material=repr(self.membrane.material))
+        ds.attrs.update(
+            parameter=self.parameter,
+            material=repr(self.membrane.material),
+            harmonics=span(self.harmonics),
+        )
         return ds
 
     def plot(self, ax=None):
@@ -115,14 +133,22 @@ class Path(SummaryHTML):
         return plot_path([self], ax=ax)
 
 
-def path_point(m: Membrane, x, P: float, phi: float, count: int) -> tuple:
-    """(volume, apex height, apex stretch, ω of the `count` lowest modes, stable) at x."""
+def path_point(m: Membrane, x, P: float, phi: float, count: int, harmonics=None) -> tuple:
+    """(volume, apex height, apex stretch, ω of the `count` lowest modes, stable, unstable
+    harmonics) at x; stable against every harmonic of `harmonics` (default 0 … 8)."""
     _, K = m.residual_and_tangent(x, P, phi)
     w2, _ = lowest_eigenpairs(K, m.mass(), m.bandwidth, count)
     l1, l2 = m.nodal_stretches(x)
-    stable = banded.is_positive_definite(K, m.bandwidth)
+    hs = harmonic_stability(m, x, P, phi, harmonics)
     # + 0.0: no negative zero (the flat state's volume is −0.0)
-    return (m.volume(x) + 0.0, m.apex_height(x) + 0.0, float(l2[0]), signed_sqrt(w2), stable)
+    return (
+        m.volume(x) + 0.0,
+        m.apex_height(x) + 0.0,
+        float(l2[0]),
+        signed_sqrt(w2),
+        hs.stable,
+        hs.unstable,
+    )
 
 
 def trace_path(
@@ -140,6 +166,7 @@ def trace_path(
     stretch_limit: float | None = None,
     initial=None,
     rise_past_max: bool = False,
+    harmonics=None,
 ) -> Path:
     """Trace the equilibrium path in `parameter` from (λ0, P, φ), the other loads fixed.
 
@@ -167,8 +194,11 @@ def trace_path(
         need a mesh graded to the apex.
     rise_past_max : also stop once the parameter, after a maximum and a
         minimum, rises above that maximum again (a complete snap-through).
+    harmonics : the harmonic numbers n each point's stability is checked against
+        (`harmonic_stability.harmonic_numbers`; default 0 … 8).
     """
     m = as_membrane(membrane)
+    ns = harmonic_numbers(range(DEFAULT_HARMONICS + 1) if harmonics is None else harmonics)
     check_path_options(m, count, ds, max_steps)
     rule = _stop_rule(
         m, pressure, voltage, parameter, stop, apex_limit, stretch_limit, rise_past_max
@@ -199,8 +229,8 @@ def trace_path(
     rows = []
     for s in steps:
         mm, P, phi = setting(m, parameter, s.mu, rule.fixed)
-        rows.append((mm.prestretch, P, phi) + path_point(mm, s.x, P, phi, count))
-    return Path.from_rows(m, parameter, rows, limits, [s.x for s in steps], note, end)
+        rows.append((mm.prestretch, P, phi) + path_point(mm, s.x, P, phi, count, ns))
+    return Path.from_rows(m, parameter, rows, limits, [s.x for s in steps], note, end, ns)
 
 
 def _end(rule: PathStop, steps, max_steps: int) -> tuple[PathEnd, str]:

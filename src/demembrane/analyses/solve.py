@@ -15,6 +15,7 @@ from ..membrane import Membrane, MembraneSpec, as_membrane
 from .checks import finite, loads
 from .critical import beyond_critical
 from .equilibrium import Equilibrium
+from .harmonic_stability import harmonic_numbers
 from .loading import equilibrium_by_loading
 
 
@@ -26,6 +27,7 @@ def solve_equilibrium(
     initial=None,
     min_step: float = 1e-3,
     stretch_limit: float | None = None,
+    harmonics=None,
 ) -> Equilibrium:
     """Equilibrium of `membrane` under pressure P and voltage φ (normalised).
 
@@ -53,6 +55,9 @@ def solve_equilibrium(
         Apex stretch λ1 = λ2 at which the continuation gives up looking for a
         return of the load (default: the material's equibiaxial limit, e.g.
         the Gent lock; for a material without one, max(10, 3λ0)).
+    harmonics : optional
+        What `Equilibrium.stable` checks on first use (default 0 … 8, `harmonic_numbers`);
+        the loading follows the axisymmetric branch (see `Equilibrium.unstable_harmonics`).
 
     Raises
     ------
@@ -64,7 +69,7 @@ def solve_equilibrium(
     NumericalError
         Neither stepping nor continuation could follow the loading path.
     """
-    m = as_membrane(membrane)
+    m, ns = as_membrane(membrane), None if harmonics is None else harmonic_numbers(harmonics)
     P, phi = loads(pressure, voltage)
     P, phi = P + 0.0, phi + 0.0  # a given −0.0 is 0.0 (no "-0" in outputs)
     min_step = finite("min_step", min_step)
@@ -92,4 +97,5 @@ def solve_equilibrium(
         initial=initial,
         min_step=min_step,
         stretch_limit=stretch_limit,
+        harmonics=ns,
     )

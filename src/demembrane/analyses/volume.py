@@ -99,12 +99,15 @@ def volume_path(
     *,
     count: int = 1,
     stop_on_failure: bool = False,
+    harmonics=None,
 ) -> Path:
     """Equilibria at the given enclosed volumes v (increasing, units A³), fixed voltage φ.
 
     With `stop_on_failure`, a volume that cannot be reached (past the peak under
     voltage the apex can thin without bound: electromechanical localisation)
     ends the path there, with the reason in `Path.note`, instead of raising.
+    `harmonics`: what each point's stability under pressure control is checked against
+    (default 0 … 8, see `path.path_point`).
     """
     m = as_membrane(membrane)
     integer_in("count", count, 1, m.n_dof - 1)
@@ -120,7 +123,7 @@ def volume_path(
             end, note = PathEnd.MATERIAL_LIMIT, f"stopped at the material's limit: {exc}"
             break
     data = [
-        (m.prestretch, P, voltage) + path_point(m, x, P, voltage, count)
+        (m.prestretch, P, voltage) + path_point(m, x, P, voltage, count, harmonics)
         for x, P in zip(states, pressures)
     ]
-    return Path.from_rows(m, "volume", data, [], states, note, end)
+    return Path.from_rows(m, "volume", data, [], states, note, end, harmonics)

@@ -246,3 +246,11 @@ case_options = compose(
         "thickness='1 mm' or --set loads.pressure='60 Pa'.",
     ),
 )
+
+
+def harmonics_option(help: str, default: str = "0:8"):
+    """--harmonics N|A:B: the harmonic numbers n, as text (the command parses it with
+    `harmonic_numbers(value, name="harmonics")` before any work)."""
+    return click.option(
+        "--harmonics", default=default, show_default=True, metavar="N|A:B", help=help
+    )

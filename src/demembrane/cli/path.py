@@ -8,9 +8,16 @@ import click
 from .. import present
 from .app import main, warm_up
 from .inputs import given_on_command_line, inputs
-from .options import json_flag, load_option, membrane_options, out_option, prestretch_option
+from .options import (
+    harmonics_option,
+    json_flag,
+    load_option,
+    membrane_options,
+    out_option,
+    prestretch_option,
+)
 from .outputs import echo_json, fmt, write_out
-from .stability import STATE_KEYS, state_flags, units
+from .stability import STATE_KEYS, checked_harmonics, state_flags, units
 from .values import parse_values
 
 
@@ -42,14 +49,18 @@ from .values import parse_values
 @click.option(
     "--count", type=int, default=1, show_default=True, help="Natural frequencies per point."
 )
+@harmonics_option("Harmonics n (nodal diameters) whose stability each point checks, 0 ≤ n ≤ 200.")
 @membrane_options("static")
 @json_flag
 @out_option
-def path(inputs, parameter, volume, steps, step_size, stretch_limit, count, as_json, out_path):
+def path(
+    inputs, parameter, volume, steps, step_size, stretch_limit, count, harmonics, as_json, out_path
+):
     """Equilibrium path by pseudo-arclength continuation, through limit points (Fig. 4).
 
     Each point has the loads, volume, apex height and stretch, the lowest
-    frequencies under pressure control, its stability and its flags (loss of
+    frequencies under pressure control, its stability against every harmonic of
+    --harmonics (and those it is unstable against) and its flags (loss of
     tension; with --case, a true field above the breakdown field); limit points
     are refined with the extended system.  A traced load starts from 0 (the
     prestretch from --prestretch).  The path stops after --steps steps, past
@@ -68,10 +79,11 @@ def path(inputs, parameter, volume, steps, step_size, stretch_limit, count, as_j
     """
     _check_applies(parameter, volume)
     _check_path_options(steps, step_size, stretch_limit)
+    ns = checked_harmonics(harmonics)
     mem = inputs.membrane().build()
     volumes = parse_values("volume", volume) if parameter == "volume" else None
     warm_up()
-    p = _trace(inputs, mem, parameter, volumes, steps, step_size, stretch_limit, count)
+    p = _trace(inputs, mem, parameter, volumes, (steps, step_size, stretch_limit, count, ns))
     out = _path_record(p, mem, inputs, parameter, steps)
     if out_path:
         write_out(out_path, _path_dataset(out, out_path), out)
@@ -98,14 +110,16 @@ def _check_applies(parameter, volume):
         raise click.UsageError(f"{flags} does not apply to --parameter {parameter}")
 
 
-def _trace(given, mem, parameter, volumes, steps, step_size, stretch_limit, count):
-    """The path of `parameter` from the command's loads (with a case a traced load from 0)."""
+def _trace(given, mem, parameter, volumes, options):
+    """The path of `parameter` from the command's loads (with a case a traced load from 0);
+    `options` are (steps, step size, stretch limit, count, harmonics)."""
     from ..analyses.path import trace_path
     from ..analyses.volume import volume_path
 
+    steps, step_size, stretch_limit, count, ns = options
     pressure, voltage = given.value("pressure"), given.value("voltage")
     if parameter == "volume":
-        return volume_path(mem, volumes, voltage, count=count, stop_on_failure=True)
+        return volume_path(mem, volumes, voltage, count=count, stop_on_failure=True, harmonics=ns)
     if given.case:  # the traced load starts from 0 (the membrane is at the prestretch)
         pressure = 0.0 if parameter == "pressure" else pressure
         voltage = 0.0 if parameter == "voltage" else voltage
@@ -119,12 +133,15 @@ def _trace(given, mem, parameter, volumes, steps, step_size, stretch_limit, coun
         count=count,
         apex_limit=PATH_APEX_LIMIT,
         stretch_limit=stretch_limit,
+        harmonics=ns,
     )
 
 
 def _path_record(p, mem, given, parameter, steps) -> dict:
     """The --json record of a path: its points and limit points (loads, volume and apex
     height in SI with a case), their flags and the path's note."""
+    from ..analyses.equilibrium import span
+
     case, s = given.case, given.scales
     lam = given.value("prestretch")
     limits = [
@@ -161,6 +178,8 @@ def _path_record(p, mem, given, parameter, steps) -> dict:
         "apex_stretch": p.apex_stretch.tolist(),
         "omega": p.omega.tolist(),
         "stable": [bool(v) for v in p.stable],
+        "unstable_harmonics": [list(u) for u in p.unstable_harmonics],
+        "harmonics": span(p.harmonics),
         "flags": flags,
         "limit_points": limits,
         "note": _cli_note(p.note, steps),
@@ -181,7 +200,7 @@ def _path_table(p, out):
             f"{p.prestretch[i]:>10.5f} {fmt(out['pressure'][i], '>10.6g')} "
             f"{fmt(out['voltage'][i], '>10.6g')} {fmt(out['volume'][i], '>10.4g')} "
             f"{fmt(out['apex_height'][i], '>8.4g')} {p.apex_stretch[i]:>8.4f} "
-            f"{fmt(p.omega[i, 0], '>9.5f')}  {'yes' if p.stable[i] else 'no'}"
+            f"{fmt(p.omega[i, 0], '>9.5f')}  {_stable_words(p, i)}"
             + "".join(f"  warning: {f}" for f in out["flags"][i])
         )
     for lp in out["limit_points"]:
@@ -189,6 +208,17 @@ def _path_table(p, out):
         click.echo(f"limit point ({lp['kind']} of {lp['parameter']}): {fmt(value, '.10g')}")
     if out["note"]:
         click.echo(f"note: {out['note']}")
+    click.echo(f"stable: against every harmonic n in {out['harmonics']} (pressure control)")
+
+
+def _stable_words(p, i) -> str:
+    """'yes', or 'no' with the harmonics the point is unstable against."""
+    if p.stable[i]:
+        return "yes"
+    from ..analyses.equilibrium import span
+
+    u = p.unstable_harmonics[i]
+    return "no" + (f" (n = {span(u)})" if u and tuple(u) != (0,) else "")
 
 
 #: Apex height (units A) at which `path` ends a pressure, voltage or prestretch path.
@@ -231,6 +261,16 @@ def _cli_note(note: str, steps: int) -> str:
     return note.replace("start = ", "its start, ")
 
 
+def _point_columns(out: dict, i: int) -> dict:
+    """Stability, flags and limit-point mark of the path point i, as table columns."""
+    return {
+        "stable": out["stable"][i],
+        "unstable_harmonics": ",".join(map(str, out["unstable_harmonics"][i])),
+        "flags": out["flags"][i],
+        "limit_point": "",
+    }
+
+
 _PATH_COLUMNS = ("prestretch", "pressure", "voltage", "volume", "apex_height", "apex_stretch")
 
 
@@ -248,7 +288,7 @@ def _path_dataset(out: dict, out_path):
     rows = [
         {k: out[k][i] for k in _PATH_COLUMNS}
         | {f"omega{j + 1}": omega[i, j] for j in range(omega.shape[1])}
-        | {"stable": out["stable"][i], "flags": out["flags"][i], "limit_point": ""}
+        | _point_columns(out, i)
         for i in range(n)
     ]
     if str(out_path).lower().endswith(".csv"):
@@ -260,18 +300,29 @@ def _path_dataset(out: dict, out_path):
                 at,
                 {k: lp[k] for k in _PATH_COLUMNS}
                 | {f"omega{j + 1}": None for j in range(omega.shape[1])}
-                | {"stable": None, "flags": [], "limit_point": lp["kind"]},
+                | {"stable": None, "unstable_harmonics": "", "flags": []}
+                | {"limit_point": lp["kind"]},
             )
             vol = np.insert(vol, at, lp["volume"])
         table = {k: [r[k] for r in rows] for k in rows[0]} if rows else {}
         return dataset_from_record(
-            table | {"parameter": out["parameter"], "note": out["note"], "units": units}
+            table
+            | {
+                "parameter": out["parameter"],
+                "note": out["note"],
+                "harmonics": out["harmonics"],
+                "units": units,
+            }
         )
     ds = xr.Dataset(
         {k: ("point", np.asarray(out[k], float)) for k in _PATH_COLUMNS}
         | {
             "omega": (("point", "mode"), omega),
             "stable": ("point", np.asarray(out["stable"], bool)),
+            "unstable_harmonics": (
+                "point",
+                np.array([",".join(map(str, u)) for u in out["unstable_harmonics"]], dtype=str),
+            ),
             "flags": ("point", np.array(["; ".join(f) for f in out["flags"]], dtype=str)),
         }
         | {
@@ -294,5 +345,5 @@ def _path_dataset(out: dict, out_path):
             ds[k].attrs["units"] = units[k]
             ds[f"limit_{k}"].attrs["units"] = units[k]
     ds["omega"].attrs["units"] = "sqrt(mu/rho)/A"
-    ds.attrs.update(parameter=out["parameter"], note=out["note"])
+    ds.attrs.update(parameter=out["parameter"], note=out["note"], harmonics=out["harmonics"])
     return ds

@@ -12,6 +12,7 @@ from ..errors import NoEquilibriumError
 from .app import main, warm_up
 from .inputs import inputs
 from .options import (
+    harmonics_option,
     json_flag,
     load_option,
     material_option,
@@ -26,6 +27,20 @@ MEMBRANE_KEYS = ("prestretch", "material", "electrode_mass")
 
 #: The numbers of a critical or limit point that a case gives in SI.
 STATE_KEYS = ("pressure", "voltage", "volume", "apex_height")
+
+#: The help of --harmonics where the first instability is looked for.
+HARMONICS_HELP = (
+    "Harmonics n (nodal diameters) whose stability is checked, 0 ≤ n ≤ 200: the first "
+    "instability is the axisymmetric fold or a bifurcation into one of them."
+)
+
+
+def checked_harmonics(text) -> tuple:
+    """--harmonics parsed (one-line error, exit 2, before any work)."""
+    from ..analyses import harmonic_numbers
+
+    return harmonic_numbers(text, name="harmonics")
+
 
 #: The numbers of a snap-through's jump, and their normalised units.
 JUMP_UNITS = {
@@ -92,29 +107,37 @@ def _fixed_load(given, find):
     help="With --case: the critical pressure at the case's voltage (default) or "
     "the critical voltage at the case's pressure.",
 )
+@harmonics_option(HARMONICS_HELP)
 @membrane_options("static")
 @json_flag
 @out_option
-def critical(inputs, find, as_json, out_path):
-    """Critical state: the peak of the p–v curve, where ω1 → 0 (Figs 4–5).
+def critical(inputs, find, harmonics, as_json, out_path):
+    """Critical state: the first instability along the loading path (Figs 4–5).
 
     With --voltage (default 0) it gives the critical pressure at that voltage;
     with --pressure it gives the critical voltage at that pressure.  The
-    output says which (`control`).
+    output says which (`control`).  The first instability is the peak of the
+    p–v curve, where ω1 → 0 (the axisymmetric fold), or a bifurcation before
+    it, where the lowest ω² of a harmonic n of --harmonics crosses zero
+    (`kind`, `harmonic`; `fold` keeps the fold's value).
     """
     from ..analyses import critical_pressure, critical_voltage
 
+    ns = checked_harmonics(harmonics)
     voltage, pressure = _fixed_load(inputs, find)
     mem = inputs.membrane().build()
     warm_up()
     t0 = time.perf_counter()
     if pressure is not None:
-        c = critical_voltage(mem, pressure)
+        c = critical_voltage(mem, pressure, harmonics=ns)
     else:
-        c = critical_pressure(mem, voltage or 0.0)
+        c = critical_pressure(mem, voltage or 0.0, harmonics=ns)
     elapsed = time.perf_counter() - t0
     case = inputs.case
     d = present.record_to_si(c.to_dict(), inputs.scales, STATE_KEYS)
+    for key in ("fold", "tension_lost"):  # values of the controlled load
+        if d[key] is not None:
+            d[key] = present.quantity(c.control, d[key], inputs.scales)
     if case is not None:
         d.update(case=case.name, normalised={"pressure": c.pressure, "voltage": c.voltage})
         d |= units(case)
@@ -149,8 +172,27 @@ def _critical_text(c, d, given):
             f"  volume {fmt(c.volume)} A^3, apex height {fmt(c.apex_height)} A, "
             f"apex stretches {c.stretch1:.6g}, {c.stretch2:.6g}"
         )
+    click.echo(f"  first instability: {_instability_words(c, d, unit)}")
+    if c.note:
+        click.echo(f"  note: {c.note}")
     for flag in d["flags"]:
         click.echo(f"warning: {flag}")
+
+
+def _instability_words(c, d, unit) -> str:
+    """What goes unstable at a critical state, with the harmonics checked."""
+    checked = f"(harmonics {d['harmonics']} checked)"
+    if c.kind == "bifurcation":
+        what = "the n = 0 torsional family" if c.harmonic == 0 else f"harmonic n = {c.harmonic}"
+        fold = (
+            f"before the fold at {c.control} {fmt(d['fold'], '.8g')} {unit}".rstrip()
+            if d["fold"] is not None
+            else "the path has no fold"
+        )
+        return f"bifurcation into {what}, {fold} {checked}"
+    if c.kind == "loss of tension":
+        return f"loss of tension of the flat membrane, every harmonic at once {checked}"
+    return f"fold (axisymmetric, n = 0) {checked}"
 
 
 def _check_points(lams, points):
