@@ -273,7 +273,7 @@ def lowest_pairs(K, M, u, k, sigma, tol=RESIDUAL_TOL, factor=None):
             return fail
         theta, S = eigh_tridiagonal(alpha[:m], beta[1:m])
         b = beta[m]
-        top = slice(m - 1, m - 1 - k, -1)
+        top = np.arange(m - 1, m - 1 - k, -1)  # the k largest θ, largest first
         bound = np.abs(b * S[m - 1, top])
         if np.all(bound <= tol * np.abs(theta[top])) or b <= BREAKDOWN * abs(alpha[m - 1]):
             break
