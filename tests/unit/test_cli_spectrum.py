@@ -134,7 +134,7 @@ def test_animate_gif(tmp_path):
         # refused before any work: the load beyond the critical state is never reached
         (["--pressure", "9", "--animate", "m.avi", "--mode", "1,1"], ".gif or .mp4"),
         (["--pressure", "9", "--animate", "m.gif", "--mode", "9,1"], "not in --harmonics"),
-        (["--pressure", "9", "--animate", "m.gif", "--mode", "1,8"], "--count"),
+        (["--pressure", "9", "--animate", "m.gif", "--mode", "1,11"], "--count"),
         (["--pressure", "9", "--animate", "m.gif", "--mode", "1"], "--mode"),
         (["--pressure", "9", "--animate", "m.gif", "--mode", "1,1,torsion"], "--mode"),
         (["--pressure", "9", "--animate", "m.gif"], "--mode"),

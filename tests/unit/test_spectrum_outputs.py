@@ -150,3 +150,9 @@ def test_vtu_refuses_bad_input(spectrum, tmp_path):
         spectrum.to_vtu(tmp_path / "s.vtk")
     with pytest.raises(InputError, match="theta_samples"):
         spectrum.to_vtu(tmp_path / "s.vtu", theta_samples=3)
+
+
+def test_html_has_one_row_per_mode_and_says_where_it_is_complete(spectrum):
+    html = spectrum._repr_html_()
+    assert html.count("<tr><td>") == len(spectrum)
+    assert f"complete below ω = {spectrum.complete_below:.6g}" in html

@@ -78,9 +78,9 @@ def _state(eq, case) -> dict:
 @click.option(
     "--count",
     type=int,
-    default=7,
-    show_default=True,
-    help="Modes per harmonic family (n = 0 has two: r–z and torsional).",
+    default=None,
+    help="Modes per harmonic family (n = 0 has two: r–z and torsional); default 10, "
+    "or the paper's 7 with --harmonics 0 alone.",
 )
 @json_flag
 @modes_out_option
@@ -110,9 +110,12 @@ def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text):
     alone) come with any range, e.g. --harmonics 0:1.  With --case, also in Hz.
     """
     from ..analyses import harmonic_numbers, mode_spectrum
+    from ..analyses.mode_spectrum import DEFAULT_COUNT
     from ..cases import state_flags
 
     ns = harmonic_numbers(harmonics, name="harmonics")
+    if count is None:
+        count = len(PAPER_S4["omega"]) if ns == (0,) else DEFAULT_COUNT
     mode = check_animation(animate_path, mode_text, ns, count)
     warm_up()
     _warm_spectrum()
