@@ -71,7 +71,13 @@ def reproduce(out_dir, quick, quiet):
     help="Folder for the figures, datasets and report.",
 )
 @click.option(
-    "--modes", "count", type=int, default=6, show_default=True, help="Number of natural modes."
+    "--modes",
+    "count",
+    type=int,
+    default=6,
+    show_default=True,
+    help="Number of axisymmetric (r–z) natural modes; the modes table also lists every "
+    "mode of every harmonic n (nodal diameters) and the torsional ones up to the highest.",
 )
 @click.option("--quick", is_flag=True, help="A coarser frequency response.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
@@ -79,7 +85,9 @@ def analyze(case_spec, sets, out_dir, count, quick, quiet):
     """A full report on your own membrane: CASE is a case file (TOML) or a preset.
 
     Equilibrium shape and stretches, the distance to the critical state, natural
-    frequencies and modes (in-plane and out-of-plane marked), the frequency
+    frequencies and modes — the axisymmetric r–z ones and every harmonic n with n nodal
+    diameters and the torsional ones, each marked driven by the loads or only by
+    imperfections and parametric excitation — the frequency
     response around the lowest modes, and warnings when ω1/2 or 2ω1 lies in the
     case's operating band ([operation] band_low, band_high).
     """
@@ -100,12 +108,19 @@ def analyze(case_spec, sets, out_dir, count, quick, quiet):
         f"with figures and datasets, in {s['elapsed_s']:.1f} s"
     )
     click.echo(
-        "natural frequencies (Hz): "
+        "axisymmetric (r–z) natural frequencies (Hz): "
         + ", ".join(
             f"{f:.2f} ({'out' if k == 'out-of-plane' else 'in'})"
             for f, k in zip(s["frequencies_hz"], s["kinds"])
         )
     )
+    modes = s.get("modes")
+    if modes:
+        others = sum(fam != "rz" for fam in modes["family"])
+        click.echo(
+            f"and {others} more modes up to {s['modes_listed_up_to_hz']:.4g} Hz (n ≥ 1 nodal "
+            "diameters, each one of a pair, and torsional), listed in report.md"
+        )
     if "critical_pressure_pa" in s:
         click.echo(f"critical pressure at this voltage: {s['critical_pressure_pa']:.4g} Pa")
     if "critical_voltage_v" in s:
