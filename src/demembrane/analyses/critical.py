@@ -142,7 +142,8 @@ def _state(m, control, x, P, phi, stats, **more):
     )
 
 
-def _checked(harmonics) -> tuple:
+def checked_harmonics(harmonics) -> tuple:
+    """`harmonic_numbers` of `harmonics`, default 0 … `DEFAULT_HARMONICS`."""
     return harmonic_numbers(range(DEFAULT_HARMONICS + 1) if harmonics is None else harmonics)
 
 
@@ -168,11 +169,16 @@ def critical_pressure(
     """
     m = as_membrane(membrane)
     _, phi = loads(0.0, voltage)
-    ns = _checked(harmonics)
+    ns = checked_harmonics(harmonics)
     t0 = time.perf_counter()
-    x0, P0 = _pressure_start(m, phi, ns)
-    inst = first_instability(m, "pressure", phi, x0, ns, mu0=P0)
-    return _critical(m, "pressure", phi, inst, ns, t0)
+    return _critical(m, "pressure", phi, pressure_instability(m, phi, ns), ns, t0)
+
+
+def pressure_instability(m: Membrane, phi: float, harmonics: tuple) -> Instability:
+    """The fold and first bifurcation of the pressure path at voltage φ (checked
+    arguments; see `critical_pressure`)."""
+    x0, P0 = _pressure_start(m, phi, harmonics)
+    return first_instability(m, "pressure", phi, x0, harmonics, mu0=P0)
 
 
 def _pressure_start(m: Membrane, phi: float, harmonics) -> tuple:
@@ -247,7 +253,7 @@ def critical_voltage(
     """
     m = as_membrane(membrane)
     P, _ = loads(pressure, 0.0)
-    ns = _checked(harmonics)
+    ns = checked_harmonics(harmonics)
     t0 = time.perf_counter()
     if P == 0.0:
         phi = flat_critical_voltage(m)

@@ -1,5 +1,9 @@
 """Tuning of the natural frequencies by prestretch, pressure and voltage (paper §5, Figs 8–9).
 
+The frequencies are those of one harmonic n (default 0: the paper's axisymmetric r–z
+modes; n ≥ 1: the modes with n nodal diameters, `membrane.harmonics`), and each point's
+`stable` is stability against every harmonic checked (`Equilibrium.stable`).
+
 The points are the Cartesian product of the given prestretches, pressures and
 voltages.  Consecutive points reuse the neighbouring solution as the initial
 guess (its r scaled to the new ring radius), so a sweep follows the branch it
@@ -18,8 +22,13 @@ import numpy as np
 
 from ..errors import DemembraneError, InadmissibleStateError, InputError
 from ..membrane import Membrane, MembraneSpec, as_spec
+from ..membrane.harmonics import FULL, MAX_HARMONIC, harmonic_system, layout
+from ..solvers.eigen import lowest_eigenpairs_compiled, signed_sqrt
 from .checks import above, integer_in, loads
+from .critical import checked_harmonics
 from .display import SummaryHTML
+from .equilibrium import span
+from .harmonic_stability import DEFAULT_HARMONICS
 from .modes import natural_modes
 from .solve import solve_equilibrium
 
@@ -34,6 +43,7 @@ class TuningPoint:
     error: str | None = None
     flags: tuple = ()
     branch: str = ""  # `Equilibrium.branch` of the point's state ("" without one)
+    unstable_harmonics: tuple = ()  # `Equilibrium.unstable_harmonics`
 
     def to_dict(self) -> dict:
         d = {
@@ -42,6 +52,7 @@ class TuningPoint:
             "voltage": self.voltage,
             "omega": self.omega,
             "stable": self.stable,
+            "unstable_harmonics": list(self.unstable_harmonics),
             "flags": list(self.flags),
             "branch": self.branch,
         }
@@ -52,11 +63,14 @@ class TuningPoint:
 
 @dataclass(frozen=True, eq=False)
 class Tuning(SummaryHTML):
-    """Frequencies over a grid of (λ0, P, φ)."""
+    """Frequencies of harmonic `harmonic` over a grid of (λ0, P, φ); each point's
+    stability is checked against `harmonics`."""
 
     points: list
     count: int
     stats: dict = field(default_factory=dict, repr=False)
+    harmonic: int = 0
+    harmonics: tuple = tuple(range(DEFAULT_HARMONICS + 1))
 
     def _summary_fields(self) -> dict:
         ok = [p for p in self.points if p.omega is not None]
@@ -98,6 +112,7 @@ class Tuning(SummaryHTML):
                 "voltage": ("voltage", phis, {"units": "H*sqrt(mu/epsilon)"}),
                 "mode": np.arange(1, self.count + 1),
             },
+            attrs={"harmonic": self.harmonic, "harmonics": span(self.harmonics)},
         )
 
     def plot(self, x="prestretch", ax=None):
@@ -131,6 +146,8 @@ def tune(
     prestretches=None,
     count: int = 1,
     breakdown_field: float | None = None,
+    harmonic: int = 0,
+    harmonics=None,
 ) -> Tuning:
     """Natural frequencies at every (λ0, P, φ) of the Cartesian product (Figs 8–9).
 
@@ -148,6 +165,11 @@ def tune(
     breakdown_field : float, optional
         Each point carries `Equilibrium.flags(breakdown_field)`: loss of tension, and a
         true field above `breakdown_field` (normalised, units √(μ/ε)) when given.
+    harmonic : int
+        The harmonic n (0 … 200) whose frequencies are tuned: 0, the paper's r–z modes
+        (`natural_modes`); n ≥ 1, the modes with n nodal diameters (each one of a pair).
+    harmonics : optional
+        What each point's `stable` is checked against (default 0 … 8).
 
     Every value is checked before any work (an `InputError` naming the parameter); a
     prestretch outside the material's domain, or a load with no stable equilibrium,
@@ -157,7 +179,10 @@ def tune(
     # every value is checked before any work (as the CLI does): a bad value, or a bad
     # argument shared by the whole grid, is an InputError, not a failed point
     base = spec.with_prestretch(1.0).build()  # material, mass and mesh
-    integer_in("count", count, 1, base.n_dof - 1)  # the modes of this mesh
+    harmonic = int(integer_in("harmonic", harmonic, 0, MAX_HARMONIC))
+    ns = checked_harmonics(harmonics)
+    n_modes = base.n_dof if harmonic == 0 else layout(base, harmonic, FULL).n_dof
+    integer_in("count", count, 1, n_modes - 1)  # the modes of this mesh
     lams = [spec.prestretch] if prestretches is None else _values("prestretches", prestretches)
     lams = [_prestretch(base, v) for v in lams]
     pressures = [loads(v, 0.0)[0] for v in _values("pressures", pressures)]
@@ -173,8 +198,11 @@ def tune(
     t0 = time.perf_counter()
     points = []
     for lam in lams:
-        points += _tune_at(spec.with_prestretch(lam), pressures, voltages, count, breakdown_field)
-    return Tuning(points, count, {"elapsed_s": time.perf_counter() - t0, "points": len(points)})
+        points += _tune_at(
+            spec.with_prestretch(lam), pressures, voltages, (count, breakdown_field, harmonic, ns)
+        )
+    stats = {"elapsed_s": time.perf_counter() - t0, "points": len(points)}
+    return Tuning(points, count, stats, harmonic, ns)
 
 
 def _prestretch(base: Membrane, value) -> float:
@@ -186,8 +214,21 @@ def _prestretch(base: Membrane, value) -> float:
         return float(value)
 
 
-def _tune_at(spec: MembraneSpec, pressures, voltages, count, breakdown_field) -> list:
-    """The points at one prestretch, each from the last point's state."""
+def harmonic_omega(eq, n: int, count: int) -> np.ndarray:
+    """The `count` lowest ω of harmonic n about `eq` (n = 0: the r–z modes), signed
+    (−√|ω²| where ω² < 0)."""
+    if n == 0:
+        return natural_modes(eq, count=count).omega
+    m = eq.membrane
+    lay = layout(m, n, FULL)
+    K, M = harmonic_system(m, m.gauss_state(eq.x, eq.voltage), eq.pressure, lay)
+    return signed_sqrt(lowest_eigenpairs_compiled(K, M, lay.bandwidth, count)[0])
+
+
+def _tune_at(spec: MembraneSpec, pressures, voltages, options) -> list:
+    """The points at one prestretch, each from the last point's state; `options` are
+    (count, breakdown field, harmonic tuned, harmonics checked)."""
+    count, breakdown_field, harmonic, ns = options
     lam = spec.prestretch
     try:
         mem = spec.build()
@@ -200,18 +241,19 @@ def _tune_at(spec: MembraneSpec, pressures, voltages, count, breakdown_field) ->
     guess = None
     for P, phi in itertools.product(pressures, voltages):
         try:
-            eq = solve_equilibrium(mem, P, phi, initial=guess)
-            md = natural_modes(eq, count=count)
+            eq = solve_equilibrium(mem, P, phi, initial=guess, harmonics=ns)
+            omega = harmonic_omega(eq, harmonic, count)
             guess = eq.x
             points.append(
                 TuningPoint(
                     float(lam),
                     float(P),
                     float(phi),
-                    md.omega.tolist(),
+                    omega.tolist(),
                     eq.stable,
                     flags=tuple(eq.flags(breakdown_field)),
                     branch=eq.branch,
+                    unstable_harmonics=eq.unstable_harmonics,
                 )
             )
         except DemembraneError as exc:

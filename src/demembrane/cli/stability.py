@@ -22,6 +22,7 @@ from .options import (
     prestretch_option,
 )
 from .outputs import echo_json, fmt, write_out
+from .tune_output import tune_dataset, tune_point, tune_table
 
 MEMBRANE_KEYS = ("prestretch", "material", "electrode_mass")
 
@@ -40,6 +41,13 @@ def checked_harmonics(text) -> tuple:
     from ..analyses import harmonic_numbers
 
     return harmonic_numbers(text, name="harmonics")
+
+
+def span(ns) -> str:
+    """Harmonic numbers as text (`analyses.equilibrium.span`)."""
+    from ..analyses.equilibrium import span as text
+
+    return text(ns)
 
 
 #: The numbers of a snap-through's jump, and their normalised units.
@@ -195,6 +203,14 @@ def _instability_words(c, d, unit) -> str:
     return f"fold (axisymmetric, n = 0) {checked}"
 
 
+def _check_harmonic(harmonic: int) -> None:
+    """Refuse --harmonic outside 0 … 200 (exit 2)."""
+    if not 0 <= harmonic <= 200:
+        raise click.BadParameter(
+            f"must be an integer from 0 to 200, got {harmonic}", param_hint="--harmonic"
+        )
+
+
 def _check_points(lams, points):
     from ..analyses.critical_curve import MAX_CURVE_POINTS
 
@@ -217,17 +233,22 @@ def _check_points(lams, points):
     "1.5,2,3,4", "Prestretches: a value, a comma list or start:stop:count.", values=True
 )
 @click.option("--points", type=int, default=40, show_default=True, help="Points per curve.")
+@harmonics_option(HARMONICS_HELP)
 @membrane_options("static")
 @json_flag
 @out_option
-def critical_curve_cmd(inputs, points, as_json, out_path):
+def critical_curve_cmd(inputs, points, harmonics, as_json, out_path):
     """Critical curves in the (P, φ) plane by fold continuation (Fig. 5).
 
     Each curve runs from the pure-pressure end (φ = 0) to the pure-voltage
-    end (P = 0).  With --case, one curve for the case's membrane, in Pa and V.
+    end (P = 0).  At each voltage the pressure is the first instability: the
+    fold, or a bifurcation into a harmonic n of --harmonics before it (kind,
+    harmonic; fold_pressure keeps the fold's).  With --case, one curve for the
+    case's membrane, in Pa and V.
     """
     from ..analyses.critical_curve import critical_curve
 
+    ns = checked_harmonics(harmonics)
     lams = inputs.values("prestretch")
     _check_points(lams, points)
     mems = [inputs.membrane(lam).build() for lam in lams]
@@ -235,12 +256,16 @@ def critical_curve_cmd(inputs, points, as_json, out_path):
     s, case = inputs.scales, inputs.case
     curves = []
     for lam, mem in zip(lams, mems):
-        cc = critical_curve(mem, points=points)
+        cc = critical_curve(mem, points=points, harmonics=ns)
         curves.append(
             {
                 "prestretch": lam,
                 "pressure": present.quantity("pressure", cc.pressure, s).tolist(),
                 "voltage": present.quantity("voltage", cc.voltage, s).tolist(),
+                "kind": cc.kind.tolist(),
+                "harmonic": [None if n < 0 else int(n) for n in cc.harmonic],
+                "fold_pressure": present.quantity("pressure", cc.fold_pressure, s).tolist(),
+                "harmonics": span(ns),
                 "elapsed_s": cc.stats["elapsed_s"],
             }
         )
@@ -248,11 +273,9 @@ def critical_curve_cmd(inputs, points, as_json, out_path):
         # .nc/.csv: the curves one after another over `point`, each point with its prestretch
         from ..io import dataset_from_record
 
-        table = {
-            "prestretch": [c["prestretch"] for c in curves for _ in c["pressure"]],
-            "pressure": [v for c in curves for v in c["pressure"]],
-            "voltage": [v for c in curves for v in c["voltage"]],
-        }
+        table = {"prestretch": [c["prestretch"] for c in curves for _ in c["pressure"]]}
+        for key in ("pressure", "voltage", "kind", "harmonic", "fold_pressure"):
+            table[key] = [-1 if v is None else v for c in curves for v in c[key]]
         record = {"curves": curves} | units(case)
         write_out(out_path, dataset_from_record(table | units(case)), record)
     if as_json:
@@ -263,9 +286,11 @@ def critical_curve_cmd(inputs, points, as_json, out_path):
             f"prestretch {c['prestretch']:g} ({len(c['pressure'])} points, {c['elapsed_s']:.2f} s)"
         )
         unit = " (Pa, V)" if case is not None else ""
-        click.echo(f"  {'pressure':>10}  {'voltage':>10}{unit}")
-        for P, f in zip(c["pressure"], c["voltage"]):
-            click.echo(f"  {fmt(P, '>10.6g')}  {fmt(f, '>10.6g')}")
+        click.echo(f"  {'pressure':>10}  {'voltage':>10}  first instability{unit}")
+        for P, f, kind, n in zip(c["pressure"], c["voltage"], c["kind"], c["harmonic"]):
+            what = f"{kind} (n = {n})" if kind == "bifurcation" else kind
+            click.echo(f"  {fmt(P, '>10.6g')}  {fmt(f, '>10.6g')}  {what}")
+        click.echo(f"  (harmonics {c['harmonics']} checked)")
 
 
 _VALUES = "A value, a comma list or start:stop:count."
@@ -279,19 +304,29 @@ _VALUES = "A value, a comma list or start:stop:count."
 @click.option(
     "--count", type=int, default=1, show_default=True, help="Number of frequencies per point."
 )
+@click.option(
+    "--harmonic",
+    type=int,
+    default=0,
+    show_default=True,
+    help="The harmonic n (nodal diameters, 0 to 200) whose frequencies are tuned: 0 the "
+    "axisymmetric r–z modes, n ≥ 1 the modes with n nodal diameters.",
+)
+@harmonics_option("Harmonics n whose stability each point checks, 0 ≤ n ≤ 200.")
 @membrane_options("static")
 @json_flag
 @out_option
-def tune(inputs, count, as_json, out_path):
+def tune(inputs, count, harmonic, harmonics, as_json, out_path):
     """Natural frequencies over a grid of prestretch, pressure and voltage (Figs 8–9).
 
     The points are the Cartesian product of the three flags; every value is checked
-    before any work.  A point beyond the critical state gets omega null and an error
-    message.  Each point carries its flags (loss of tension; with --case, a true
-    field above the breakdown field).  --out keeps every point: .nc/.csv have
-    omega1…omegaK (and frequency_hz1…K with --case), stable, flags (joined by '; ')
-    and error per point; .json the same record as --json.  With --case, the case's
-    point (vary it with --set), in Hz.
+    before any work.  The frequencies are those of --harmonic; stable means stable
+    against every harmonic of --harmonics.  A point beyond the critical state gets
+    omega null and an error message.  Each point carries its flags (loss of
+    tension; with --case, a true field above the breakdown field).  --out keeps
+    every point: .nc/.csv have omega1…omegaK (and frequency_hz1…K with --case),
+    stable, unstable_harmonics, flags (joined by '; ') and error per point; .json
+    the same record as --json.  With --case, the case's point (vary it with --set), in Hz.
     """
     from ..analyses import tune as run_tune
     from ..analyses.tuning import MAX_POINTS as MAX_TUNE_POINTS
@@ -300,6 +335,8 @@ def tune(inputs, count, as_json, out_path):
     lams, Ps, phis = (inputs.values(k) for k in ("prestretch", "pressure", "voltage"))
     if not (isinstance(count, int) and count >= 1):
         raise click.BadParameter(f"must be ≥ 1, got {count}", param_hint="--count")
+    _check_harmonic(harmonic)
+    ns = checked_harmonics(harmonics)
     n_points = len(lams) * len(Ps) * len(phis)
     if n_points > MAX_TUNE_POINTS:
         raise click.UsageError(
@@ -320,73 +357,23 @@ def tune(inputs, count, as_json, out_path):
         prestretches=lams,
         count=count,
         breakdown_field=inputs.breakdown_field,
+        harmonic=harmonic,
+        harmonics=ns,
     )
-    points = [_tune_point(p.to_dict(), inputs.scales) for p in res.points]
-    record = {"points": points, "stats": res.stats}
+    points = [tune_point(p.to_dict(), inputs.scales) for p in res.points]
+    record = {"points": points, "harmonic": harmonic, "harmonics": span(ns), "stats": res.stats}
     record |= units(inputs.case, frequency_hz="Hz", omega="sqrt(mu/rho)/A")
     if out_path:
-        write_out(out_path, _tune_dataset(points, count, inputs.case), record)
+        table_units = units(inputs.case).get("units", {})
+        write_out(out_path, tune_dataset(points, count, inputs.case, table_units), record)
     if as_json:
         echo_json(record)
     else:
-        _tune_table(points, hz=inputs.case is not None)
+        tune_table(points, record, hz=inputs.case is not None)
     if points and all(p["omega"] is None for p in points):
         raise NoEquilibriumError(
             f"no point of the grid has an equilibrium, e.g. {points[0]['error']}"
         )
-
-
-def _tune_point(p: dict, s) -> dict:
-    """A point of `tune` with a case: its loads in Pa and V, its frequencies in Hz too."""
-    if s is None:
-        return p
-    p = present.record_to_si(p, s, ("pressure", "voltage"))
-    if p["omega"] is not None:
-        p["frequency_hz"] = [present.quantity("omega", w, s, "Hz") for w in p["omega"]]
-    if p.get("error"):  # the solver's words are in normalised loads: say so
-        p["error"] = f"in normalised loads P = pA/(μH), φ = Φ/(H√(μ/ε)): {p['error']}"
-    return p
-
-
-def _tune_dataset(points, count, case):
-    """The points of `tune` as a table for --out .nc/.csv (see `tune`)."""
-    from ..io import dataset_from_record
-
-    table = {k: [p[k] for p in points] for k in ("prestretch", "pressure", "voltage")}
-    table["stable"] = [p["stable"] for p in points]
-    for i in range(count):
-        table[f"omega{i + 1}"] = [p["omega"][i] if p["omega"] else None for p in points]
-        if case is not None:
-            table[f"frequency_hz{i + 1}"] = [
-                p["frequency_hz"][i] if p["omega"] else None for p in points
-            ]
-    table["flags"] = [p["flags"] for p in points]
-    table["error"] = [p.get("error", "") for p in points]
-    table_units = units(case).get("units", {})
-    if case is not None:
-        table_units |= {f"frequency_hz{i + 1}": "Hz" for i in range(count)}
-    return dataset_from_record(table | {"units": table_units})
-
-
-def _tune_table(points, hz=False):
-    # with --case the loads are in Pa and V, so the frequencies are given in Hz as well
-    click.echo(
-        f"{'prestretch':>10} {'pressure':>10} {'voltage':>10}  omega"
-        + ("  (f in Hz)" if hz else "")
-    )
-    for p in points:
-        w = (
-            ", ".join(fmt(v, ".6f") for v in p["omega"])
-            + ("  (" + ", ".join(fmt(f, ".6g") for f in p["frequency_hz"]) + ")" if hz else "")
-            if p["omega"] is not None
-            else f"- ({p['error']})"
-        )
-        click.echo(
-            f"{fmt(p['prestretch'], '>10g')} {fmt(p['pressure'], '>10g')} "
-            f"{fmt(p['voltage'], '>10g')}  {w}"
-        )
-        for flag in p["flags"]:
-            click.echo(f"{'':>10} warning: {flag}")
 
 
 @main.command("snap-through")
