@@ -39,15 +39,25 @@ def _header(eq, case=None) -> str:
             f"{eq.membrane.material!r}\n"
             f"apex height {fmt(present.quantity('apex_height', eq.apex_height, s, 'mm'))} mm, "
             f"volume {fmt(present.quantity('volume', eq.volume, s, 'ml'))} ml, apex stretch "
-            f"{eq.apex_stretch:.6g}, {'stable' if eq.stable else 'UNSTABLE'}"
+            f"{eq.apex_stretch:.6g}, {_stability(eq)}"
         )
     return (
         f"prestretch {eq.prestretch:g}, pressure {fmt(eq.pressure, 'g')}, "
         f"voltage {fmt(eq.voltage, 'g')}, "
         f"{eq.membrane.material!r}\napex height {fmt(eq.apex_height)} A, "
         f"volume {fmt(eq.volume)} A^3, apex stretch {eq.apex_stretch:.6g}, "
-        f"{'stable' if eq.stable else 'UNSTABLE'}"
+        f"{_stability(eq)}"
     )
+
+
+def _stability(eq) -> str:
+    """ "stable (n = 0…8)" or "UNSTABLE against n = 1, 2 (of n = 0…8)": the harmonics checked."""
+    ns = list(eq.harmonics)
+    span = f"n = {ns[0]}…{ns[-1]}" if ns == list(range(ns[0], ns[-1] + 1)) else f"n in {ns}"
+    if eq.stable:
+        return f"stable ({span})"
+    bad = ", ".join(map(str, eq.unstable_harmonics))
+    return f"UNSTABLE against n = {bad} (of {span})" if bad else "UNSTABLE"
 
 
 def _equilibrium(given):
@@ -174,6 +184,8 @@ def _modes_record(eq, sp, case, flags, stats) -> dict:
         "apex_height": state["apex_height"],
         "volume": state["volume"],
         "stable": eq.stable,
+        "unstable_harmonics": list(eq.unstable_harmonics),
+        "stability_harmonics": list(eq.harmonics),
         "flags": flags,
     }
     if case is not None:
@@ -238,7 +250,8 @@ def _mode_table(record):
 
     from ..io import dataset_from_record
 
-    per_mode = {k: v for k, v in record.items() if k not in ("normalised", "harmonics")}
+    whole = ("normalised", "harmonics", "unstable_harmonics", "stability_harmonics")
+    per_mode = {k: v for k, v in record.items() if k not in whole}
     ds = dataset_from_record(per_mode).rename({"point": "mode"})
     ds = ds.assign_coords(mode=np.arange(1, ds.sizes["mode"] + 1))
     for key in ("complete_below", "complete_below_hz"):
