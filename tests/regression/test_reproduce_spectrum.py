@@ -52,8 +52,10 @@ def test_table_is_every_mode_up_to_omega7(built, wide):
     assert _keys(table, slice(None)) == _keys(wide, keep)
     np.testing.assert_allclose(table.omega, wide.omega[keep], rtol=SAME_MATRICES)
     np.testing.assert_allclose(table.surface_shares, wide.surface_shares[keep], atol=1e-8)
-    # the last row is the paper's seventh mode; the n = 0 r–z rows are the §4 list
-    assert (table.harmonic[-1], table.family[-1], table.index[-1]) == (0, "rz", 7)
+    # the last row is the paper's seventh mode, the fourth out-of-plane n = 0 one (the
+    # paper's odd modes are out of plane); the n = 0 r–z rows are the §4 list
+    last = (table.harmonic[-1], table.family[-1], table.kind[-1], table.index[-1])
+    assert last == (0, "rz", "out-of-plane", 4)
     rz = table.omega[(table.harmonic == 0) & (table.family == "rz")]
     eq = dm.solve_equilibrium(dm.Membrane(3.0), 0.1, 0.1)
     np.testing.assert_allclose(rz, dm.natural_modes(eq, count=7).omega, rtol=SAME_MATRICES)

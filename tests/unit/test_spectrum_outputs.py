@@ -36,7 +36,7 @@ def test_ladder_draws_every_mode_and_the_complete_level(spectrum):
 
 
 def test_mode_surface_returns_3d_axes(spectrum):
-    for mode in [(1, 1), (2, 2), (0, 1), (0, 1, "torsion")]:
+    for mode in [(1, 1), (2, 1), (2, 1, "in"), (0, 1), (0, 1, "torsion")]:
         ax = spectrum.plot(mode=mode)
         assert ax.name == "3d" and f"n = {mode[0]}, k = {mode[1]}" in ax.get_title()
         plt.close("all")
@@ -123,14 +123,14 @@ def test_vtu_round_trip(spectrum, tmp_path):
 
     # n = 0 (r–z) mode 1: axisymmetric — the same (u_r, u_θ, u_z) at every angle of a ring
     i0 = spectrum.select(0, 1)
-    u, _ = _cylindrical(pts, m.point_data["mode_n0_k1"][rings])
+    u, _ = _cylindrical(pts, m.point_data["mode_n0_k1_out"][rings])
     want = spectrum.shapes[i0][:, r_node].T
     # tolerance: points are written as float64 and rotated back by θ from atan2 (1e-12)
     assert np.allclose(u, want, rtol=0, atol=1e-12)
 
-    # n = 2, k = 1: u_r and u_z ∝ cos 2θ, u_θ ∝ sin 2θ at every ring
-    i2 = spectrum.select(2, 1)
-    u, theta = _cylindrical(pts, m.point_data["mode_n2_k1"][rings])
+    # n = 2, in-plane k = 1: u_r and u_z ∝ cos 2θ, u_θ ∝ sin 2θ at every ring
+    i2 = spectrum.select(2, 1, "in")
+    u, theta = _cylindrical(pts, m.point_data["mode_n2_k1_in"][rings])
     shape = spectrum.shapes[i2][:, r_node]
     expect = np.stack(
         [shape[0] * np.cos(2 * theta), shape[1] * np.sin(2 * theta), shape[2] * np.cos(2 * theta)],
@@ -139,7 +139,7 @@ def test_vtu_round_trip(spectrum, tmp_path):
     assert np.allclose(u, expect, rtol=0, atol=1e-12)
     assert np.abs(shape[0]).max() > 0.1  # a real test: the mode moves in r
     # the apex point is single valued: δx = 0 there for n = 2
-    assert np.abs(m.point_data["mode_n2_k1"][0]).max() < 1e-12
+    assert np.abs(m.point_data["mode_n2_k1_in"][0]).max() < 1e-12
     assert m.points[ring].shape == (samples, 3)
     assert np.allclose(m.point_data["stretch1"][rings], np.repeat(eq.stretch1[1:], samples))
 

@@ -196,3 +196,45 @@ def test_second_variation_against_finite_differences_of_the_3d_energy(n, which, 
         h = 5e-5 / np.sqrt(np.mean(q**2))
         fd = (4 * second_difference(h / 2) - second_difference(h)) / 3
         assert fd == pytest.approx(factor * exact, rel=1e-6), (n, fam)
+
+
+# -- what the list claims: k per (n, kind), completeness -------------------------------
+
+
+def test_k_counts_within_n_and_kind_so_flat_drum_modes_are_bessel_zeros():
+    lam, phi = 3.0, 0.1
+    s = mode_spectrum(dm.solve_equilibrium(dm.Membrane(lam), 0.0, phi), harmonics="0:3")
+    ct = np.sqrt(1 - lam**-6 - phi**2 * lam**2)
+    for n in range(4):
+        for k in (1, 2):
+            # the out-of-plane (n, k) is the drum mode c_t j_{n,k} (exact to ~1e-12)
+            assert s.omega[s.select(n, k)] == pytest.approx(ct * jn_zeros(n, k)[-1], rel=1e-10)
+    assert s.omega[s.select(0, 1, "torsional")] == pytest.approx(jn_zeros(1, 1)[0], rel=1e-10)
+    assert s.kind[s.select(1, 1, "in")] != "out-of-plane"
+    with pytest.raises(dm.InputError, match="not in the spectrum"):
+        s.select(9, 1)
+
+
+@pytest.mark.parametrize("harmonics", [3, [1, 3], "2:4"])
+def test_complete_below_counts_the_harmonics_left_out(harmonics):
+    eq = dm.solve_equilibrium(dm.Membrane(3.0), 0.1, 0.1)
+    part = mode_spectrum(eq, harmonics=harmonics, count=4)
+    whole = mode_spectrum(eq, harmonics="0:12", count=20)
+    assert whole.complete_below > part.complete_below
+    # every mode below the claimed level is in the partial list (same matrices: 1e-12;
+    # the mode at the level itself may be the one left out, so strictly below it)
+    below = whole.omega < part.complete_below * (1 - 1e-9)
+    for w in whole.omega[below]:
+        assert np.min(np.abs(part.omega - w)) <= 1e-10 * w
+
+
+def test_a_state_that_lost_tension_claims_no_completeness():
+    m = dm.Membrane(1.1, material=dm.gent(97.2))
+    eq = dm.solve_equilibrium(m, 0.05, 0.62)  # the rim is in hoop compression here
+    assert eq.tension_lost.any()
+    s = mode_spectrum(eq, count=3)
+    assert s.complete_below == 0.0 and "lost tension" in s.note
+    assert s.to_dict()["note"] == s.note
+    # and rightly so: a harmonic far beyond 8 is unstable (wrinkling), ω² < 0
+    far = mode_spectrum(eq, harmonics=100, count=1)
+    assert far.omega_squared[0] < 0 < s.omega_squared.min()

@@ -58,9 +58,11 @@ class CriticalState(SummaryHTML):
     fold : the controlled load at the fold, for reference (equal to `value` when the
         fold comes first; None where the path has no fold, and at a loss of tension).
     harmonics : the harmonic numbers checked.
-    tension_lost : the controlled load at the first path step with a compressive
-        principal stress, when that comes before the critical state (None otherwise):
-        there the wrinkling harmonics (n → ∞, no bending stiffness) go unstable.
+    tension_lost : where the path has lost tension before the critical state (None
+        otherwise): the controlled load at the first continuation step with a compressive
+        principal stress — an upper bound of the onset, which lies between it and the
+        step before — or, for the flat membrane, the loss of tension itself.  Beyond the
+        onset the wrinkling harmonics (n → ∞, no bending stiffness) go unstable.
     note : a sentence on what came first (empty for a plain fold).
     """
 
@@ -198,6 +200,13 @@ def _pressure_start(m: Membrane, phi: float, harmonics) -> tuple:
     return start
 
 
+def _compressed(m: Membrane, x, P: float, phi: float) -> bool:
+    """Whether a principal stress is compressive somewhere at the state x (tension lost)."""
+    l1, l2 = m.nodal_stretches(x)
+    st = m.material.evaluate(l1, l2, phi)
+    return bool(np.any(st.s1 < 0) or np.any(st.s2 < 0))
+
+
 def _critical(m, control, fixed, inst: Instability, ns, t0) -> CriticalState:
     """The `CriticalState` of the first instability `inst` of the `control` path."""
     stats = {"fold_iterations": inst.fold.iterations if inst.fold is not None else 0}
@@ -225,6 +234,18 @@ def _critical(m, control, fixed, inst: Instability, ns, t0) -> CriticalState:
             f"the membrane has lost tension by {control}={lost:.6g} (the first path step with "
             f"a compressive principal stress), before this state: harmonics above "
             f"n = {max(ns)} (wrinkling) may go unstable first there"
+        )
+    elif _compressed(m, x, *loads_at(mu)):
+        more["tension_lost"] = float(mu)
+        note = (note + "; " if note else "") + (
+            "the membrane has lost tension at this state (a compressive principal stress, "
+            f"onset between the last path steps): harmonics above n = {max(ns)} (wrinkling) "
+            "may go unstable before it"
+        )
+    if inst.bifurcation is not None and inst.bifurcation.harmonic == max(ns) > 0:
+        note += (
+            f"; n = {max(ns)} is the highest harmonic checked: higher ones may go unstable "
+            "earlier (check more with harmonics=)"
         )
     stats["elapsed_s"] = time.perf_counter() - t0
     return _state(m, control, x, *loads_at(mu), stats, harmonics=ns, note=note, **more)
@@ -268,6 +289,7 @@ def critical_voltage(
             harmonic=None,
             family=None,
             harmonics=ns,
+            tension_lost=phi,
             note="the flat membrane loses tension: the out-of-plane stiffness of every "
             "harmonic n vanishes here at once",
         )

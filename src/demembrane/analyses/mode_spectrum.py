@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, NumericalError
-from ..membrane.harmonics import FULL, RZ, TORSION, families, harmonic_system, layout
+from ..membrane.harmonics import RZ, TORSION, families, harmonic_system, layout
 from ..solvers.eigen import lowest_eigenpairs_compiled, signed_sqrt
 from .checks import integer_in
 from .equilibrium import Equilibrium
@@ -35,6 +35,22 @@ MIXED = "mixed"
 #: An in-plane mode is called radial or torsional when that tangent's share of the
 #: kinetic energy exceeds this, mixed otherwise (the issue's "about 0.8").
 PURE_SHARE = 0.8
+IN_PLANE = "in-plane"
+#: The names `ModeSpectrum.select` accepts for each (n, kind) family.
+GROUP_ALIASES = {
+    OUT_OF_PLANE: OUT_OF_PLANE,
+    "out": OUT_OF_PLANE,
+    IN_PLANE: IN_PLANE,
+    "in": IN_PLANE,
+    TORSIONAL: TORSIONAL,
+    "torsion": TORSIONAL,
+}
+#: Why a spectrum of a state that has lost tension is not complete anywhere.
+TENSION_NOTE = (
+    "the state has lost tension (a compressive principal stress): the harmonics with many "
+    "nodal diameters (wrinkling) are then the softest, and may be unstable, so no finite "
+    "list of harmonics is complete"
+)
 #: Default number of modes per harmonic family.
 DEFAULT_COUNT = 10
 #: Names of the kinetic-energy shares, surface frame and cylindrical frame.
@@ -66,7 +82,9 @@ class ModeSpectrum:
     harmonic : n, the number of nodal diameters.
     family : "rz" (n = 0, the paper's r–z modes), "torsion" (n = 0, u_θ alone) or "full"
         (n ≥ 1).
-    index : k = 1, 2, … within the mode's (n, family), by ω.
+    index : k = 1, 2, … within the mode's (n, kind) family (`group`: out-of-plane,
+        in-plane, or the n = 0 torsional family), by ω; for a flat membrane the
+        out-of-plane (n, k) is the drum mode ω = c_t j_{n,k}.
     omega : ω, units √(μ/ρ)/A; negative (−√|ω²|) for ω² < 0 (unstable).
     omega_squared : ω².
     kind : "out-of-plane", "radial", "torsional" or "mixed" (`classify`).
@@ -77,8 +95,13 @@ class ModeSpectrum:
     shapes : (modes × 3 × nodes) nodal amplitudes u_r, u_θ, u_z (units A, of the
         displacement (u_r cos nΘ, u_θ sin nΘ, u_z cos nΘ)), normalised so that
         ∫₀¹ (u_r² + u_θ² + u_z²) dR = 1, the largest nodal value positive.
-    complete_below : every mode with ω below this is in the list (the smaller of the
-        highest ω computed in any family and the lowest ω of harmonic max(n) + 1).
+    complete_below : every mode with ω below this is in the list: the smaller of the
+        highest ω computed in any family, the lowest ω of each harmonic left out below
+        max(n), and the lowest ω of harmonic max(n) + 1 (beyond it the lowest ω grows
+        with n in a membrane in tension).  0 where the state has lost tension: then the
+        harmonics with many nodal diameters are the softest and no finite list is
+        complete (`note` says so).
+    note : empty, or why the list may be incomplete.
     stats : elapsed_s, unknowns per harmonic, fallbacks.
     """
 
@@ -96,20 +119,32 @@ class ModeSpectrum:
     cylindrical_shares: np.ndarray = field(repr=False)
     shapes: np.ndarray = field(repr=False)
     complete_below: float = np.inf
+    note: str = ""
     stats: dict = field(default_factory=dict, repr=False)
 
     def __len__(self) -> int:
         return len(self.omega)
 
-    def select(self, n: int, k: int, family: str | None = None) -> int:
-        """The position of mode (n, k) in the list; `family` "torsion" picks the n = 0
-        torsional family (default: "rz" at n = 0, "full" otherwise)."""
-        fam = family or (RZ if n == 0 else FULL)
-        hit = np.flatnonzero((self.harmonic == n) & (self.index == k) & (self.family == fam))
+    @property
+    def group(self) -> np.ndarray:
+        """The (n, kind) family each mode is counted in: "out-of-plane", "in-plane"
+        (radial or mixed) or "torsional" (the n = 0 torsional family)."""
+        return _groups(self.kind, self.family)
+
+    def select(self, n: int, k: int, kind: str | None = None) -> int:
+        """The position in the list of mode k of harmonic n and `kind` ("out-of-plane",
+        the default; "in-plane"; or "torsional", the n = 0 torsional family)."""
+        group = GROUP_ALIASES.get(str(kind or OUT_OF_PLANE).lower())
+        if group is None:
+            raise InputError(
+                f"mode kind must be one of out-of-plane, in-plane, torsional, got {kind!r}",
+                parameter="mode",
+            )
+        hit = np.flatnonzero((self.harmonic == n) & (self.index == k) & (self.group == group))
         if hit.size == 0:
             raise InputError(
-                f"mode (n={n}, k={k}{', ' + fam if n == 0 else ''}) is not in the spectrum "
-                f"(harmonics {_span(self.harmonics)}, {self.count} modes each)",
+                f"mode (n={n}, k={k}, {group}) is not in the spectrum (harmonics "
+                f"{_span(self.harmonics)}, {self.count} modes per family)",
                 parameter="mode",
             )
         return int(hit[0])
@@ -123,7 +158,7 @@ class ModeSpectrum:
         ds = xr.Dataset(
             {
                 "harmonic": ("mode", self.harmonic, {"units": "1", "long_name": "n"}),
-                "index": ("mode", self.index, {"units": "1", "long_name": "k in (n, family)"}),
+                "index": ("mode", self.index, {"units": "1", "long_name": "k in (n, kind)"}),
                 "family": ("mode", self.family.astype(str)),
                 "kind": ("mode", self.kind.astype(str)),
                 "multiplicity": ("mode", self.multiplicity, {"units": "1"}),
@@ -154,6 +189,7 @@ class ModeSpectrum:
         ds.attrs["harmonics"] = list(self.harmonics)
         ds.attrs["count_per_family"] = self.count
         ds.attrs["complete_below"] = float(self.complete_below)
+        ds.attrs["note"] = self.note
         return ds
 
     def to_dict(self) -> dict:
@@ -176,15 +212,18 @@ class ModeSpectrum:
             "harmonics": list(self.harmonics),
             "count_per_family": self.count,
             "complete_below": float(self.complete_below),
+            "note": self.note,
         }
 
     def plot(self, mode=None, ax=None):
-        """The frequency ladder by n, or with `mode` = (n, k) the 3D surface of that mode."""
+        """The frequency ladder by n, or the 3D surface of one mode: `mode` = (n, k) or
+        (n, k, kind) (see `select`), or a position in the list."""
         from ..plotting.spectrum import plot_ladder, plot_mode_surface
 
         if mode is None:
             return plot_ladder(self, ax=ax)
-        return plot_mode_surface(self, self.select(*mode), ax=ax)
+        i = mode if isinstance(mode, (int, np.integer)) else self.select(*mode)
+        return plot_mode_surface(self, i, ax=ax)
 
     def animate(self, path, mode, frames: int = 24, fps: float = 12, amplitude=None):
         """Write an animation (.gif, or .mp4 with ffmpeg) of `mode` = (n, k), or (0, k,
@@ -257,11 +296,16 @@ def mode_spectrum(eq: Equilibrium, *, harmonics=None, count: int = DEFAULT_COUNT
             tops.append(w2[-1])
             shapes = lay.nodal(vecs)
             rows += [(n, fam, k + 1, w2[k], shapes[k]) for k in range(len(w2))]
-    nxt = ns[-1] + 1
-    lay = layout(m, nxt, FULL)
-    tops.append(_family(m, g, eq, lay, 1)[0][0])
+    # the lowest mode of every harmonic left out, below max(n) and just above it
+    for n in sorted(set(range(ns[-1] + 2)) - set(ns)):
+        for fam in families(n):
+            tops.append(_family(m, g, eq, layout(m, n, fam), 1)[0][0])
+    note = ""
+    if np.any(eq.tension_lost):
+        note = TENSION_NOTE
+        tops.append(0.0)
     elapsed = time.perf_counter() - t0
-    return _assemble(eq, ns, count, rows, min(tops), g, elapsed)
+    return _assemble(eq, ns, count, rows, min(tops), g, elapsed, note)
 
 
 def _family(m, g, eq, lay, count):
@@ -275,7 +319,14 @@ def _family(m, g, eq, lay, count):
         ) from None
 
 
-def _assemble(eq, ns, count, rows, top_w2, g, elapsed) -> ModeSpectrum:
+def _groups(kind, family) -> np.ndarray:
+    """The (n, kind) family of each mode: out-of-plane, in-plane or torsional."""
+    return np.where(
+        family == TORSION, TORSIONAL, np.where(kind == OUT_OF_PLANE, OUT_OF_PLANE, IN_PLANE)
+    )
+
+
+def _assemble(eq, ns, count, rows, top_w2, g, elapsed, note) -> ModeSpectrum:
     rows.sort(key=lambda r: (r[3], r[0], r[1] != RZ, r[2]))
     m = eq.membrane
     shapes = _normalised(m, np.array([r[4] for r in rows]))
@@ -292,7 +343,7 @@ def _assemble(eq, ns, count, rows, top_w2, g, elapsed) -> ModeSpectrum:
         count=int(count),
         harmonic=harmonic,
         family=family,
-        index=np.array([r[2] for r in rows], int),
+        index=_index(harmonic, _groups(kind.astype(str), family)),
         omega=signed_sqrt(w2),
         omega_squared=w2,
         kind=kind.astype(str),
@@ -301,8 +352,19 @@ def _assemble(eq, ns, count, rows, top_w2, g, elapsed) -> ModeSpectrum:
         cylindrical_shares=cyl,
         shapes=shapes,
         complete_below=float(signed_sqrt(top_w2)),
+        note=note,
         stats={"elapsed_s": elapsed, "harmonics": len(ns), "unknowns": 3 * m.mesh.n_nodes},
     )
+
+
+def _index(harmonic, group) -> np.ndarray:
+    """k = 1, 2, … within each (n, group), in the list's (ω) order."""
+    index = np.zeros(len(harmonic), int)
+    seen: dict = {}
+    for i, key in enumerate(zip(harmonic.tolist(), group.tolist())):
+        seen[key] = seen.get(key, 0) + 1
+        index[i] = seen[key]
+    return index
 
 
 def _normalised(m, u):

@@ -29,7 +29,7 @@ CASE_KEYS = ("prestretch", "pressure", "voltage", "material", "electrode_mass")
 _STATE_KEYS = ("pressure", "voltage", "apex_height", "volume")
 
 
-def _header(eq, case=None) -> str:
+def _header(eq, case=None, spectrum=None) -> str:
     if case is not None:
         s = case.scales
         return (
@@ -39,25 +39,33 @@ def _header(eq, case=None) -> str:
             f"{eq.membrane.material!r}\n"
             f"apex height {fmt(present.quantity('apex_height', eq.apex_height, s, 'mm'))} mm, "
             f"volume {fmt(present.quantity('volume', eq.volume, s, 'ml'))} ml, apex stretch "
-            f"{eq.apex_stretch:.6g}, {_stability(eq)}"
+            f"{eq.apex_stretch:.6g}, {_stability(eq, spectrum)}"
         )
     return (
         f"prestretch {eq.prestretch:g}, pressure {fmt(eq.pressure, 'g')}, "
         f"voltage {fmt(eq.voltage, 'g')}, "
         f"{eq.membrane.material!r}\napex height {fmt(eq.apex_height)} A, "
         f"volume {fmt(eq.volume)} A^3, apex stretch {eq.apex_stretch:.6g}, "
-        f"{_stability(eq)}"
+        f"{_stability(eq, spectrum)}"
     )
 
 
-def _stability(eq) -> str:
-    """ "stable (n = 0…8)" or "UNSTABLE against n = 1, 2 (of n = 0…8)": the harmonics checked."""
-    ns = list(eq.harmonics)
+def _stability(eq, spectrum=None) -> str:
+    """The stability over the harmonics checked, e.g. "stable (n = 0…8)" or "UNSTABLE
+    against n = 1, 2 (of n = 0…8)"; with a spectrum, also its harmonics (ω² < 0)."""
+    ns = set(eq.harmonics)
+    bad = set(eq.unstable_harmonics)
+    if spectrum is not None:
+        ns |= set(spectrum.harmonics)
+        bad |= set(spectrum.harmonic[spectrum.omega_squared < 0].tolist())
+    ns = sorted(ns)
     span = f"n = {ns[0]}…{ns[-1]}" if ns == list(range(ns[0], ns[-1] + 1)) else f"n in {ns}"
-    if eq.stable:
-        return f"stable ({span})"
-    bad = ", ".join(map(str, eq.unstable_harmonics))
-    return f"UNSTABLE against n = {bad} (of {span})" if bad else "UNSTABLE"
+    lost = bool(eq.tension_lost.any())
+    caveat = "; tension lost: harmonics beyond these may be unstable" if lost else ""
+    if eq.stable and not bad:
+        return f"stable ({span}{caveat})"
+    listed = ", ".join(map(str, sorted(bad)))
+    return f"UNSTABLE against n = {listed} (of {span}{caveat})" if listed else "UNSTABLE"
 
 
 def _equilibrium(given):
@@ -261,7 +269,7 @@ def _mode_table(record):
 
 
 def _modes_table(eq, sp, case, flags, elapsed, left_out):
-    click.echo(_header(eq, case))
+    click.echo(_header(eq, case, sp))
     for flag in flags:
         click.echo(f"warning: {flag}")
     hz = None if case is None else present.quantity("omega", sp.omega, case.scales, "Hz")
@@ -281,8 +289,11 @@ def _modes_table(eq, sp, case, flags, elapsed, left_out):
             f"{sp.multiplicity[i]:>4}  {fmt(sp.omega[i], '>12.7f')}"
         )
         click.echo(row + (f"  {fmt(hz[i], '>10.4f')}" if hz is not None else ""))
+    if sp.note:
+        click.echo(f"note: {sp.note}")
     click.echo(
-        f"({eq.membrane.n_dof} unknowns, {elapsed * 1e3:.1f} ms; omega in units of "
+        f"({sp.stats.get('unknowns')} nodal values per harmonic, {elapsed * 1e3:.1f} ms; "
+        "omega in units of "
         "sqrt(mu/rho)/A; mult 2: a pair, cos n theta and sin n theta)"
     )
 
@@ -298,10 +309,10 @@ def _scope(sp, case, left_out) -> str:
             f"of every n is complete only below {below} (n ≥ 1 and n = 0 torsional modes "
             "lie between these: --harmonics 0:8 lists them)"
         )
-    return (
-        f"harmonics {span(sp.harmonics)}, {sp.count} modes per family, sorted by omega; "
-        f"complete below {below}: every mode below it is listed"
-    )
+    head = f"harmonics {span(sp.harmonics)}, {sp.count} modes per family, sorted by omega; "
+    if not sp.complete_below > 0:
+        return head + "NOT complete at any omega (see the note below the table)"
+    return head + f"complete below {below}: every mode below it is listed"
 
 
 @main.command()

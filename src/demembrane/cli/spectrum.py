@@ -59,21 +59,23 @@ modes_out_option = checked_out_option(
 
 
 def parse_mode(text, harmonics, count) -> tuple:
-    """--mode "n,k" (or "0,k,torsion") as (n, k, family), checked against the harmonics
-    and the count asked for (one-line `InputError` naming --mode)."""
+    """--mode "n,k" or "n,k,kind" as (n, k, kind), checked against the harmonics and the
+    count asked for (one-line `InputError` naming --mode).  kind: out (out-of-plane, the
+    default), in (in-plane) or torsion (the n = 0 torsional family)."""
+    from ..analyses.mode_spectrum import GROUP_ALIASES, OUT_OF_PLANE, TORSIONAL
+
     parts = [p.strip() for p in str(text).split(",")]
     bad = InputError(
-        f"--mode must be n,k (or 0,k,torsion for the n = 0 torsional family), got {text!r}",
+        "--mode must be n,k or n,k,kind with kind out (out-of-plane, the default), in "
+        f"(in-plane) or torsion (n = 0), got {text!r}",
         parameter="mode",
     )
     if len(parts) not in (2, 3) or not all(p.isdigit() for p in parts[:2]):
         raise bad
     n, k = int(parts[0]), int(parts[1])
-    family = None
-    if len(parts) == 3:
-        if parts[2].lower() != TORSION or n != 0:
-            raise bad
-        family = TORSION
+    family = GROUP_ALIASES.get(parts[2].lower()) if len(parts) == 3 else OUT_OF_PLANE
+    if family is None or (family == TORSIONAL and n != 0):
+        raise bad
     if n not in harmonics:
         raise InputError(
             f"--mode {text}: harmonic n = {n} is not in --harmonics ({span(harmonics)})",
@@ -87,6 +89,8 @@ def parse_mode(text, harmonics, count) -> tuple:
 def span(ns) -> str:
     """Harmonic numbers as the text --harmonics takes ("a:b"), or a list."""
     ns = list(ns)
+    if len(ns) == 1:
+        return str(ns[0])
     return f"{ns[0]}:{ns[-1]}" if ns == list(range(ns[0], ns[-1] + 1)) else str(ns)
 
 
@@ -103,7 +107,7 @@ def check_animation(animate_path, mode_text, harmonics, count):
     if mode_text is None:
         raise click.UsageError("--animate needs --mode n,k (e.g. --mode 1,1)")
     mode = parse_mode(mode_text, harmonics, count)
-    if harmonics == (0,) and mode[2] == TORSION:
+    if harmonics == (0,) and mode[2] == "torsional":
         raise InputError(
             "--mode 0,k,torsion: --harmonics 0 alone lists the paper's r–z modes; give a "
             "range (e.g. --harmonics 0:1) for the torsional ones",

@@ -22,11 +22,12 @@ TORSION_FAMILY = "torsion"
 
 
 def mode_name(spectrum, i: int) -> str:
-    """The name of mode i as point data and in titles: ``mode_n{n}_k{k}``, with
-    ``_torsion`` for the n = 0 torsional family."""
+    """The name of mode i as point data and in titles: ``mode_n{n}_k{k}_{kind}``, with
+    kind ``out`` (out-of-plane), ``in`` (in-plane) or ``torsion`` (the n = 0 torsional
+    family): k counts within each (n, kind)."""
     n, k = int(spectrum.harmonic[i]), int(spectrum.index[i])
-    tail = "_torsion" if spectrum.family[i] == TORSION_FAMILY else ""
-    return f"mode_n{n}_k{k}{tail}"
+    tail = {"out-of-plane": "out", "in-plane": "in", "torsional": "torsion"}[spectrum.group[i]]
+    return f"mode_n{n}_k{k}_{tail}"
 
 
 def cylindrical_field(spectrum, i: int, theta) -> np.ndarray:

@@ -6,7 +6,7 @@ The surface is the equilibrium r(R), z(R) at the nodes R revolved at `theta_samp
 angles θ = 2πj/samples (not repeated at 2π): one point at the apex, quadrilaterals
 between neighbouring rings and a fan of triangles about the apex.  Coordinates in units A.
 
-Point data: for each mode ``mode_n{n}_k{k}`` (``…_torsion`` for the n = 0 torsional family)
+Point data: for each mode ``mode_n{n}_k{k}_{out|in|torsion}`` (k within its (n, kind))
 the vector δx = u_r cos nθ e_r + u_θ sin nθ e_θ + u_z cos nθ e_z in x, y, z, unscaled (the
 shapes' normalisation ∫₀¹ |u|² dR = 1, units A; use ParaView's Warp By Vector with any
 scale); ``R``, ``stretch1`` and ``stretch2`` (λ1, λ2) and ``true_field`` of the

@@ -12,6 +12,7 @@ from __future__ import annotations
 from .. import Membrane, natural_modes, solve_equilibrium
 from ..analyses.mode_spectrum import SURFACE_SHARES
 from ..case_analysis.spectrum import DRIVE_NOTE, complete_spectrum, drive_labels, subset
+from ..membrane.harmonics import RZ
 from ..reports import Heading, Paragraph, Table, new_figure
 from .paper import PAPER_CASE
 from .result import FigureResult
@@ -27,7 +28,7 @@ def section4_spectrum():
     full = complete_spectrum(eq, omega7)
     # cut at the spectrum's own n = 0, k = 7 (equal to natural_modes' ω7 to round-off),
     # so that the paper's seventh mode is the table's last row
-    table = subset(full, full.omega <= full.omega[full.select(0, 7)])
+    table = subset(full, full.omega <= full.omega[full.family == RZ][6])
     return full, table, omega7
 
 
@@ -93,8 +94,9 @@ def spectrum_blocks(sp) -> list:
             else "≤ ω7: **it may miss modes below ω7**. "
         )
         + DRIVE_NOTE
-        + " k counts the modes within each (n, family); kind from the kinetic-energy shares"
-        " along the deformed surface's normal, meridional and circumferential directions."
+        + " k counts the modes within each (n, kind): out-of-plane, in-plane, torsional;"
+        " kind from the kinetic-energy shares along the deformed surface's normal,"
+        " meridional and circumferential directions."
     )
     header = (
         "n",
