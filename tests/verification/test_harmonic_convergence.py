@@ -30,7 +30,8 @@ def harmonic_omegas(elements, order):
     """{n: ω_{n,1…MODES}} of the paper's case on `elements` elements of order `order`."""
     eq = dm.solve_equilibrium(dm.Membrane(3.0, elements=elements, order=order), 0.1, 0.1)
     s = dm.mode_spectrum(eq, harmonics=list(HARMONICS), count=MODES)
-    return {n: np.array([s.omega[s.select(n, k)] for k in range(1, MODES + 1)]) for n in HARMONICS}
+    # the MODES lowest of each harmonic (the list is sorted by ω), every kind
+    return {n: s.omega[s.harmonic == n][:MODES] for n in HARMONICS}
 
 
 @pytest.fixture(scope="module")
