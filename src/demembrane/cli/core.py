@@ -113,15 +113,17 @@ def _state(eq, case) -> dict:
     "--mode",
     "mode_text",
     default=None,
-    metavar="N,K",
-    help="The mode to animate: harmonic n and index k (0,k,torsion: n = 0 torsional).",
+    metavar="N,K[,KIND]",
+    help="The mode to animate: harmonic n and index k within its kind; KIND out "
+    "(out-of-plane, the default), in (in-plane) or torsion (n = 0 torsional).",
 )
 def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text):
     """Natural frequencies of every harmonic n about the equilibrium, sorted by ω.
 
     A mode with n nodal diameters moves as (u_r cos nθ, u_θ sin nθ, u_z cos nθ);
     n ≥ 1 modes come in pairs (multiplicity 2).  Kinds, by the kinetic energy along
-    the surface's normal and tangents: out-of-plane, radial, torsional or mixed.
+    the surface's normal and tangents: out-of-plane, radial, torsional or mixed; k
+    counts the modes of each n within its kind (out-of-plane, in-plane, torsional).
     The list is complete below the ω it states: above it, modes of harmonics
     beyond --harmonics or beyond --count may be missing.  --harmonics 0 alone
     lists the paper's axisymmetric (r–z) modes; the n = 0 torsional modes (u_θ
