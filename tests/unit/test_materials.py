@@ -123,3 +123,21 @@ def test_material_by_name():
 def test_gent_lock_is_inadmissible():
     """Beyond the Gent limit I1 − 3 = Jm the energy is inf, not NaN passed on."""
     assert np.isinf(dm.gent(2.0).energy(3.0, 3.0, 0.0))
+
+
+@pytest.mark.parametrize(
+    "name, parameter",
+    [("gent", "jm"), ("arruda-boyce", "stretch_limit"), ("mooney-rivlin", "alpha")],
+)
+def test_a_model_parameter_has_no_silent_default(name, parameter):
+    # issue 16: one rule for a material name and a case file — a missing Gent lock,
+    # locking stretch or Mooney–Rivlin ratio is an error, never a silent default
+    with pytest.raises(dm.InputError, match=f"needs {parameter}"):
+        dm.material_by_name(name)
+    from click.testing import CliRunner
+
+    from demembrane.cli import main
+
+    res = CliRunner().invoke(main, ["equilibrium", "--material", name])
+    assert res.exit_code == 2 and f"needs {parameter}" in res.output
+    assert len(res.output.strip().splitlines()) == 1

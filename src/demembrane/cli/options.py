@@ -44,8 +44,8 @@ def load_option(name: str, help: str, default=0.0, values=False):
 #: The help of the material and mesh options on the static and the dynamics mesh.
 _MEMBRANE_HELP = {
     "static": (
-        "neo-hookean, gent, arruda-boyce or mooney-rivlin; parameters as name:key=value, "
-        "e.g. gent:jm=97.2.",
+        "neo-hookean, gent, arruda-boyce or mooney-rivlin; parameters (required, no "
+        "defaults) as name:key=value, e.g. gent:jm=97.2.",
         "mₑ: electrode mass per reference area over ρH (≥ 0).",
         "Number of finite elements (default 10).",
         "Polynomial order of the elements, 1–12 (default 6).",

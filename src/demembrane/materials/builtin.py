@@ -125,11 +125,13 @@ def _parameter(material: str, name: str, value) -> float:
     return v
 
 
-#: name -> (constructor, default parameters).  Defaults are illustrative values
-#: of the order reported for acrylic elastomers; pass your own for real work.
+#: name -> (constructor, the parameters it requires, an example value of each).  There are
+#: no defaults: a Gent lock or a locking stretch is a property of the elastomer (Jm ≈ 97 for
+#: VHB, ≈ 10–30 for stiffer silicones), so a missing one is an error, in a material name as
+#: in a case file (the examples only illustrate the syntax in the message).
 BUILTIN = {
     "neo-hookean": (neo_hookean, {}),
-    "gent": (gent, {"jm": 100.0}),
+    "gent": (gent, {"jm": 97.2}),
     "arruda-boyce": (arruda_boyce, {"stretch_limit": 5.99}),
     "mooney-rivlin": (mooney_rivlin, {"alpha": 0.1}),
 }
@@ -138,7 +140,9 @@ BUILTIN = {
 def material_by_name(spec: str) -> Material:
     """A built-in material from ``"name"`` or ``"name:key=value,key=value"``.
 
-    Examples: ``"neo-hookean"``, ``"gent:jm=97.2"``, ``"arruda-boyce:stretch_limit=6"``.
+    Examples: ``"neo-hookean"``, ``"gent:jm=97.2"``, ``"arruda-boyce:stretch_limit=6"``,
+    ``"mooney-rivlin:alpha=0.1"``.  Every parameter of a model must be given (there are no
+    defaults, as in a case file); a missing one is an `InputError`.
     """
     if not isinstance(spec, str):
         raise InputError(
@@ -152,17 +156,24 @@ def material_by_name(spec: str) -> Material:
             f"unknown material {spec!r}; choose one of {', '.join(BUILTIN)} "
             "(parameters as name:key=value)"
         )
-    ctor, defaults = BUILTIN[name]
-    kwargs = dict(defaults)
+    ctor, examples = BUILTIN[name]
+    kwargs = {}
     for item in filter(None, (s.strip() for s in rest.split(","))):
         key, eq, val = item.partition("=")
         key = key.strip()
-        if not eq or key not in defaults:
+        if not eq or key not in examples:
             raise InputError(
-                f"material {name!r} takes parameters {', '.join(defaults) or 'none'}; got {item!r}"
+                f"material {name!r} takes parameters {', '.join(examples) or 'none'}; got {item!r}"
             )
         try:
             kwargs[key] = float(val)
         except ValueError:
             raise InputError(f"material parameter {key} must be a number, got {val!r}") from None
+    missing = [k for k in examples if k not in kwargs]
+    if missing:
+        example = ",".join(f"{k}={v:g}" for k, v in examples.items())
+        raise InputError(
+            f"material {name!r} needs {' and '.join(missing)} (no default: it is a property "
+            f"of the elastomer), e.g. '{name}:{example}'"
+        )
     return ctor(**kwargs)
