@@ -195,3 +195,12 @@ def test_to_setup_of_a_viscoelastic_damped_case():
     assert loads.omega == 2 * np.pi * 29.0 / s.omega and loads.duration == 0.5 / s.time
     assert setup.breakdown_field is None
     assert load_case("vhb4905").to_setup().viscoelastic is None
+
+
+@pytest.mark.parametrize(
+    "setting", ["loads.pressure=1,000 Pa", "thickness=1,5 mm", "prestretch=2,3,4"]
+)
+def test_a_comma_inside_a_quantity_is_refused_not_misread(setting):
+    # issue 16: "1,5 mm" once ran as 15 mm and "prestretch=2,3,4" as 234
+    with pytest.raises(InputError, match="comma is not accepted"):
+        load_case("vhb4905", [setting])

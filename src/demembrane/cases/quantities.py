@@ -48,6 +48,13 @@ def quantity(key: str, value, dim: str, unit: str) -> float:
 
     if isinstance(value, bool):
         raise InputError(f"{key} must be a number or a quantity string, got {value!r}")
+    if isinstance(value, str) and "," in value:
+        # pint would read "1,000 Pa" as 0 Pa and "1,5 mm" as a tuple: refuse, never misread
+        raise InputError(
+            f"{key} = {value!r}: a comma is not accepted inside one value (write 1000 Pa, "
+            "not 1,000 Pa; 1.5 mm, not 1,5 mm; several values go in a command's list flag, "
+            "e.g. --prestretch 2,3,4)"
+        )
     try:
         q = (
             ureg.Quantity(_float_literals(value))
