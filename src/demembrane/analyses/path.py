@@ -167,6 +167,7 @@ def trace_path(
     initial=None,
     rise_past_max: bool = False,
     harmonics=None,
+    progress=None,
 ) -> Path:
     """Trace the equilibrium path in `parameter` from (λ0, P, φ), the other loads fixed.
 
@@ -196,6 +197,9 @@ def trace_path(
         minimum, rises above that maximum again (a complete snap-through).
     harmonics : the harmonic numbers n each point's stability is checked against
         (`harmonic_stability.harmonic_numbers`; default 0 … 8).
+    progress : None, or called as ``progress(stage, done, total)`` as the work goes:
+        stage "continuation" after each step (total `max_steps`, an upper bound), then
+        "points" after each point's frequencies and stability (total: the points).
     """
     m = as_membrane(membrane)
     ns = harmonic_numbers(range(DEFAULT_HARMONICS + 1) if harmonics is None else harmonics)
@@ -208,19 +212,7 @@ def trace_path(
     if initial is None:
         m0, P0, phi0 = setting(m, parameter, rule.start, rule.fixed)
         initial = solve_equilibrium(m0, P0, phi0).x
-    steps = list(
-        continue_path(
-            problem.fun,
-            problem.dfun,
-            m.bandwidth,
-            np.asarray(initial, float),
-            rule.start,
-            ds,
-            ds_max=ds_max or 4 * ds,
-            max_steps=max_steps,
-            stop=rule,
-        )
-    )
+    steps = _continued(problem, m, initial, rule, (ds, ds_max or 4 * ds, max_steps), progress)
     if len(steps) < 2:
         raise NumericalError(f"continuation in {parameter} made no progress from {rule.start:g}")
     end, note = _end(rule, steps, max_steps)
@@ -230,7 +222,31 @@ def trace_path(
     for s in steps:
         mm, P, phi = setting(m, parameter, s.mu, rule.fixed)
         rows.append((mm.prestretch, P, phi) + path_point(mm, s.x, P, phi, count, ns))
+        if progress is not None:
+            progress("points", len(rows), len(steps))
     return Path.from_rows(m, parameter, rows, limits, [s.x for s in steps], note, end, ns)
+
+
+def _continued(problem, m, initial, rule, sizes, progress) -> list:
+    """The steps of `continue_path` from `initial` at `rule.start`, `sizes` = (ds, ds_max,
+    max_steps); each step reported as ``progress("continuation", done, max_steps)``."""
+    ds, ds_max, max_steps = sizes
+    steps = []
+    for s in continue_path(
+        problem.fun,
+        problem.dfun,
+        m.bandwidth,
+        np.asarray(initial, float),
+        rule.start,
+        ds,
+        ds_max=ds_max,
+        max_steps=max_steps,
+        stop=rule,
+    ):
+        steps.append(s)
+        if progress is not None:
+            progress("continuation", len(steps), max_steps)
+    return steps
 
 
 def _end(rule: PathStop, steps, max_steps: int) -> tuple[PathEnd, str]:

@@ -100,6 +100,7 @@ def volume_path(
     count: int = 1,
     stop_on_failure: bool = False,
     harmonics=None,
+    progress=None,
 ) -> Path:
     """Equilibria at the given enclosed volumes v (increasing, units A³), fixed voltage φ.
 
@@ -107,7 +108,8 @@ def volume_path(
     voltage the apex can thin without bound: electromechanical localisation)
     ends the path there, with the reason in `Path.note`, instead of raising.
     `harmonics`: what each point's stability under pressure control is checked against
-    (default 0 … 8, see `path.path_point`).
+    (default 0 … 8, see `path.path_point`).  `progress`: None, or called as
+    ``progress("points", done, total)`` after each point's frequencies and stability.
     """
     m = as_membrane(membrane)
     integer_in("count", count, 1, m.n_dof - 1)
@@ -122,8 +124,9 @@ def volume_path(
             states, pressures = states[:i], pressures[:i]
             end, note = PathEnd.MATERIAL_LIMIT, f"stopped at the material's limit: {exc}"
             break
-    data = [
-        (m.prestretch, P, voltage) + path_point(m, x, P, voltage, count, harmonics)
-        for x, P in zip(states, pressures)
-    ]
+    data = []
+    for x, P in zip(states, pressures):
+        data.append((m.prestretch, P, voltage) + path_point(m, x, P, voltage, count, harmonics))
+        if progress is not None:
+            progress("points", len(data), len(states))
     return Path.from_rows(m, "volume", data, [], states, note, end, harmonics)

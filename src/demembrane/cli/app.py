@@ -5,16 +5,22 @@ Flags take normalised values (docs/model.md): pressure P = pA/(μH), voltage
 physical units (override entries with ``--set key=value``) and JSON output is
 in SI with a ``units`` map.  Bad input gives a one-line error on stderr and
 exit status 2; a numerical failure exit status 1; ``--debug`` shows tracebacks.
+
+Output controls: ``-q/--quiet`` (warnings and errors only, no progress bars: it implies
+each command's own --quiet) and ``-v/--verbose`` (-v the steps, -vv details), through the
+``demembrane`` logger (`configure_logging`).
 """
 
 from __future__ import annotations
 
 import sys
+import time
 
 import click
 
 from ..errors import DemembraneError
 from .messages import restate
+from .outputs import configure_logging, log
 
 
 class _Group(click.Group):
@@ -25,7 +31,10 @@ class _Group(click.Group):
         debug = _global_debug(args)
         try:
             rv = super().main(
-                args=args, prog_name=prog_name or "demembrane", standalone_mode=False, **kwargs
+                args=args,
+                prog_name=prog_name or "demembrane",
+                standalone_mode=False,
+                **({"obj": {"arguments": args}} | kwargs),
             )
         except click.exceptions.NoArgsIsHelpError as exc:
             click.echo(exc.ctx.get_help())
@@ -83,8 +92,22 @@ def fail(message: str, code: int):
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--debug", is_flag=True, help="Show full tracebacks on errors.")
+@click.option(
+    "-v",
+    "--verbose",
+    count=True,
+    help="Say what each step does, on stderr: -v the steps and timings, -vv also the command line.",
+)
+@click.option(
+    "-q",
+    "--quiet",
+    is_flag=True,
+    help="Print only results, warnings and errors: no progress bars (each command's "
+    "--quiet) and no notes such as 'figure written to'.",
+)
 @click.version_option(package_name="demembrane")
-def main(debug):
+@click.pass_context
+def main(ctx, debug, verbose, quiet):
     """Nonlinear mechanics of a dielectric-elastomer membrane on a rigid ring.
 
     Loads are normalised: --pressure is P = pA/(μH) and --voltage is
@@ -92,7 +115,24 @@ def main(debug):
     of the undeformed radius A, frequencies in √(μ/ρ)/A.  Or give a case in
     physical units with --case FILE|PRESET (presets: vhb4905, vhb4910,
     sylgard184, sylgard186) and get SI results.
+
+    -q and -v go before the command: demembrane -q sweep …, demembrane -v path ….
     """
+    if verbose and quiet:
+        raise click.UsageError("give at most one of -q/--quiet and -v/--verbose")
+    configure_logging(verbose, quiet)
+    given = ctx.obj if isinstance(ctx.obj, dict) else {}
+    ctx.obj = given | {"quiet": quiet, "verbose": verbose, "start": time.perf_counter()}
+    log.debug("arguments: %s", " ".join(map(str, given.get("arguments", []))))
+    log.info("running %s", ctx.invoked_subcommand)
+
+
+@main.result_callback()
+@click.pass_context
+def _done(ctx, result, **_):
+    """With -v: the command's wall time, once it has finished without an error."""
+    log.info("%s done in %.2f s", ctx.invoked_subcommand, time.perf_counter() - ctx.obj["start"])
+    return result
 
 
 def warm_up():

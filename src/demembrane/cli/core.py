@@ -11,8 +11,8 @@ from .. import present
 from ..errors import InputError
 from .app import main, warm_up
 from .inputs import inputs
-from .options import json_flag, out_option, static_options
-from .outputs import check_out, echo_json, fmt, write_out
+from .options import json_flag, out_option, plot_option, static_options
+from .outputs import check_out, check_plot, echo_json, fmt, write_figure, write_out
 from .spectrum import check_animation, modes_out_option, shown, span
 
 # The paper's §4 case and its seven frequencies (Zhu, Cai & Suo 2010, §4).
@@ -117,7 +117,10 @@ def _state(eq, case) -> dict:
     help="The mode to animate: harmonic n and index k within its kind; KIND out "
     "(out-of-plane, the default), in (in-plane) or torsion (n = 0 torsional).",
 )
-def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text):
+@plot_option(
+    "Write the frequency ladder, ω of every mode against n (normalised), to .png, .pdf or .svg."
+)
+def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text, plot_path):
     """Natural frequencies of every harmonic n about the equilibrium, sorted by ω.
 
     A mode with n nodal diameters moves as (u_r cos nθ, u_θ sin nθ, u_z cos nθ);
@@ -137,6 +140,7 @@ def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text):
     if count is None:
         count = len(PAPER_S4["omega"]) if ns == (0,) else DEFAULT_COUNT
     mode = check_animation(animate_path, mode_text, ns, count)
+    check_plot(plot_path)
     warm_up()
     _warm_spectrum()
     t0 = time.perf_counter()
@@ -145,7 +149,22 @@ def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text):
     elapsed = time.perf_counter() - t0
     case = inputs.case
     flags = state_flags(eq, case)
-    stats = {
+    out = _modes_record(eq, sp, case, flags, _modes_stats(eq, sp, elapsed))
+    out["torsion_left_out"] = left_out
+    if out_path:
+        _write_modes(out_path, sp, out, case, flags)
+    if mode is not None:
+        sp.animate(animate_path, mode)
+    write_figure(plot_path, sp.plot)
+    if as_json:
+        echo_json(out)
+        return
+    _modes_table(eq, sp, case, flags, elapsed, left_out)
+
+
+def _modes_stats(eq, sp, elapsed) -> dict:
+    """The `stats` of the modes record: time, unknowns, mesh and Newton iterations."""
+    return {
         "elapsed_s": elapsed,
         "unknowns": eq.membrane.n_dof,
         "unknowns_per_harmonic": sp.stats.get("unknowns"),
@@ -153,15 +172,6 @@ def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text):
         "order": eq.membrane.order,
         "newton_iterations": eq.stats.newton_iterations,
     }
-    out = _modes_record(eq, sp, case, flags, stats) | {"torsion_left_out": left_out}
-    if out_path:
-        _write_modes(out_path, sp, out, case, flags)
-    if mode is not None:
-        sp.animate(animate_path, mode)
-    if as_json:
-        echo_json(out)
-        return
-    _modes_table(eq, sp, case, flags, elapsed, left_out)
 
 
 def _warm_spectrum():
@@ -323,7 +333,8 @@ def _scope(sp, case, left_out) -> str:
 @json_flag
 @click.option("--csv", "as_csv", is_flag=True, help="Print the nodal table as CSV.")
 @out_option
-def equilibrium(inputs, as_json, as_csv, out_path):
+@plot_option("Write the shape z(r) (normalised by A) to .png, .pdf or .svg.")
+def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
     """Equilibrium shape and stretches at the nodes (paper §3, Figs 2–3).
 
     Columns: R, r, z, the stretches λ1 and λ2, the true field, and the nominal
@@ -334,10 +345,12 @@ def equilibrium(inputs, as_json, as_csv, out_path):
     if as_json and as_csv:
         raise click.UsageError("give at most one of --json and --csv")
     check_out(out_path)
+    check_plot(plot_path)
     warm_up()
     t0 = time.perf_counter()
     eq = _equilibrium(inputs)
     elapsed = time.perf_counter() - t0
+    write_figure(plot_path, eq.plot)
     case = inputs.case
     ds = eq.to_xarray()
     if case is not None:

@@ -9,8 +9,15 @@ from ..errors import InputError
 from .app import main
 from .inputs import inputs
 from .messages import case_names, option_names
-from .options import dynamics_options, json_flag, out_option, quiet_option, workers_option
-from .outputs import check_out, echo_json, write_out
+from .options import (
+    dynamics_options,
+    json_flag,
+    out_option,
+    plot_option,
+    quiet_option,
+    workers_option,
+)
+from .outputs import check_out, check_plot, echo_json, write_figure, write_out
 from .values import parse_memory, parse_values
 
 DYN_KEYS = ("prestretch", "pressure", "voltage", "ac", "duration", "material", "electrode_mass")
@@ -70,7 +77,10 @@ def _dissipation(given, names, settle):
 )
 @json_flag
 @out_option
-def respond(inputs, cfl, steps_per_period, memory_limit, settle, as_json, out_path):
+@plot_option(
+    "Write the apex height against time and its spectrum (normalised) to .png, .pdf or .svg."
+)
+def respond(inputs, cfl, steps_per_period, memory_limit, settle, as_json, out_path, plot_path):
     """Forced response to Φ = Φdc + Φac sin Ωt at static pressure (§6, Figs 11, 13).
 
     Amplitude is max − min of the apex height over the run, as in the paper;
@@ -82,6 +92,7 @@ def respond(inputs, cfl, steps_per_period, memory_limit, settle, as_json, out_pa
 
     _check_cfl(cfl)
     check_out(out_path)
+    check_plot(plot_path)
     stepping = {"cfl": cfl, "memory_limit": parse_memory(memory_limit)}
     stepping["steps_per_period"] = _steps_per_period(steps_per_period)
     omega = inputs.value("omega")
@@ -115,6 +126,7 @@ def respond(inputs, cfl, steps_per_period, memory_limit, settle, as_json, out_pa
                 if isinstance(v, (int, float, str)) and not isinstance(v, bool) and k not in ds:
                     ds[k] = ("t", [v] * n)
         write_out(out_path, ds, d)
+    write_figure(plot_path, r.plot)
     if as_json:
         echo_json(d)
         return
@@ -228,6 +240,10 @@ def _sweep_omegas(given, omega, frequency_range, names):
 )
 @json_flag
 @out_option
+@plot_option(
+    "Write the displacement and stretch amplitudes against Ω, the natural frequencies "
+    "marked (normalised), to .png, .pdf or .svg."
+)
 @quiet_option
 @click.option(
     "--resume", is_flag=True, help="Continue an interrupted sweep from the journal beside --out."
@@ -246,6 +262,7 @@ def sweep(inputs, cfl, steps_per_period, memory_limit, settle, omega_text, frequ
     out_path, workers = run["out_path"], run["workers"]
     _check_cfl(cfl)
     check_out(out_path)
+    check_plot(run["plot_path"])
     stepping = {"cfl": cfl, "memory_limit": parse_memory(memory_limit)}
     stepping["steps_per_period"] = _steps_per_period(steps_per_period)
     if workers is not None and workers < 1:
@@ -276,6 +293,7 @@ def sweep(inputs, cfl, steps_per_period, memory_limit, settle, omega_text, frequ
             **stepping,
             **_dissipation_keywords(damping, viscoelastic, settle),
         )
+    write_figure(run["plot_path"], s.plot)
     _report_sweep(s, case, run["as_json"], out_path)
 
 

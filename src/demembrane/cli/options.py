@@ -193,8 +193,27 @@ def workers_option(f):
     )(f)
 
 
+def group_quiet(ctx: click.Context | None = None) -> bool:
+    """Whether `demembrane -q` was given (the group's `obj`), from `ctx` or the current
+    context."""
+    ctx = ctx or click.get_current_context(silent=True)
+    obj = ctx.find_root().obj if ctx is not None else None
+    return bool(isinstance(obj, dict) and obj.get("quiet"))
+
+
+def _quiet(ctx, param, value):
+    """--quiet, or the group's -q (`demembrane -q COMMAND` implies it)."""
+    return bool(value) or group_quiet(ctx)
+
+
 def quiet_option(f):
-    return click.option("--quiet", is_flag=True, help="No progress bar.")(f)
+    """--quiet: no progress bar; also set by `demembrane -q` before the command."""
+    return click.option(
+        "--quiet",
+        is_flag=True,
+        callback=_quiet,
+        help="No progress bar (also set by demembrane -q COMMAND).",
+    )(f)
 
 
 def json_flag(f):

@@ -3,10 +3,46 @@
 from __future__ import annotations
 
 import json
+import logging
 
 import click
 
 from ..errors import InputError
+
+#: The level of the messages a run prints by default and hides with -q: what it wrote
+#: (e.g. "figure written to FILE"); between INFO (-v) and WARNING.
+NOTICE = 25
+logging.addLevelName(NOTICE, "NOTICE")
+#: The logger of the command line (and of anything that logs under "demembrane").
+log = logging.getLogger("demembrane")
+
+
+class _EchoHandler(logging.Handler):
+    """Log records on the current stderr (click's, so that a test runner captures them):
+    a notice as its bare message, anything else as "LEVEL: message"."""
+
+    def emit(self, record):
+        message = record.getMessage()
+        if record.levelno != NOTICE:
+            message = f"{record.levelname.lower()}: {message}"
+        click.echo(message, err=True)
+
+
+_HANDLER = _EchoHandler()
+
+
+def configure_logging(verbose: int = 0, quiet: bool = False) -> int:
+    """Set the `demembrane` logger's level from -v (INFO), -vv (DEBUG) and -q (WARNING);
+    by default NOTICE.  Returns the level."""
+    if quiet:
+        level = logging.WARNING
+    else:
+        level = {0: NOTICE, 1: logging.INFO}.get(verbose, logging.DEBUG)
+    log.setLevel(level)
+    log.propagate = False
+    if _HANDLER not in log.handlers:
+        log.addHandler(_HANDLER)
+    return level
 
 
 def echo_json(obj):
@@ -84,3 +120,25 @@ def save_figure(path: str, draw, dpi: int = 130):
     fig = draw().figure
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
+
+
+def write_figure(path, draw, dpi: int = 130):
+    """--plot: write the figure of `draw()` (an Axes, or an array of Axes of one figure) to
+    `path` (checked before the work by `check_plot`), and note it on stderr ("figure
+    written to PATH"; hidden by demembrane -q)."""
+    if not path:
+        return
+
+    def first():
+        axes = draw()
+        if hasattr(axes, "figure"):
+            return axes
+        import numpy as np
+
+        return np.ravel(axes)[0]
+
+    try:
+        save_figure(path, first, dpi=dpi)
+    except OSError as exc:
+        raise InputError(f"--plot {path}: cannot write ({exc.strerror or exc})") from None
+    log.log(NOTICE, "figure written to %s", path)

@@ -14,9 +14,11 @@ from .options import (
     load_option,
     membrane_options,
     out_option,
+    plot_option,
     prestretch_option,
+    quiet_option,
 )
-from .outputs import echo_json, fmt, write_out
+from .outputs import check_plot, echo_json, fmt, write_figure, write_out
 from .stability import STATE_KEYS, checked_harmonics, state_flags, units
 from .values import parse_values
 
@@ -53,9 +55,12 @@ from .values import parse_values
 @membrane_options("static")
 @json_flag
 @out_option
-def path(
-    inputs, parameter, volume, steps, step_size, stretch_limit, count, harmonics, as_json, out_path
-):
+@plot_option(
+    "Write the pressure and ω1 against the volume (normalised; dotted: unstable) to "
+    ".png, .pdf or .svg."
+)
+@quiet_option
+def path(inputs, parameter, volume, steps, step_size, stretch_limit, count, harmonics, **shown):
     """Equilibrium path by pseudo-arclength continuation, through limit points (Fig. 4).
 
     Each point has the loads, volume, apex height and stretch, the lowest
@@ -77,17 +82,21 @@ def path(
     nearest path point and marked in the column `limit_point` ("maximum" or
     "minimum"; empty on ordinary points).
     """
+    out_path, plot_path = shown["out_path"], shown["plot_path"]
     _check_applies(parameter, volume)
     _check_path_options(steps, step_size, stretch_limit)
+    check_plot(plot_path)
     ns = checked_harmonics(harmonics)
     mem = inputs.membrane().build()
     volumes = parse_values("volume", volume) if parameter == "volume" else None
     warm_up()
-    p = _trace(inputs, mem, parameter, volumes, (steps, step_size, stretch_limit, count, ns))
+    options = (steps, step_size, stretch_limit, count, ns)
+    p = _trace(inputs, mem, parameter, volumes, options, shown["quiet"])
     out = _path_record(p, mem, inputs, parameter, steps)
     if out_path:
         write_out(out_path, _path_dataset(out, out_path), out)
-    if as_json:
+    write_figure(plot_path, lambda: _draw_path(p))
+    if shown["as_json"]:
         echo_json(out)
         return
     _path_table(p, out)
@@ -110,16 +119,36 @@ def _check_applies(parameter, volume):
         raise click.UsageError(f"{flags} does not apply to --parameter {parameter}")
 
 
-def _trace(given, mem, parameter, volumes, options):
+def _trace(given, mem, parameter, volumes, options, quiet=False):
     """The path of `parameter` from the command's loads (with a case a traced load from 0);
-    `options` are (steps, step size, stretch limit, count, harmonics)."""
+    `options` are (steps, step size, stretch limit, count, harmonics).  A bar per stage on
+    stderr (`reports.progress.StagedProgress`) unless `quiet`."""
+    from ..reports.progress import StagedProgress
+
+    bars = StagedProgress("path", show=not quiet)
+    try:
+        return _traced(given, mem, parameter, volumes, options, bars)
+    finally:
+        bars.close()
+
+
+def _traced(given, mem, parameter, volumes, options, progress):
+    """`_trace`, its stages reported to `progress`."""
     from ..analyses.path import trace_path
     from ..analyses.volume import volume_path
 
     steps, step_size, stretch_limit, count, ns = options
     pressure, voltage = given.value("pressure"), given.value("voltage")
     if parameter == "volume":
-        return volume_path(mem, volumes, voltage, count=count, stop_on_failure=True, harmonics=ns)
+        return volume_path(
+            mem,
+            volumes,
+            voltage,
+            count=count,
+            stop_on_failure=True,
+            harmonics=ns,
+            progress=progress,
+        )
     if given.case:  # the traced load starts from 0 (the membrane is at the prestretch)
         pressure = 0.0 if parameter == "pressure" else pressure
         voltage = 0.0 if parameter == "voltage" else voltage
@@ -134,6 +163,7 @@ def _trace(given, mem, parameter, volumes, options):
         apex_limit=PATH_APEX_LIMIT,
         stretch_limit=stretch_limit,
         harmonics=ns,
+        progress=progress,
     )
 
 
@@ -209,6 +239,39 @@ def _path_table(p, out):
     if out["note"]:
         click.echo(f"note: {out['note']}")
     click.echo(f"stable: against every harmonic n in {out['harmonics']} (pressure control)")
+
+
+#: The y-axis label of a --plot figure by the traced parameter (the one drawn against v).
+_TRACED_LABEL = {
+    "voltage": r"$\Phi/(H\sqrt{\mu/\varepsilon})$ (solid)",
+    "prestretch": r"$\lambda_0$ (solid)",
+}
+
+
+def _draw_path(p):
+    """--plot: `Path.plot` (pressure and ω1 against the volume, Fig. 4) for a pressure or
+    volume path; for a voltage or prestretch path the same figure with the traced
+    parameter in place of the (fixed) pressure, the fixed loads in the legend."""
+    if p.parameter not in _TRACED_LABEL:
+        return p.plot()
+    from types import SimpleNamespace
+
+    from ..plotting import plot_path
+
+    traced = SimpleNamespace(
+        volume=p.volume,
+        pressure=getattr(p, p.parameter),
+        voltage=p.voltage,
+        stable=p.stable,
+        omega=p.omega,
+    )
+    ax = plot_path([traced])
+    ax.set_ylabel(_TRACED_LABEL[p.parameter])
+    fixed = rf"$pA/\mu H$ = {p.pressure[0]:.3g}"
+    if p.parameter == "prestretch":
+        fixed += rf", $\phi$ = {p.voltage[0]:.3g}"
+    ax.legend([ax.lines[0]], [fixed], fontsize="small", loc="lower center")
+    return ax
 
 
 def _stable_words(p, i) -> str:

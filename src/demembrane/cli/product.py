@@ -7,6 +7,7 @@ import click
 
 from .app import main
 from .messages import mark
+from .options import quiet_option
 from .outputs import check_out_dir
 
 
@@ -32,7 +33,7 @@ def _check_outputs(out_dir, what):
     is_flag=True,
     help="Coarser sweeps and shorter runs, the same figures (about 3 min on 2 busy cores).",
 )
-@click.option("--quiet", is_flag=True, help="No progress bar.")
+@quiet_option
 def reproduce(out_dir, quick, quiet):
     """Run every analysis of the paper and write its figures and a report.
 
@@ -80,7 +81,7 @@ def reproduce(out_dir, quick, quiet):
     "mode of every harmonic n (nodal diameters) and the torsional ones up to the highest.",
 )
 @click.option("--quick", is_flag=True, help="A coarser frequency response.")
-@click.option("--quiet", is_flag=True, help="No progress bar.")
+@quiet_option
 def analyze(case_spec, sets, out_dir, count, quick, quiet):
     """A full report on your own membrane: CASE is a case file (TOML) or a preset.
 
