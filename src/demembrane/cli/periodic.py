@@ -12,7 +12,7 @@ from .app import main
 from .inputs import inputs
 from .messages import FLAG_NAMES, case_names, option_names, restate_note
 from .options import json_flag, memory_option, orbit_options, out_option
-from .outputs import check_out, check_plot, echo_json, save_figure, write_out
+from .outputs import check_out, check_plot, echo_json, write_figure, write_out
 from .values import parse_memory, parse_range
 
 KEYS = ("prestretch", "pressure", "voltage", "ac", "material", "electrode_mass")
@@ -35,9 +35,7 @@ def write_outputs(out_path, plot_path, dataset, record, draw):
     """Write --out (dataset and record) and --plot (the figure of `draw()`, an Axes)."""
     if out_path:
         write_out(out_path, dataset, record)
-    if plot_path:
-        save_figure(plot_path, draw)
-        click.echo(f"figure written to {plot_path}", err=True)
+    write_figure(plot_path, draw)
 
 
 def _frequency_text(given, omega_text, frequency_text):

@@ -19,9 +19,10 @@ from .options import (
     membrane_options,
     mesh_options,
     out_option,
+    plot_option,
     prestretch_option,
 )
-from .outputs import echo_json, fmt, write_out
+from .outputs import check_plot, echo_json, fmt, write_figure, write_out
 from .tune_output import tune_dataset, tune_point, tune_table
 
 MEMBRANE_KEYS = ("prestretch", "material", "electrode_mass")
@@ -237,7 +238,8 @@ def _check_points(lams, points):
 @membrane_options("static")
 @json_flag
 @out_option
-def critical_curve_cmd(inputs, points, harmonics, as_json, out_path):
+@plot_option("Write the curves in the (P, φ) plane (normalised) to .png, .pdf or .svg.")
+def critical_curve_cmd(inputs, points, harmonics, as_json, out_path, plot_path):
     """Critical curves in the (P, φ) plane by fold continuation (Fig. 5).
 
     Each curve runs from the pure-pressure end (φ = 0) to the pure-voltage
@@ -249,14 +251,16 @@ def critical_curve_cmd(inputs, points, harmonics, as_json, out_path):
     from ..analyses.critical_curve import critical_curve
 
     ns = checked_harmonics(harmonics)
+    check_plot(plot_path)
     lams = inputs.values("prestretch")
     _check_points(lams, points)
     mems = [inputs.membrane(lam).build() for lam in lams]
     warm_up()
     s, case = inputs.scales, inputs.case
-    curves = []
+    curves, results = [], []
     for lam, mem in zip(lams, mems):
         cc = critical_curve(mem, points=points, harmonics=ns)
+        results.append(cc)
         curves.append(
             {
                 "prestretch": lam,
@@ -278,6 +282,10 @@ def critical_curve_cmd(inputs, points, harmonics, as_json, out_path):
             table[key] = [-1 if v is None else v for c in curves for v in c[key]]
         record = {"curves": curves} | units(case)
         write_out(out_path, dataset_from_record(table | units(case)), record)
+    if plot_path:
+        from ..plotting import plot_critical_curves
+
+        write_figure(plot_path, lambda: plot_critical_curves(results))
     if as_json:
         echo_json({"curves": curves} | units(case))
         return
@@ -316,7 +324,8 @@ _VALUES = "A value, a comma list or start:stop:count."
 @membrane_options("static")
 @json_flag
 @out_option
-def tune(inputs, count, harmonic, harmonics, as_json, out_path):
+@plot_option("Write ω1 against the prestretch (or the pressure) to .png, .pdf or .svg.")
+def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
     """Natural frequencies over a grid of prestretch, pressure and voltage (Figs 8–9).
 
     The points are the Cartesian product of the three flags; every value is checked
@@ -337,6 +346,7 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path):
         raise click.BadParameter(f"must be ≥ 1, got {count}", param_hint="--count")
     _check_harmonic(harmonic)
     ns = checked_harmonics(harmonics)
+    check_plot(plot_path)
     n_points = len(lams) * len(Ps) * len(phis)
     if n_points > MAX_TUNE_POINTS:
         raise click.UsageError(
@@ -366,6 +376,8 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path):
     if out_path:
         table_units = units(inputs.case).get("units", {})
         write_out(out_path, tune_dataset(points, count, inputs.case, table_units), record)
+    x = "pressure" if len(lams) == 1 and len(Ps) > 1 else "prestretch"
+    write_figure(plot_path, lambda: res.plot(x=x))
     if as_json:
         echo_json(record)
     else:
@@ -384,11 +396,13 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path):
 @mesh_options("Number of finite elements.", "Polynomial order of the elements.")
 @json_flag
 @out_option
-def snap_through_cmd(inputs, as_json, out_path):
+@plot_option("Write the p–v curve with both limit points and the jumps to .png, .pdf or .svg.")
+def snap_through_cmd(inputs, as_json, out_path, plot_path):
     """Snap-through of a strain-stiffening membrane: both limit points and the jumps."""
     from ..analyses.snap import snap_through
     from ..errors import NumericalError
 
+    check_plot(plot_path)
     mem = inputs.membrane().build()
     warm_up()
     try:
@@ -408,6 +422,7 @@ def snap_through_cmd(inputs, as_json, out_path):
     d |= units(case)
     if out_path:
         write_out(out_path, None, d)
+    write_figure(plot_path, st.plot)
     if as_json:
         echo_json(d)
         return
