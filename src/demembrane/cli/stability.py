@@ -354,10 +354,8 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
             f"at most {MAX_TUNE_POINTS} are allowed"
         )
     mems = [inputs.membrane(lam).build() for lam in lams]
-    for P in Ps:
-        check_loads(P, 0.0)
-    for phi in phis:
-        check_loads(0.0, phi)
+    for P, phi in [(P, 0.0) for P in Ps] + [(0.0, phi) for phi in phis]:
+        check_loads(P, phi)  # every load before any work
     warm_up()
     m0 = mems[0]
     res = run_tune(
