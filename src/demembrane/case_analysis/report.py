@@ -9,17 +9,24 @@ from .resonances import tongue_lines
 TITLE = "demembrane analysis"
 
 
+def _first(sm, load: str) -> str:
+    """What the critical state is (fold, bifurcation, loss of tension) and its note."""
+    kind = sm.get(f"critical_{load}_kind", "fold")
+    note = sm.get(f"critical_{load}_note", "")
+    return f"first instability: {kind}" + (f"; {note}" if note else "")
+
+
 def _critical_lines(sm) -> list[str]:
     out = []
     if "critical_pressure_pa" in sm:
         out.append(
             f"critical pressure at this voltage: {sm['critical_pressure_pa']:.4g} Pa "
-            f"(margin {100 * sm['pressure_margin']:.1f}%)"
+            f"(margin {100 * sm['pressure_margin']:.1f}%; {_first(sm, 'pressure')})"
         )
     if "critical_voltage_v" in sm:
         out.append(
             f"critical voltage at this pressure: {sm['critical_voltage_v']:.4g} V "
-            f"(margin {100 * sm['voltage_margin']:.1f}%)"
+            f"(margin {100 * sm['voltage_margin']:.1f}%; {_first(sm, 'voltage')})"
         )
     return out + [sm[k] for k in ("critical_pressure_error", "critical_voltage_error") if k in sm]
 

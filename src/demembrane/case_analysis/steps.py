@@ -76,12 +76,14 @@ def critical_step(case, setup, membrane) -> dict:
         cp = critical_pressure(membrane, loads.voltage)
         crit["critical_pressure_pa"] = si(cp.pressure, "mu*H/A", s)
         crit["pressure_margin"] = 1 - case.pressure / crit["critical_pressure_pa"]
+        crit["critical_pressure_kind"], crit["critical_pressure_note"] = cp.kind, cp.note
     except DemembraneError as exc:
         crit["critical_pressure_error"] = str(exc)
     try:
         cv = critical_voltage(membrane, loads.pressure)
         crit["critical_voltage_v"] = si(cv.voltage, "H*sqrt(mu/epsilon)", s)
         crit["voltage_margin"] = 1 - case.voltage / crit["critical_voltage_v"]
+        crit["critical_voltage_kind"], crit["critical_voltage_note"] = cv.kind, cv.note
     except DemembraneError as exc:
         crit["critical_voltage_error"] = str(exc)
     return crit
