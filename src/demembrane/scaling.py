@@ -26,10 +26,11 @@ NORMALISED_UNITS: dict[str, tuple[str, str | None]] = {
     "sqrt(mu/epsilon)": ("V/m", "field"),
     "sqrt(mu/rho)/A": ("rad/s", "omega"),
     "A*sqrt(rho/mu)": ("s", "time"),
+    "2*pi*mu*H*A^2": ("J", "energy"),
 }
 
 #: SI units a result may already declare (measured data): left as they are.
-SI_UNITS = frozenset({"1", "m", "m^3", "Pa", "V", "V/m", "rad/s", "s", "Hz"})
+SI_UNITS = frozenset({"1", "m", "m^3", "Pa", "V", "V/m", "rad/s", "s", "Hz", "J", "rad"})
 
 #: Display units of the text outputs: the SI unit each is made from, and the one operation
 #: (``"*"`` or ``"/"`` by the number) that turns the SI value into it.
@@ -112,6 +113,11 @@ class Scales:
     def volume(self) -> float:
         """m³ per unit of volume: A³."""
         return self.radius**3
+
+    @property
+    def energy(self) -> float:
+        """J per unit of energy: 2πμHA²."""
+        return 2 * np.pi * self.shear_modulus * self.thickness * self.radius**2
 
     @property
     def stress(self) -> float:

@@ -23,7 +23,7 @@ LAYERS = [
     {"membrane"},
     {"solvers", "parallel"},
     {"analyses"},
-    {"cases", "io", "present", "plotting", "reports", "case_analysis", "presets"},
+    {"cases", "io", "output", "present", "plotting", "reports", "case_analysis", "presets"},
     {"reproduce"},
     {"cli", "__main__"},
 ]

@@ -35,7 +35,7 @@ pint), `cases.case` (the `Case` type), `cases.load` (reading and checking a case
 """
 
 from .case import Case, CaseViscoelastic, state_flags
-from .load import load_case, preset_names
+from .load import case_from_entries, load_case, preset_names
 from .quantities import quantity
 from .schema import MODEL_PARAMS, MODELS, SCHEMA
 
@@ -46,6 +46,7 @@ __all__ = [
     "Case",
     "CaseViscoelastic",
     "load_case",
+    "case_from_entries",
     "preset_names",
     "quantity",
     "state_flags",

@@ -78,7 +78,13 @@ def load_case(spec: str, sets=None) -> Case:
     """A case from a TOML file or a preset name, with ``section.key=value`` overrides
     (`sets`, as ``--set`` gives them)."""
     name, raw = _read(spec)
-    data = _apply_sets(raw, sets)
+    return case_from_entries(name, _apply_sets(raw, sets))
+
+
+def case_from_entries(name: str, data: dict) -> Case:
+    """A case from its entries, ``{section: {key: value}}`` as a case file holds them
+    (numbers in the schema's units, or quantity strings), checked as a file is."""
+    data = {s: dict(data.get(s) or {}) for s in set(data) | set(SCHEMA)}
     _check_keys(data)
     vals: dict = {}
     for section, keys in SCHEMA.items():

@@ -35,6 +35,23 @@ def _float_literals(text: str) -> str:
     return _INT_LITERAL.sub(r"\1.0", text)
 
 
+#: a unit name followed by a power written without "^" ("m3", "cm2")
+_BARE_POWER = re.compile(r"([A-Za-zµμ]+)(\d+)(?![\d.])")
+
+
+def _powers(text: str) -> str:
+    """`text` with powers written as engineers do ("960 kg/m3", "20 g/m2") in pint's
+    form ("m^3"); an exponent of a number ("1.5e3") is left alone."""
+
+    def fix(m):
+        before = m.string[m.start() - 1] if m.start() else ""
+        if m.group(1) in ("e", "E") and (before.isdigit() or before == "."):
+            return m.group(0)
+        return f"{m.group(1)}^{m.group(2)}"
+
+    return _BARE_POWER.sub(fix, text)
+
+
 def quantity(key: str, value, dim: str, unit: str) -> float:
     """The value of `key` in `unit`, checked against the pint dimension `dim`.
 
@@ -57,7 +74,7 @@ def quantity(key: str, value, dim: str, unit: str) -> float:
         )
     try:
         q = (
-            ureg.Quantity(_float_literals(value))
+            ureg.Quantity(_float_literals(_powers(value)))
             if isinstance(value, str)
             else ureg.Quantity(float(value))
         )
@@ -76,3 +93,9 @@ def quantity(key: str, value, dim: str, unit: str) -> float:
     if v != v or v in (float("inf"), float("-inf")):
         raise InputError(f"{key} must be finite, got {value!r}")
     return v
+
+
+def unit_words(value: str) -> str:
+    """The unit of a quantity string as pint names it (e.g. ``"50 Hz"`` → ``"hertz"``);
+    call after `quantity` has accepted `value`."""
+    return str(_ureg().Quantity(_float_literals(_powers(value))).units)

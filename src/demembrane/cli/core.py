@@ -9,10 +9,12 @@ import click
 
 from .. import present
 from ..errors import InputError
+from ..output import Table
 from .app import main, warm_up
 from .inputs import inputs
 from .options import json_flag, out_option, plot_option, static_options
-from .outputs import check_out, check_plot, echo_json, fmt, write_figure, write_out
+from .outputs import check_out, check_plot, emit, fmt, write_figure
+from .results import membrane_values, new_result, state_values
 from .spectrum import check_animation, modes_out_option, shown, span
 
 # The paper's §4 case and its seven frequencies (Zhu, Cai & Suo 2010, §4).
@@ -149,15 +151,15 @@ def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text, 
     elapsed = time.perf_counter() - t0
     case = inputs.case
     flags = state_flags(eq, case)
-    out = _modes_record(eq, sp, case, flags, _modes_stats(eq, sp, elapsed))
-    out["torsion_left_out"] = left_out
-    if out_path:
-        _write_modes(out_path, sp, out, case, flags)
+    result = _modes_result(inputs, eq, sp, flags, _modes_stats(eq, sp, elapsed), left_out)
+    if out_path and out_path.lower().endswith(".vtu"):
+        _write_vtu(out_path, sp, result)
     if mode is not None:
         sp.animate(animate_path, mode)
     write_figure(plot_path, sp.plot)
+    vtu = out_path is not None and out_path.lower().endswith(".vtu")
+    emit(result, as_json, None if vtu else out_path)
     if as_json:
-        echo_json(out)
         return
     _modes_table(eq, sp, case, flags, elapsed, left_out)
 
@@ -183,101 +185,49 @@ def _warm_spectrum():
     mode_spectrum(eq, harmonics=(0, 1), count=2)
 
 
-def _modes_record(eq, sp, case, flags, stats) -> dict:
-    """The --json record of `modes`: per mode one entry of each array (harmonic, index,
-    family, kind, multiplicity, omega, the shares), normalised or with a case in SI (and
-    Hz), and `complete_below`."""
-    state = _state(eq, case)
-    out = {"prestretch": eq.prestretch, "pressure": state["pressure"]}
-    out["voltage"] = state["voltage"]
-    d = sp.to_dict()
-    if case is None:
-        out |= {"material": eq.membrane.material.name}
-    else:
-        out = {"case": case.name} | out
-        out["material"] = case.material_spec()
-    out |= {k: d[k] for k in ("harmonic", "index", "family", "kind", "multiplicity")}
-    out |= _frequencies(sp, case)
-    out |= {k: d[k] for k in ("surface_shares", "cylindrical_shares", "harmonics")}
-    out |= {
-        "count_per_family": sp.count,
-        "apex_height": state["apex_height"],
-        "volume": state["volume"],
-        "stable": eq.stable,
-        "unstable_harmonics": list(eq.unstable_harmonics),
-        "stability_harmonics": list(eq.harmonics),
-        "flags": flags,
+def _modes_result(inputs, eq, sp, flags, stats, left_out):
+    """The `Result` of `modes`: the membrane, the state, and the table `modes` (one row
+    per mode: n, k, family, kind, multiplicity, ω and the kinetic-energy shares); the
+    mode shapes go to .nc only."""
+    from ..analyses.mode_spectrum import CYLINDRICAL_SHARES, SURFACE_SHARES
+
+    result = new_result("modes", inputs)
+    result.values = membrane_values(eq.membrane) | state_values(eq)
+    result.values |= {
+        "harmonics": [int(n) for n in sp.harmonics],
+        "count": int(sp.count),
+        "complete_below": float(sp.complete_below),
+        "torsion_left_out": bool(left_out),
     }
-    if case is not None:
-        out["normalised"] = {
-            "omega": sp.omega.tolist(),
-            "complete_below": sp.complete_below,
-            "pressure": eq.pressure,
-            "voltage": eq.voltage,
-        }
-        units = {"omega": "rad/s", "frequency_hz": "Hz", "complete_below": "rad/s"}
-        units["complete_below_hz"] = "Hz"
-        out["units"] = units | present.si_units_of(_STATE_KEYS)
-    else:
-        out["units"] = {"omega": "sqrt(mu/rho)/A", "complete_below": "sqrt(mu/rho)/A"}
-    return out | {"stats": stats}
+    columns = {"mode": list(range(1, len(sp) + 1))}
+    columns |= {k: getattr(sp, k) for k in ("harmonic", "index", "family", "kind")}
+    columns |= {"multiplicity": sp.multiplicity, "omega": sp.omega}
+    for j, name in enumerate(SURFACE_SHARES):
+        columns[f"share_{name}"] = sp.surface_shares[:, j]
+    for j, name in enumerate(CYLINDRICAL_SHARES):
+        columns[f"share_{name}"] = sp.cylindrical_shares[:, j]
+    result.tables["modes"] = Table("mode", {k: list(v) for k, v in columns.items()})
+    result.flags = list(flags)
+    result.notes = [sp.note] if sp.note else []
+    result.stats = stats
+    result.extra = sp.to_xarray()[["shape"]]
+    return result
 
 
-def _frequencies(sp, case) -> dict:
-    """ω of every mode and `complete_below`, normalised, or with a case in rad/s and Hz."""
-    if case is None:
-        return {"omega": sp.omega.tolist(), "complete_below": sp.complete_below}
-    s = case.scales
-    return {
-        "omega": present.quantity("omega", sp.omega, s).tolist(),
-        "frequency_hz": present.quantity("omega", sp.omega, s, "Hz").tolist(),
-        "complete_below": present.quantity("omega", sp.complete_below, s),
-        "complete_below_hz": present.quantity("omega", sp.complete_below, s, "Hz"),
-    }
+def _write_vtu(path, sp, result):
+    """--out .vtu: the revolved surface with every mode (ParaView), with the Hz of each
+    mode and `complete_below` in its field data when the run has scales."""
+    from ..plotting.vtu import write_vtu
 
-
-def _write_modes(path, sp, record, case, flags):
-    """--out: .vtu the revolved surface with every mode (ParaView); .nc the spectrum's
-    dataset (shapes included); .csv one row per mode; .json the record.  Every one
-    states `complete_below`."""
-    ext = path.lower().rsplit(".", 1)[-1]
-    if ext == "vtu":
-        from ..plotting.vtu import write_vtu
-
-        extra = {}
-        if case is not None:
-            extra = {"frequency_hz": record["frequency_hz"]}
-            extra["complete_below_hz"] = record["complete_below_hz"]
-        try:
-            write_vtu(sp, path, field_data=extra)
-        except OSError as exc:
-            raise InputError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
-        return
-    if ext == "nc":
-        ds = sp.to_xarray()
-        ds.attrs["flags"] = flags
-        if case is not None:
-            ds = ds.assign(frequency_hz=("mode", record["frequency_hz"], {"units": "Hz"}))
-            ds.attrs["complete_below_hz"] = record["complete_below_hz"]
-        write_out(path, ds, record)
-        return
-    write_out(path, _mode_table(record) if ext == "csv" else None, record)
-
-
-def _mode_table(record):
-    """The per-mode table of --out .csv, `complete_below` (and its Hz) on every row."""
-    import numpy as np
-
-    from ..io import dataset_from_record
-
-    whole = ("normalised", "harmonics", "unstable_harmonics", "stability_harmonics")
-    per_mode = {k: v for k, v in record.items() if k not in whole}
-    ds = dataset_from_record(per_mode).rename({"point": "mode"})
-    ds = ds.assign_coords(mode=np.arange(1, ds.sizes["mode"] + 1))
-    for key in ("complete_below", "complete_below_hz"):
-        if key in record:
-            ds[key] = ("mode", np.full(ds.sizes["mode"], record[key]))
-    return ds
+    extra = {}
+    if result.scales is not None:
+        record = result.to_json()
+        extra = {"frequency_hz": record["modes"]["frequency_hz"]}
+        extra["complete_below_hz"] = record["complete_below_hz"]
+    try:
+        write_vtu(sp, path, field_data=extra)
+    except OSError as exc:
+        raise InputError(f"--out {path}: cannot write ({exc.strerror or exc})") from None
 
 
 def _modes_table(eq, sp, case, flags, elapsed, left_out):
@@ -352,29 +302,22 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
     elapsed = time.perf_counter() - t0
     write_figure(plot_path, eq.plot)
     case = inputs.case
+    flags = state_flags(eq, case)
+    result = new_result("equilibrium", inputs)
+    result.values = membrane_values(eq.membrane) | state_values(eq)
+    result.values |= {"branch": eq.branch, "note": eq.note}
+    result.tables["nodes"] = Table("node", {k: list(v) for k, v in eq.table().items()})
+    result.flags = flags
+    result.stats = {"elapsed_s": elapsed, "unknowns": eq.membrane.n_dof}
+    emit(result, as_json, out_path)
+    if as_json:
+        return
     ds = eq.to_xarray()
     if case is not None:
         ds = present.to_si(ds, case.scales)
     table = {k: ds[k].values for k in eq.table()}
-    flags = state_flags(eq, case)
-    summary = dict(eq.summary())
-    summary["material"] = eq.membrane.material.name
-    summary["flags"] = flags
-    if case is not None:
-        units = {k: u for k, u in present.si_units(ds).items() if u != "1"}
-        units = {k: units[k] for k in table if k in units} | present.si_units_of(_STATE_KEYS)
-        summary.update(case=case.name, **_state(eq, case), units=units)
-    record = summary | {k: v.tolist() for k, v in table.items()}
-    record["stats"] = {"elapsed_s": elapsed, "unknowns": eq.membrane.n_dof}
-    if out_path:
-        write_out(out_path, _table_dataset(table, ds, flags), record)
-    if as_json:
-        echo_json(record)
-        return
     if as_csv:
-        click.echo(",".join(table))
-        for row in zip(*table.values()):
-            click.echo(",".join(fmt(v, ".12g") for v in row))
+        click.echo(result.csv_tables()["nodes"].to_csv(index=False, float_format="%.12g"), nl=False)
         return
     click.echo(_header(eq, case))
     for flag in flags:
@@ -382,19 +325,6 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
     click.echo("  ".join(f"{c:>10}" for c in table))
     for row in zip(*table.values()):
         click.echo("  ".join(fmt(v, ">10.6g") for v in row))
-
-
-def _table_dataset(table, ds, flags):
-    """The nodal table over R for --out, each column with its unit (SI with a case)."""
-    import xarray as xr
-
-    out = xr.Dataset(
-        {k: ("R", v) for k, v in table.items() if k != "R"}, coords={"R": ("R", table["R"])}
-    )
-    for k in out.variables:
-        out[k].attrs["units"] = ds[k].attrs.get("units", "")
-    out.attrs["flags"] = flags
-    return out
 
 
 @main.command()

@@ -19,6 +19,8 @@ from click.core import ParameterSource
 from ..errors import DemembraneError
 from .messages import mark
 from .options import case_options
+from .quantities import normalised, normalised_values
+from .scale_flags import given_scales, scale_options
 from .values import parse_values
 
 #: The flags an `Inputs` holds, and their values where a command has no such flag.
@@ -36,6 +38,16 @@ DEFAULTS = {
     "damping_ratio": None,
     "damping_mode": 1,
     "damping_kind": "stiffness",
+}
+
+#: The flags that take a quantity (a bare normalised number, or a value with a unit),
+#: and their kind (`cli.quantities.KINDS`).
+QUANTITY_KINDS = {
+    "pressure": "pressure",
+    "voltage": "voltage",
+    "ac": "voltage",
+    "omega": "omega",
+    "duration": "time",
 }
 
 #: Where a case's `Setup` holds the value of each flag.
@@ -91,20 +103,40 @@ class Inputs:
         return self._case_setup
 
     def value(self, name: str):
-        """The normalised value of flag `name`: the case's where it gives one, else the
-        flag's (or `DEFAULTS` where the command has no such flag)."""
-        if self.case is not None and name in self.case_keys:
+        """The normalised value of flag `name`: the flag's where it is given on the command
+        line (a quantity with a unit needs the scales: `cli.quantities`), else the case's
+        where it gives one, else the flag's default (`DEFAULTS` where the command has no
+        such flag)."""
+        if name in QUANTITY_KINDS and given_on_command_line(name):
+            return normalised(name, self.flags[name], QUANTITY_KINDS[name], self.scales)
+        if name == "electrode_mass" and given_on_command_line(name):
+            return electrode_mass(self.flags[name], self.case)
+        if self.case is not None and name in self.case_keys and not given_on_command_line(name):
             v = _FROM_SETUP[name](self.case_setup())
             if v is not None:
                 return v
-        return self.flags.get(name, DEFAULTS[name])
+        v = self.flags.get(name, DEFAULTS[name])
+        if name in QUANTITY_KINDS and v is not None:
+            return normalised(name, v, QUANTITY_KINDS[name])
+        return float(v) if name == "electrode_mass" else v
 
     def values(self, name: str) -> list[float]:
-        """A flag that takes a value, a comma list or start:stop:count; with a case that
-        gives it, its one value."""
-        if self.case is not None and name in self.case_keys:
+        """A flag that takes a value, a comma list or start:stop:count (loads with units
+        with the scales); with a case that gives it and the flag not given, its one value."""
+        if self.case is not None and name in self.case_keys and not given_on_command_line(name):
             return [self.value(name)]
+        if name in QUANTITY_KINDS:
+            return normalised_values(name, self.flags[name], QUANTITY_KINDS[name], self.scales)
         return parse_values(name, self.flags[name])
+
+    def quantities(self, flag: str, text, kind: str) -> list[float]:
+        """The normalised values of a command's own quantity flag (`cli.quantities.KINDS`
+        names the kinds), with this run's scales."""
+        return normalised_values(flag, text, kind, self.scales)
+
+    def quantity(self, flag: str, text, kind: str) -> float:
+        """One normalised value of a command's own quantity flag, with this run's scales."""
+        return normalised(flag, text, kind, self.scales)
 
     def membrane(self, prestretch: float | None = None):
         """The `MembraneSpec` (at `prestretch` if given)."""
@@ -150,27 +182,56 @@ class Inputs:
         )
 
 
+def electrode_mass(text, case) -> float:
+    """mₑ of --electrode-mass: a ratio (a bare number), or with a case (or the scale
+    flags) a mass per undeformed area with a unit (e.g. "20 g/m^2") over ρH."""
+    from ..errors import check_finite
+    from .quantities import has_unit
+
+    if not has_unit(text):
+        try:
+            return check_finite("--electrode-mass", float(text))
+        except ValueError:
+            pass
+    if case is None:
+        raise click.UsageError(
+            f"--electrode-mass {text!r}: a mass per area needs the density and thickness "
+            "(--case or the scale flags); a bare number is the ratio mₑ"
+        )
+    from ..cases.quantities import quantity
+    from ..scaling import electrode_mass_ratio
+
+    per_area = quantity("--electrode-mass", text, "", "kg/m^2")
+    return electrode_mass_ratio(per_area, case.density, case.thickness)
+
+
 def given_on_command_line(name: str) -> bool:
     ctx = click.get_current_context(silent=True)
     return ctx is not None and ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
 
 
-def _load(case_spec, sets, case_keys):
-    """The case of --case (with --set), refusing the normalised flags it replaces."""
+def _load(case_spec, sets, scales, flags):
+    """The case of --case (with --set), or the one the scale flags make; refusing the
+    flags a case gives (the material and the scales: use --set)."""
+    from .scale_flags import case_from_flags, check_with_case
+
     if case_spec is None:
         if sets:
             raise click.UsageError("--set needs --case")
-        return None
+        return case_from_flags(
+            scales,
+            flags.get("prestretch", DEFAULTS["prestretch"]),
+            flags.get("material", DEFAULTS["material"]),
+            flags.get("electrode_mass") if given_on_command_line("electrode_mass") else None,
+        )
     from ..cases import load_case
 
-    case = load_case(case_spec, sets)
-    for k in case_keys:
-        if given_on_command_line(k):
-            raise click.UsageError(
-                f"--{k.replace('_', '-')} takes a normalised value and cannot be "
-                "combined with --case; use --set KEY=VALUE"
-            )
-    return case
+    check_with_case(scales)
+    if given_on_command_line("material"):
+        raise click.UsageError(
+            "--material cannot be combined with --case; use --set material.model=NAME"
+        )
+    return load_case(case_spec, sets)
 
 
 def inputs(mesh: str, *case_keys: str):
@@ -182,12 +243,12 @@ def inputs(mesh: str, *case_keys: str):
         @functools.wraps(f)
         def wrapper(*args, case_spec=None, sets=(), **kw):
             flags = {k: kw.pop(k) for k in DEFAULTS if k in kw}
-            case = _load(case_spec, sets, case_keys)
+            case = _load(case_spec, sets, given_scales(kw), flags)
             try:
                 return f(*args, inputs=Inputs(mesh, case, flags, case_keys), **kw)
             except DemembraneError as exc:
                 raise mark(exc, case=case) from None
 
-        return case_options(wrapper)
+        return case_options(scale_options(wrapper))
 
     return deco

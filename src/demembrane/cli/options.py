@@ -31,13 +31,17 @@ def prestretch_option(default=3.0, help="λ0 = a/A (≥ 1).", values=False):
 
 
 def load_option(name: str, help: str, default=0.0, values=False):
-    """--pressure, --voltage, --ac, --duration …: a float (None: not given), or a text of
-    values with `values`."""
+    """--pressure, --voltage, --ac, --duration …: a text read by `cli.inputs.Inputs.value`
+    (a bare normalised number, or a quantity with a unit such as "80 Pa"; None: not
+    given), or with `values` a value, list or range of them."""
     flag = "--" + name.replace("_", "-")
-    if values:
-        return click.option(flag, default=default, show_default=True, help=help)
     return click.option(
-        flag, type=float, default=default, show_default=default is not None, help=help
+        flag,
+        type=str,  # click would infer a float from the default
+        default=default,
+        show_default=default is not None,
+        metavar="VALUES" if values else "QUANTITY",
+        help=help,
     )
 
 
@@ -76,7 +80,9 @@ def membrane_options(mesh: str = "static"):
     material, mass, elements, order = _MEMBRANE_HELP[mesh]
     return compose(
         material_option(help=material),
-        click.option("--electrode-mass", type=float, default=0.0, show_default=True, help=mass),
+        click.option(
+            "--electrode-mass", default="0", show_default=True, metavar="VALUE", help=mass
+        ),
         mesh_options(elements, order),
     )
 

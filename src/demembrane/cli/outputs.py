@@ -62,6 +62,31 @@ def fmt(value: float, spec: str = ".6g") -> str:
     return text
 
 
+def command_line() -> str:
+    """The words of this run, ``demembrane …`` (quoted where needed)."""
+    import shlex
+
+    ctx = click.get_current_context(silent=True)
+    obj = ctx.find_root().obj if ctx is not None else None
+    args = obj.get("arguments", []) if isinstance(obj, dict) else []
+    return shlex.join(["demembrane", *map(str, args)])
+
+
+def emit(result, as_json: bool = False, out_path=None):
+    """A command's `output.Result`: --out in the format of its extension (the files
+    noted on stderr when a .csv has several tables), and with --json its JSON object
+    on stdout.  Both carry the command line."""
+    result.command_line = command_line()
+    if out_path:
+        from ..output import write
+
+        files = write(result, out_path)
+        if len(files) > 1:
+            log.log(NOTICE, "tables written to %s", ", ".join(map(str, files)))
+    if as_json:
+        click.echo(json.dumps(result.to_json(), indent=2, allow_nan=False))
+
+
 def check_out(out):
     if out:
         from ..io import check_out_path
