@@ -109,7 +109,10 @@ def test_fit_cli(tmp_path):
     )
     assert r.exit_code == 0, r.stderr
     d = json.loads(r.stdout)
-    assert d["parameters"]["shear_modulus"]["value"] == pytest.approx(25.1e3, rel=1e-4)
+    assert d["shear_modulus"] == pytest.approx(25.1e3, rel=1e-4)
+    assert d["shear_modulus_low"] < d["shear_modulus"] < d["shear_modulus_high"]
+    assert d["units"]["shear_modulus"] == "Pa" and d["average_error"] < 1e-4
+    assert d["data"]["fitted_pressure"] == pytest.approx(d["data"]["pressure"], rel=1e-4)
     assert (tmp_path / "fit.png").stat().st_size > 10_000
     bad = tmp_path / "bad.csv"
     bad.write_text("volume,pressure\n1,2\n")
