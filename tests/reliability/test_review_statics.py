@@ -177,7 +177,9 @@ def test_statics_print_no_negative_zero(args):
     for fmt in ([], ["--json"]):
         r = run(*args, *fmt)
         assert r.exit_code == 0, r.output
-        tokens = r.output.replace(",", " ").replace("[", " ").replace("]", " ").split()
+        # the JSON's command_line repeats the words given ("--pressure -0"): not a result
+        text = "\n".join(ln for ln in r.output.splitlines() if '"command_line"' not in ln)
+        tokens = text.replace(",", " ").replace("[", " ").replace("]", " ").split()
         assert not [t for t in tokens if t.startswith("-0") and float(t) == 0], r.output[:300]
 
 

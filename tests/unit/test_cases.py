@@ -129,16 +129,21 @@ def test_case_in_si_equals_normalised_flags():
         "--json",
     )
     flags = json.loads(out)
-    assert si["normalised"]["omega"] == flags["omega"]  # identical, not just close
-    assert si["units"]["frequency_hz"] == "Hz" and si["units"]["pressure"] == "Pa"
     s = load_case("vhb4905").scales
-    np.testing.assert_allclose(si["frequency_hz"], s.to_hz(np.array(flags["omega"])), rtol=1e-14)
+    # the same normalised problem: ω in rad/s is the normalised ω times √(μ/ρ)/A exactly
+    np.testing.assert_array_equal(
+        si["modes"]["omega"], np.array(flags["modes"]["omega"]) * s.omega
+    )
+    assert si["units"]["frequency_hz"] == "Hz" and si["units"]["pressure"] == "Pa"
+    np.testing.assert_allclose(
+        si["modes"]["frequency_hz"], s.to_hz(np.array(flags["modes"]["omega"])), rtol=1e-14
+    )
     assert si["apex_height"] == pytest.approx(flags["apex_height"] * s.length, rel=1e-14)
 
 
 def test_case_cli_errors():
     code, _, err = run("modes", "--case", "vhb4905", "--pressure", "0.1")
-    assert code == 2 and "--set" in err
+    assert code == 2 and "give a unit" in err  # a bare number is normalised: not with a case
     code, _, err = run("modes", "--set", "thickness=1 mm")
     assert code == 2 and "--set needs --case" in err
     code, _, err = run("modes", "--case", "vhb4905", "--set", "thickness=1 s")

@@ -34,8 +34,9 @@ def test_modes_json():
     assert code == 0
     d = json.loads(out)
     # --harmonics 0: the paper's axisymmetric list; kinds by the surface frame (issue 15)
-    assert len(d["omega"]) == 7 and d["omega"] == sorted(d["omega"])
-    assert d["kind"][:2] == ["out-of-plane", "radial"]
+    modes = d["modes"]
+    assert len(modes["omega"]) == 7 and modes["omega"] == sorted(modes["omega"])
+    assert modes["kind"][:2] == ["out-of-plane", "radial"]
     assert d["apex_height"] > 0 and d["volume"] > 0
     assert d["stats"]["unknowns"] > 0 and d["stats"]["elapsed_s"] > 0
 
@@ -49,7 +50,8 @@ def test_equilibrium_csv_and_json():
     code, out, _ = run("equilibrium", "--pressure", "0.1", "--voltage", "0.1", "--csv")
     assert code == 0
     lines = out.strip().splitlines()
-    assert lines[0].startswith("R,r,z,stretch1,stretch2")
+    # normalised: each header names its unit (A: the undeformed radius)
+    assert lines[0].startswith("R [A],r [A],z [A],stretch1,stretch2")
     last = [float(v) for v in lines[-1].split(",")]
     assert last[0] == 1.0 and last[1] == pytest.approx(3.0) and last[4] == pytest.approx(3.0)
     code, out, _ = run("equilibrium", "--pressure", "0.1", "--json")
@@ -112,11 +114,14 @@ def test_critical_json():
 def test_critical_curve_json():
     code, out, _ = run("critical-curve", "--prestretch", "2,3", "--points", "8", "--json")
     assert code == 0
-    curves = json.loads(out)["curves"]
-    assert [c["prestretch"] for c in curves] == [2.0, 3.0]
-    for c in curves:
-        assert c["voltage"][0] == 0.0 and c["pressure"][-1] == 0.0
-        assert len(c["pressure"]) == len(c["voltage"]) == 8
+    curve = json.loads(out)["curve"]  # the curves one after another
+    lams = np.array(curve["prestretch"])
+    assert sorted(set(lams.tolist())) == [2.0, 3.0] and lams[0] == 2.0
+    for lam in (2.0, 3.0):
+        pressure = np.array(curve["pressure"])[lams == lam]
+        voltage = np.array(curve["voltage_dc"])[lams == lam]
+        assert voltage[0] == 0.0 and pressure[-1] == 0.0
+        assert len(pressure) == len(voltage) == 8
 
 
 def test_tune_json_product_and_failures():
@@ -133,18 +138,20 @@ def test_tune_json_product_and_failures():
         "--json",
     )
     assert code == 0
-    pts = json.loads(out)["points"]
-    assert len(pts) == 2 * 3 * 1
-    assert pts[0]["prestretch"] == 2.0 and pts[0]["pressure"] == 0.0
-    assert len(pts[0]["omega"]) == 2 and pts[0]["stable"] is True
-    beyond = [p for p in pts if p["omega"] is None]
-    assert beyond and all("error" in p for p in beyond)
+    pts = json.loads(out)["points"]  # one table, a column per quantity
+    assert len(pts["prestretch"]) == 2 * 3 * 1
+    assert pts["prestretch"][0] == 2.0 and pts["pressure"][0] == 0.0
+    assert "omega_2" in pts and "omega_3" not in pts and pts["stable"][0] is True
+    assert pts["omega_1"][0] > 0 and pts["omega_2"][0] > 0
+    beyond = [i for i, w in enumerate(pts["omega_1"]) if w is None]
+    assert beyond and all(pts["error"][i] for i in beyond)
 
 
 def test_snap_through_cli():
     code, out, _ = run("snap-through", "--json")
-    d = json.loads(out)
-    assert code == 0 and d["maximum"]["pressure"] > d["minimum"]["pressure"]
+    lps = json.loads(out)["limit_points"]
+    assert code == 0 and lps["kind"] == ["maximum", "minimum"]
+    assert lps["pressure"][0] > lps["pressure"][1]
 
 
 @pytest.mark.parametrize(
@@ -179,10 +186,10 @@ def test_path_json_through_the_peak():
     )
     assert code == 0
     d = json.loads(out)
-    assert d["limit_points"][0]["kind"] == "maximum"
-    assert d["stable"][0] is True and d["stable"][-1] is False
+    assert d["limit_points"]["kind"][0] == "maximum"
+    assert d["points"]["stable"][0] is True and d["points"]["stable"][-1] is False
     code, out, _ = run("path", "--parameter", "volume", "--volume", "1:30:4", "--json")
-    assert code == 0 and len(json.loads(out)["pressure"]) == 4
+    assert code == 0 and len(json.loads(out)["points"]["pressure"]) == 4
 
 
 def test_respond_json_and_out(tmp_path):
@@ -213,7 +220,13 @@ def test_respond_json_and_out(tmp_path):
     import xarray as xr
 
     with xr.open_dataset(out, engine="h5netcdf") as ds:
-        assert ds["apex_height"].attrs["units"] == "A" and ds.attrs["response"] == "superharmonic"
+        assert ds["apex_height"].attrs["units"] == "1" and ds.attrs["response"] == "superharmonic"
+        assert ds["apex_height"].attrs["normalised_by"] == "A"
+        assert ds["apex_height"].dims == ("sample",)
+    for key in ("phase", "harmonic_amplitude", "dissipated_per_cycle", "settle", "omega"):
+        assert key in d
+    assert d["voltage_dc"] == 0.1 and d["voltage_ac"] == 0.01 and d["excitation_omega"] == 1.14
+    assert len(d["history"]["time"]) == len(d["history"]["apex_height"]) > 100
 
 
 @pytest.mark.parametrize("ext", [".nc", ".csv", ".json"])
@@ -239,8 +252,11 @@ def test_sweep_json_and_out(tmp_path, ext):
     )
     assert code == 0, err
     d = json.loads(text)
-    for key in ("omega", "amplitude", "stretch_amplitude", "dominant_omega"):
-        assert len(d[key]) == 4
+    for key in ("omega", "amplitude", "stretch_amplitude", "dominant_omega", "response"):
+        assert len(d["points"][key]) == 4
+    assert len(d["points"]["flags"]) == len(d["points"]["error"]) == 4
+    assert d["failed"] == 0 and len(d["natural_modes"]["omega"]) > 0
+    assert d["voltage_dc"] == 0.1 and d["voltage_ac"] == 0.01 and d["pressure"] == 0.1
     assert out.stat().st_size > 100
 
 
@@ -293,7 +309,9 @@ def test_damping_and_viscoelastic_from_the_cli():
         "--json",
     )
     assert code == 0, err
-    assert json.loads(out)["normalised"]["settle"] > 0
+    d = json.loads(out)
+    assert d["settle"] > 0 and d["units"]["settle"] == "s" and d["phase"] is not None
+    assert d["harmonic_amplitude"] > 0  # `--case` used to drop phase and harmonic_amplitude
     code, _, err = run("respond", "--omega", "1", "--damping-ratio", "2")
     assert code == 2 and "--damping-ratio" in err and "[0, 1)" in err
     code, _, err = run("respond", "--case", "vhb4905", "--set", "viscoelastic.preset=foo")
@@ -310,9 +328,27 @@ def test_periodic_orbit_json():
     assert code == 0, err
     d = json.loads(out)
     assert d["stability"] == "unstable (period doubling)" and d["conservative"] is True
-    mu = d["multipliers"][0]
-    assert mu[0] < -1 and abs(mu[1]) < 1e-9
+    mu = d["multipliers"]
+    assert mu["multiplier_real"][0] < -1 and abs(mu["multiplier_imag"][0]) < 1e-9
     assert d["residual"] < 1e-10 and d["amplitude"] > 0
+    assert d["omega"] == 4.5569 and d["voltage_ac"] == 0.01 and d["voltage_dc"] == 0.1
+    assert len(d["orbit"]["time"]) == len(d["orbit"]["apex_height"]) > 10
+
+
+def test_periodic_csv_is_one_tidy_table_per_file(tmp_path):
+    # was one file of 10 062 rows: every time sample crossed with every multiplier
+    import pandas as pd
+
+    out = tmp_path / "p.csv"
+    code, _, err = run("periodic", "--omega", "4.557", *PAPER, "--out", str(out))
+    assert code == 0, err
+    files = sorted(f.name for f in tmp_path.iterdir())
+    assert files == ["p.csv", "p.orbit.csv"], files
+    mu, orbit = pd.read_csv(out), pd.read_csv(tmp_path / "p.orbit.csv")
+    assert 10 < len(mu) < 200 and 10 < len(orbit) < 2000  # 78 multipliers, 386 samples
+    assert {"multiplier_real", "multiplier_imag", "multiplier_modulus"} <= set(mu.columns)
+    assert (mu["omega [sqrt(mu/rho)/A]"] == 4.557).all()  # the values on every row
+    assert list(orbit.columns) == ["time [A*sqrt(rho/mu)]", "apex_height [A]"]
 
 
 def test_periodic_continuation_json_and_outputs(tmp_path):
@@ -333,14 +369,16 @@ def test_periodic_continuation_json_and_outputs(tmp_path):
     assert code == 0, err
     d = json.loads(out)
     pts = d["points"]
-    assert len(pts) >= 12 and all(p["stable"] for p in pts)
-    assert {"omega", "amplitude", "stability", "multipliers", "max_modulus"} <= set(pts[0])
-    assert all(p["max_modulus"] < 1 for p in pts)  # damped: every multiplier decays
-    assert d["bending"]["mode"] == 1 and d["conservative"] is False
+    n = len(pts["omega"])
+    assert n >= 12 and all(pts["stable"])
+    assert {"omega", "amplitude", "stability", "max_modulus"} <= set(pts)
+    assert set(d["multipliers"]["point"]) == set(pts["point"])
+    assert all(m < 1 for m in pts["max_modulus"])  # damped: every multiplier decays
+    assert d["mode"] == 1 and d["conservative"] is False
     import xarray as xr
 
     with xr.open_dataset(nc, engine="h5netcdf") as ds:
-        assert ds.sizes["point"] == len(pts)
+        assert ds.sizes["point"] == n
     assert png.stat().st_size > 10_000
 
 
@@ -348,7 +386,21 @@ def test_periodic_with_a_case_in_hz():
     code, out, err = run("periodic", "--case", "vhb4905", "--frequency", "30", "--json")
     assert code == 0, err
     d = json.loads(out)
-    assert abs(d["frequency_hz"] - 30) < 1e-9 and d["amplitude_m"] > 0
+    assert abs(d["frequency_hz"] - 30) < 1e-9 and d["amplitude"] > 0
+    assert d["units"]["amplitude"] == "m" and d["units"]["voltage_ac"] == "V"
+
+
+def test_periodic_omega_takes_a_quantity():
+    args = ["periodic", "--case", "vhb4905", "--elements", "2", "--order", "2", "--json"]
+    code, out, err = run(*args, "--omega", "29 Hz", "--ac", "1.5kV")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["frequency_hz"] == pytest.approx(29, rel=1e-12) and d["voltage_ac"] == 1500
+    code, out, err = run(*args, "--omega", "182.212 rad/s", "--ac", "1.5kV")
+    assert code == 0, err
+    assert json.loads(out)["omega"] == pytest.approx(182.212, rel=1e-12)
+    code, _, err = run(*args, "--frequency", "29", "--ac", "1.5")
+    assert code == 2 and "--ac 1.5: give a unit" in err and len(err.strip().splitlines()) == 1
 
 
 def test_stability_chart_json(tmp_path):
@@ -373,13 +425,36 @@ def test_stability_chart_json(tmp_path):
     )
     assert code == 0, err
     d = json.loads(out)
-    (t,) = d["tongues"]
-    assert t["mode"] == 1 and t["k"] == 1 and t["kind"] == "period doubling"
-    b = np.array(t["boundary"])
+    tips, t = d["tongue_tips"], d["tongues"]
+    assert tips["mode"] == [1] and tips["order"] == [1] and tips["kind"] == ["period doubling"]
+    assert set(t["mode"]) == {1} and set(t["order"]) == {1}
+    b = np.array([t["omega"], t["voltage_ac"]]).T
     assert b[:, 1].max() <= 0.02 + 1e-12 and b[:, 1].min() == 0.0
-    assert b[:, 0].min() < t["tip"] < b[:, 0].max()
-    assert d["reductions"]["1"]["omega_n"] == pytest.approx(t["tip"] / 2, rel=1e-12)
+    assert b[:, 0].min() < tips["tip_omega"][0] < b[:, 0].max()
+    w1 = d["natural_modes"]["natural_omega"][0]
+    assert w1 == pytest.approx(tips["tip_omega"][0] / 2, rel=1e-12)
+    assert d["voltage_ac_max"] == 0.02 and d["voltage_dc"] == 0.1
     assert png.stat().st_size > 10_000
+
+
+def test_stability_chart_with_a_case_in_si(tmp_path):
+    import pandas as pd
+
+    out = tmp_path / "ch.csv"
+    args = ["stability-chart", "--case", "vhb4905", "--frequency", "50:70", "--modes", "1"]
+    args += ["--orders", "1", "--quiet", "--workers", "1", "--elements", "2", "--order", "2"]
+    code, text, err = run(*args, "--ac", "0:1.5kV", "--out", str(out))
+    assert code == 0, err
+    assert " Hz" in text and " kV" in text
+    t = pd.read_csv(out)
+    assert len(t) > 5 and {"mode", "order", "omega [rad/s]", "frequency_hz [Hz]"} <= set(t)
+    assert t["voltage_ac [V]"].max() <= 1500 + 1e-9 and (t["voltage_ac_max [V]"] == 1500).all()
+    assert (tmp_path / "ch.tongue_tips.csv").exists()
+    code, _, err = run(*args, "--ac", "0:1.5")  # with a case a unit is required
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "--ac 1.5: give a unit" in err
+    code, _, err = run(*args, "--ac", "0:1.5V:3")
+    assert code == 2 and "start:stop" in err
 
 
 @pytest.mark.parametrize(
@@ -392,6 +467,10 @@ def test_stability_chart_json(tmp_path):
         (["periodic", "--omega", "1", "--periods", "0"], "periods"),
         (["periodic", "--omega", "1", "--plot", "x.txt"], "--plot"),
         (["periodic", "--case", "vhb4905", "--omega", "1"], "--frequency"),
+        (["periodic", "--omega", "1", "--frequency", "30"], "not both"),
+        (["periodic", "--frequency", "30"], "scales"),
+        (["stability-chart", "--omega", "4:5", "--ac", "0:1kV"], "scales"),
+        (["stability-chart", "--case", "vhb4905", "--frequency", "50:70"], "--ac 0:1.5kV"),
         (["stability-chart", "--ac", "0.01:0.05"], "must start at 0"),
         (["stability-chart", "--omega", "5:1"], "omega"),
         (["stability-chart", "--orders", "2"], "odd"),

@@ -112,9 +112,11 @@ def test_damping_mode_alone_is_refused():
 
 
 @pytest.mark.parametrize("command", ["equilibrium", "modes", "critical", "path"])
-def test_case_refuses_the_normalised_flags_it_replaces(command):
-    res = CliRunner().invoke(main, [command, "--case", "vhb4910", "--prestretch", "2"])
+def test_case_refuses_a_bare_load_and_the_material(command):
+    """With a case a load flag overrides the case but needs a unit (a bare 80 is not 80 Pa),
+    and --material is the case's (--set changes it)."""
+    res = CliRunner().invoke(main, [command, "--case", "vhb4910", "--pressure", "80"])
+    assert res.exit_code == 2 and "--pressure 80: give a unit (e.g. '80 Pa')" in res.output
+    res = CliRunner().invoke(main, [command, "--case", "vhb4910", "--material", "gent:jm=9"])
     assert res.exit_code == 2
-    assert "--prestretch takes a normalised value and cannot be combined with --case" in (
-        res.output
-    )
+    assert "--material cannot be combined with --case; use --set material.model" in res.output

@@ -27,7 +27,8 @@ def paper_eq():
 def test_json_arrays_one_length_and_as_mode_spectrum(paper_eq):
     code, out, err = run("modes", *PAPER, "--harmonics", "0:4", "--count", "4", "--json")
     assert code == 0, err
-    d = json.loads(out)
+    top = json.loads(out)
+    d = top["modes"]  # the table of modes: columns of arrays (schema demembrane/1)
     keys = ("harmonic", "index", "family", "kind", "multiplicity", "omega")
     assert len({len(d[k]) for k in keys}) == 1
     sp = dm.mode_spectrum(paper_eq, harmonics="0:4", count=4)
@@ -37,24 +38,27 @@ def test_json_arrays_one_length_and_as_mode_spectrum(paper_eq):
     assert d["harmonic"] == sp.harmonic.tolist() and d["index"] == sp.index.tolist()
     assert d["kind"] == sp.kind.tolist() and d["multiplicity"] == sp.multiplicity.tolist()
     assert d["omega"] == sorted(d["omega"])
-    assert d["complete_below"] == pytest.approx(sp.complete_below, rel=1e-14)
-    assert d["units"]["omega"] == "sqrt(mu/rho)/A" and d["harmonics"] == [0, 1, 2, 3, 4]
+    assert top["complete_below"] == pytest.approx(sp.complete_below, rel=1e-14)
+    # normalised: CF units "1" and the scale named beside it
+    assert top["units"]["omega"] == "1" and top["normalised_by"]["omega"] == "sqrt(mu/rho)/A"
+    assert top["harmonics"] == [0, 1, 2, 3, 4]
     assert set(d["multiplicity"]) == {1, 2} and "torsional" in d["kind"]
-    assert len(d["surface_shares"]["normal"]) == len(d["omega"])
+    assert len(d["share_normal"]) == len(d["omega"])
 
 
 def test_harmonics_0_is_todays_axisymmetric_list(paper_eq):
     code, out, err = run("modes", *PAPER, "--harmonics", "0", "--json")
     assert code == 0, err
-    d = json.loads(out)
+    top = json.loads(out)
+    d = top["modes"]
     today = dm.natural_modes(paper_eq, count=7)
     # the r–z problem of mode_spectrum is the paper's (eq 23): the same ω to 1e-12
     assert np.allclose(d["omega"], today.omega, rtol=1e-12, atol=0)
-    assert d["family"] == ["rz"] * 7 and d["harmonic"] == [0] * 7 and d["torsion_left_out"]
+    assert d["family"] == ["rz"] * 7 and d["harmonic"] == [0] * 7 and top["torsion_left_out"]
     # the torsional modes left out, the list is complete only below the lowest n = 1
     # mode (2.346 < the lowest torsional 3.82 on this case)
     n1 = dm.mode_spectrum(paper_eq, harmonics=1, count=1).omega[0]
-    assert d["complete_below"] == pytest.approx(n1, rel=1e-14)
+    assert top["complete_below"] == pytest.approx(n1, rel=1e-14)
     code, table, _ = run("modes", *PAPER, "--harmonics", "0")
     rows = [line.split() for line in table.splitlines() if line.split()[:1] == ["0"]]
     assert [float(r[4]) for r in rows] == pytest.approx(today.omega, abs=1e-7)
@@ -80,9 +84,11 @@ def test_case_gives_hz_everywhere(tmp_path):
     code, out, err = run(*args, "--json")
     assert code == 0, err
     d = json.loads(out)
-    assert len(d["frequency_hz"]) == len(d["omega"]) == 6
+    m = d["modes"]
+    assert len(m["frequency_hz"]) == len(m["omega"]) == 6
+    assert d["units"]["omega"] == "rad/s" and d["units"]["frequency_hz"] == "Hz"
     # rad/s and Hz of the same numbers: ω = 2π f
-    assert np.allclose(d["omega"], 2 * np.pi * np.array(d["frequency_hz"]), rtol=1e-12)
+    assert np.allclose(m["omega"], 2 * np.pi * np.array(m["frequency_hz"]), rtol=1e-12)
     assert d["complete_below"] == pytest.approx(2 * np.pi * d["complete_below_hz"], rel=1e-12)
     assert d["units"]["complete_below_hz"] == "Hz"
     code, table, _ = run(*args)
@@ -98,15 +104,20 @@ def test_out_files_state_complete_below(tmp_path):
         assert code == 0, err
     record = json.loads((tmp_path / "s.json").read_text())
     cb = record["complete_below"]
+    n = len(record["modes"]["omega"])
     with xr.open_dataset(tmp_path / "s.nc") as ds:
-        assert ds.attrs["complete_below"] == cb and ds.sizes["mode"] == len(record["omega"])
-    rows = (tmp_path / "s.csv").read_text().splitlines()
-    header = rows[0].split(",")
-    assert len(rows) == 1 + len(record["omega"]) and "harmonic" in header
-    assert {float(r.split(",")[header.index("complete_below")]) for r in rows[1:]} == {cb}
+        assert float(ds["complete_below"]) == cb and ds.sizes["mode"] == n
+    import csv
+
+    with open(tmp_path / "s.csv", newline="") as f:
+        rows = list(csv.reader(f))  # list-valued cells are quoted JSON
+    header = rows[0]
+    assert len(rows) == 1 + n and "harmonic" in header
+    col = header.index("complete_below [sqrt(mu/rho)/A]")
+    assert {float(r[col]) for r in rows[1:]} == {cb}
     m = meshio.read(tmp_path / "s.vtu")
     assert m.field_data["complete_below"][0] == cb
-    assert len([k for k in m.point_data if k.startswith("mode_")]) == len(record["omega"])
+    assert len([k for k in m.point_data if k.startswith("mode_")]) == n
 
 
 def test_animate_gif(tmp_path):
@@ -120,7 +131,7 @@ def test_animate_gif(tmp_path):
     assert code == 0, err
     with Image.open(gif) as im:
         assert im.n_frames > 1
-    assert json.loads(out)["harmonic"]  # the JSON is still printed
+    assert json.loads(out)["modes"]["harmonic"]  # the JSON is still printed
 
 
 @pytest.mark.parametrize(

@@ -1,9 +1,10 @@
 """The `demembrane` command group and the one place its errors become exit statuses.
 
-Flags take normalised values (docs/model.md): pressure P = pA/(μH), voltage
-φ = Φ/(H√(μ/ε)).  With ``--case FILE|PRESET`` the inputs come from a case in
-physical units (override entries with ``--set key=value``) and JSON output is
-in SI with a ``units`` map.  Bad input gives a one-line error on stderr and
+Load flags take quantities with units ("80 Pa", "2kV", "50 Hz") when the run has the
+membrane's scales (``--case FILE|PRESET``, overridden with ``--set key=value``, or the
+scale flags), else bare normalised numbers (docs/model.md): pressure P = pA/(μH),
+voltage φ = Φ/(H√(μ/ε)).  Output with scales is in SI; every command's JSON follows
+the schema ``demembrane/1`` with a ``units`` map.  Bad input gives a one-line error on stderr and
 exit status 2; a numerical failure exit status 1; ``--debug`` shows tracebacks.
 
 Output controls: ``-q/--quiet`` (warnings and errors only, no progress bars: it implies
@@ -110,11 +111,18 @@ def fail(message: str, code: int):
 def main(ctx, debug, verbose, quiet):
     """Nonlinear mechanics of a dielectric-elastomer membrane on a rigid ring.
 
-    Loads are normalised: --pressure is P = pA/(μH) and --voltage is
-    φ = Φ/(H√(μ/ε)), so the paper's εΦ²/(μH²) is φ².  Lengths are in units
-    of the undeformed radius A, frequencies in √(μ/ρ)/A.  Or give a case in
-    physical units with --case FILE|PRESET (presets: vhb4905, vhb4910,
-    sylgard184, sylgard186) and get SI results.
+    In SI: give the membrane with --case FILE|PRESET (presets: vhb4905,
+    vhb4910, sylgard184, sylgard186) or the scale flags --modulus,
+    --thickness, --radius (or --ring-radius), --density and --permittivity,
+    and the loads with units: --pressure 80Pa, --voltage 2kV, --omega "50 Hz",
+    --duration "0.5 s".  Every output is then in SI (frequencies also in Hz).
+
+    A bare number is normalised (runs without scales only): P = pA/(μH),
+    φ = Φ/(H√(μ/ε)) (the paper's εΦ²/(μH²) is φ²), lengths in units of the
+    undeformed radius A, frequencies in √(μ/ρ)/A.
+
+    --json and --out FILE.json|.csv|.nc write one layout, the schema
+    "demembrane/1", with the units of every field.
 
     -q and -v go before the command: demembrane -q sweep …, demembrane -v path ….
     """

@@ -317,7 +317,11 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
         ds = present.to_si(ds, case.scales)
     table = {k: ds[k].values for k in eq.table()}
     if as_csv:
-        click.echo(result.csv_tables()["nodes"].to_csv(index=False, float_format="%.12g"), nl=False)
+        from ..output.tables import header
+
+        nodal = [header(result, k) for k in eq.table()]  # the nodal columns alone
+        text = result.csv_tables()["nodes"][nodal].to_csv(index=False, float_format="%.12g")
+        click.echo(text, nl=False)
         return
     click.echo(_header(eq, case))
     for flag in flags:
@@ -328,10 +332,13 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
 
 
 @main.command()
-def demo():
+@json_flag
+@out_option
+def demo(as_json, out_path):
     """Print the paper's §4 table: ω1…ω7 at λ0 = 3, P = 0.1, φ² = 0.01."""
     from ..analyses import natural_modes, solve_equilibrium
     from ..membrane import Membrane
+    from ..output import Result
 
     c = PAPER_S4
     warm_up()
@@ -339,6 +346,15 @@ def demo():
     eq = solve_equilibrium(Membrane(c["prestretch"]), c["pressure"], c["voltage"])
     md = natural_modes(eq, count=len(c["omega"]))
     elapsed = time.perf_counter() - t0
+    result = Result("demo", values=membrane_values(eq.membrane) | state_values(eq))
+    columns = {"mode": list(range(1, len(md.omega) + 1)), "paper_omega": c["omega"]}
+    columns |= {"omega": list(md.omega), "kind": list(md.kind)}
+    result.tables["modes"] = Table("mode", columns)
+    result.notes = ["Zhu, Cai & Suo (2010) §4; the paper gives ω to one decimal"]
+    result.stats = {"elapsed_s": elapsed, "unknowns": eq.membrane.n_dof}
+    emit(result, as_json, out_path)
+    if as_json:
+        return
     click.echo("Zhu, Cai & Suo (2010) §4: λ0 = 3, pA/(μH) = 0.1, εΦ²/(μH²) = 0.01")
     click.echo(f"{'mode':>4}  {'paper':>6}  {'demembrane':>11}  {'difference':>10}  kind")
     for i, (p, w, k) in enumerate(zip(c["omega"], md.omega, md.kind), 1):

@@ -1,7 +1,9 @@
 """The options the commands share, as click decorators.
 
-Values are normalised (docs/model.md): P = pA/(μH), φ = Φ/(H√(μ/ε)), Ω in √(μ/ρ)/A,
-times in A√(ρ/μ).  `membrane_options(mesh)` are the membrane's (material, mₑ, mesh); the
+A load, frequency or time flag takes a quantity with a unit ("80 Pa", "2kV", "50 Hz",
+"0.5 s"; it needs the membrane's scales: a --case or the scale flags of
+`cli.scale_flags`) or a bare normalised number (docs/model.md): P = pA/(μH),
+φ = Φ/(H√(μ/ε)), Ω in √(μ/ρ)/A, times in A√(ρ/μ).  `membrane_options(mesh)` are the membrane's (material, mₑ, mesh); the
 prestretch and the loads have their own factories because their defaults and help differ
 by command.  `cli.inputs.inputs` turns the values of all of them, or a --case, into a
 `Setup`.
@@ -91,8 +93,16 @@ def static_options(f):
     """--prestretch, --pressure, --voltage and the membrane options (static mesh)."""
     return compose(
         prestretch_option(help="λ0 = a/A, ring radius over undeformed radius (≥ 1)."),
-        load_option("pressure", "P = pA/(μH) (≥ 0)."),
-        load_option("voltage", "φ = Φ/(H√(μ/ε)) (≥ 0)."),
+        load_option(
+            "pressure",
+            "Pressure, e.g. 80Pa (with --case or the scale flags), or "
+            "a bare normalised P = pA/(μH) (≥ 0).",
+        ),
+        load_option(
+            "voltage",
+            "Voltage, e.g. 2kV (with --case or the scale flags), or a "
+            "bare normalised φ = Φ/(H√(μ/ε)) (≥ 0).",
+        ),
         membrane_options("static"),
     )(f)
 
@@ -100,8 +110,8 @@ def static_options(f):
 #: --prestretch, --pressure and --voltage of the dynamics commands.
 DYNAMIC_LOADS = (
     prestretch_option(),
-    load_option("pressure", "Static P = pA/(μH)."),
-    load_option("voltage", "DC voltage φdc (normalised as --voltage everywhere)."),
+    load_option("pressure", "Static pressure, e.g. 80Pa, or a bare normalised P = pA/(μH)."),
+    load_option("voltage", "DC voltage, e.g. 1kV, or a bare normalised φdc = Φdc/(H√(μ/ε))."),
 )
 
 #: Viscous damping by the damping ratio of one mode.
@@ -158,10 +168,10 @@ integration_options = compose(
     damping_options,
     click.option(
         "--settle",
-        type=float,
         default=None,
-        help="Time discarded before measuring (units A√(ρ/μ), or s with "
-        "--case); default from the dissipation (none without).",
+        help="Time discarded before measuring: a time (e.g. '0.1 s', which needs --case "
+        "or the scale flags) or a bare number in units A√(ρ/μ); default from the "
+        "dissipation (none without).",
     ),
 )
 

@@ -75,6 +75,8 @@ FIELDS: dict[str, Field] = {
     "multiplicity": Field("1", "multiplicity (2: a cos nθ / sin nθ pair)"),
     "omega": _omega("angular frequency ω", "frequency_hz"),
     "frequency_hz": _hz("frequency f = ω/2π"),
+    "paper_omega": _omega("angular frequency the paper gives", "paper_frequency_hz"),
+    "paper_frequency_hz": _hz("frequency the paper gives"),
     "omega_squared": Field("1", "ω² in units of μ/(ρA²) (negative: unstable)"),
     "complete_below": _omega(
         "angular frequency below which the list is complete", "complete_below_hz"
@@ -127,6 +129,8 @@ FIELDS: dict[str, Field] = {
     "tip_omega": _omega("angular frequency at the tip of the tongue", "tip_frequency_hz"),
     "tip_frequency_hz": _hz("frequency at the tip of the tongue"),
     "voltage_ac_threshold": Field(_V, "lowest AC voltage amplitude on the tongue's boundary"),
+    "voltage_ac_low": Field(_V, "AC voltage amplitude where a range not resolved starts"),
+    "voltage_ac_high": Field(_V, "AC voltage amplitude where a range not resolved ends"),
     # fit (measured data, fitted material parameters: SI in every run)
     "fitted_pressure": Field(_P, "pressure of the fitted model at the measured point"),
     "relative_error": Field("1", "relative pressure error (p_model − p_data)/p_data"),
