@@ -231,7 +231,7 @@ def write_result(path, dataset=None, record: dict | None = None):
         return
     ds = dataset if dataset is not None else dataset_from_record(record or {})
     if ext == ".nc":
-        ds = _clean_attrs(ds)
+        ds = cf_units(_clean_attrs(ds))
         _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
     else:
         df = _table(ds)
@@ -259,6 +259,22 @@ def _table(ds):
 
 def _cell(v):
     return json.dumps(jsonable(v)) if isinstance(v, (dict, list, tuple)) else v
+
+
+def cf_units(ds):
+    """`ds` with units that pint and CF tools read: a normalised unit ("A", "mu*H/A" …,
+    which pint would take for amperes) becomes ``units = "1"`` with ``normalised_by``
+    naming it; every variable gets a ``long_name`` (its name in words) if it has none."""
+    from .scaling import NORMALISED_UNITS, si_unit
+
+    ds = ds.copy()
+    for name, var in ds.variables.items():
+        unit = var.attrs.get("units")
+        if unit in NORMALISED_UNITS and si_unit(unit) != unit:
+            var.attrs["units"] = "1"
+            var.attrs["normalised_by"] = unit
+        var.attrs.setdefault("long_name", str(name).replace("_", " "))
+    return ds
 
 
 def _clean_attrs(ds):

@@ -140,6 +140,9 @@ class StabilityChart(SummaryHTML):
                 "conservative": int(self.conservative),
             },
         )
+        for name in ("omega", "tongue_tip"):
+            ds[name].attrs["units"] = "sqrt(mu/rho)/A"
+        ds["ac"].attrs["units"] = "H*sqrt(mu/epsilon)"
         ds["uncertain"].attrs["description"] = (
             "the boundary is not resolved at this point (see Tongue.uncertain and the notes)"
         )

@@ -60,8 +60,8 @@ def parametric_step(case, setup, ac: float, signal_hz, out: Path):
     hz, kv = si(1.0, "sqrt(mu/rho)/A", s, "Hz"), si(1.0, "H*sqrt(mu/epsilon)", s, "kV")
     save_figure(_chart_figure(case, ch, ac, signal_hz, hz, kv), out, "parametric")
     ds = ch.to_xarray()
-    ds["frequency_hz"] = ds["omega"] * hz
-    ds["ac_kv"] = ds["ac"] * kv
+    ds["frequency_hz"] = (ds["omega"] * hz).assign_attrs(units="Hz", long_name="AC frequency")
+    ds["ac_kv"] = (ds["ac"] * kv).assign_attrs(units="kV", long_name="AC voltage amplitude")
     write_result(out / "parametric.nc", ds)
     rows, warnings = [], []
     for t in ch.tongues:
