@@ -110,7 +110,8 @@ class Inputs:
         if name in QUANTITY_KINDS and given_on_command_line(name):
             return normalised(name, self.flags[name], QUANTITY_KINDS[name], self.scales)
         if name == "electrode_mass" and given_on_command_line(name):
-            return electrode_mass(self.flags[name], self.case)
+            lam = self.value("prestretch") if "prestretch" in self.flags else None
+            return electrode_mass(self.flags[name], self.case, lam)
         if self.case is not None and name in self.case_keys and not given_on_command_line(name):
             v = _FROM_SETUP[name](self.case_setup())
             if v is not None:
@@ -182,9 +183,10 @@ class Inputs:
         )
 
 
-def electrode_mass(text, case) -> float:
+def electrode_mass(text, case, prestretch=None) -> float:
     """mₑ of --electrode-mass: a ratio (a bare number), or with a case (or the scale
-    flags) a mass per undeformed area with a unit (e.g. "20 g/m^2") over ρH."""
+    flags) the electrode mass per area of the mounted membrane with a unit (e.g.
+    "20 g/m^2"), as a case's membrane.electrode_mass_per_area: mₑ = m λ0²/(ρH)."""
     from ..errors import check_finite
     from .quantities import has_unit
 
@@ -201,8 +203,9 @@ def electrode_mass(text, case) -> float:
     from ..cases.quantities import quantity
     from ..scaling import electrode_mass_ratio
 
+    lam = case.prestretch if prestretch is None else float(prestretch)
     per_area = quantity("--electrode-mass", text, "", "kg/m^2")
-    return electrode_mass_ratio(per_area, case.density, case.thickness)
+    return electrode_mass_ratio(per_area * lam**2, case.density, case.thickness)
 
 
 def given_on_command_line(name: str) -> bool:

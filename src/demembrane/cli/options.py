@@ -52,13 +52,15 @@ _MEMBRANE_HELP = {
     "static": (
         "neo-hookean, gent, arruda-boyce or mooney-rivlin; parameters (required, no "
         "defaults) as name:key=value, e.g. gent:jm=97.2.",
-        "mₑ: electrode mass per reference area over ρH (≥ 0).",
+        "mₑ: electrode mass per reference area over ρH (≥ 0); or with --case or the scale "
+        "flags the electrodes' mass per area of the mounted membrane, e.g. 20g/m2.",
         "Number of finite elements (default 10).",
         "Polynomial order of the elements, 1–12 (default 6).",
     ),
     "dynamics": (
         "A built-in material, e.g. gent:jm=97.2.",
-        "mₑ: electrode mass per reference area over ρH.",
+        "mₑ: electrode mass per reference area over ρH; or the mass per mounted area, e.g. "
+        "20g/m2 (with --case or the scale flags).",
         "Elements of the dynamics mesh (default 5).",
         "Element order of the dynamics mesh (default 4).",
     ),

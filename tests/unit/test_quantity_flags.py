@@ -1,0 +1,130 @@
+"""Load flags with units (issue 16): `cli.quantities` and the scale flags' case."""
+
+import math
+
+import numpy as np
+import pytest
+
+from demembrane.cases import load_case
+from demembrane.cli.quantities import has_unit, normalised, normalised_values
+from demembrane.cli.scale_flags import case_from_flags
+from demembrane.errors import InputError
+
+S = load_case("vhb4905").scales
+VHB = {
+    "modulus": "25.1kPa",
+    "thickness": "0.5mm",
+    "ring_radius": "1.75 in",
+    "density": "960kg/m3",
+    "permittivity": "4.55",
+}
+
+
+@pytest.mark.parametrize(
+    "text,unit", [("0.1", False), ("-2e-3", False), (".5", False), ("80 Pa", True),
+                  ("80Pa", True), ("2kV", True), ("1.75 in", True)],
+)  # fmt: skip
+def test_has_unit(text, unit):
+    assert has_unit(text) is unit
+
+
+def test_quantities_divide_by_the_scales_exactly():
+    # the same arithmetic as a case's loads (Case.to_setup): value / scale
+    assert normalised("pressure", "80 Pa", "pressure", S) == 80 / S.pressure
+    assert normalised("voltage", "2kV", "voltage", S) == pytest.approx(2000 / S.voltage, 1e-15)
+    assert normalised("duration", "0.5 s", "time", S) == pytest.approx(0.5 / S.time, 1e-15)
+    assert normalised("volume", "10 ml", "volume", S) == pytest.approx(1e-5 / S.volume, 1e-15)
+
+
+def test_a_frequency_in_hz_and_an_angular_one_in_rad_s():
+    """pint counts the radian as 1, so rad/s and Hz would convert 1:1; the flag tells
+    them apart by the unit written (50 Hz is 2π·50 rad/s)."""
+    w_hz = normalised("omega", "50 Hz", "omega", S)
+    assert w_hz == pytest.approx(2 * math.pi * 50 / S.omega, rel=1e-15)
+    assert normalised("omega", "314.159 rad/s", "omega", S) == pytest.approx(314.159 / S.omega)
+    assert normalised("omega", "0.05 kHz", "omega", S) == pytest.approx(w_hz, rel=1e-14)
+    assert normalised("frequency", "50", "frequency", S) == pytest.approx(w_hz, rel=1e-15)
+    with pytest.raises(InputError, match="Hz or an angular frequency in rad/s"):
+        normalised("omega", "314 1/s", "omega", S)
+
+
+@pytest.mark.parametrize(
+    "flag,text,kind,needle",
+    [
+        ("pressure", "80 m", "pressure", "expected Pa (a pressure)"),
+        ("omega", "5 kV", "omega", "a frequency"),
+        ("voltage", "3 Pa", "voltage", "expected V (a voltage)"),
+        ("pressure", "1,000 Pa", "pressure", "comma"),
+        ("pressure", "80", "pressure", "give a unit (e.g. '80 Pa')"),
+        ("pressure", "abc", "pressure", "cannot read"),
+    ],
+)
+def test_misreadings_are_refused_naming_the_flag(flag, text, kind, needle):
+    with pytest.raises(InputError) as exc:
+        normalised(flag, text, kind, S)
+    assert needle in str(exc.value) and f"--{flag}" in str(exc.value)
+
+
+def test_zero_and_bare_numbers():
+    assert normalised("pressure", "0", "pressure", S) == 0.0  # 0 is 0 in every unit
+    assert normalised("pressure", "0.1", "pressure", None) == 0.1  # normalised run
+    with pytest.raises(InputError, match="needs the membrane's scales"):
+        normalised("pressure", "80 Pa", "pressure", None)
+    with pytest.raises(InputError, match="--frequency is in Hz and needs"):
+        normalised("frequency", "20", "frequency", None)
+
+
+def test_lists_and_ranges_take_a_unit_on_every_value():
+    got = normalised_values("frequency", "20Hz:80Hz:61", "omega", S)
+    want = np.linspace(2 * math.pi * 20 / S.omega, 2 * math.pi * 80 / S.omega, 61)
+    np.testing.assert_allclose(got, want, rtol=1e-14)
+    assert normalised_values("voltage", "0:2kV:5", "voltage", S)[-1] == pytest.approx(
+        2000 / S.voltage
+    )
+    got = normalised_values("voltage", "1kV,2kV", "voltage", S)
+    assert got == pytest.approx([1000 / S.voltage, 2000 / S.voltage])
+    with pytest.raises(InputError, match="the unit on every value"):
+        normalised_values("frequency", "20:80Hz:61", "omega", S)
+    with pytest.raises(InputError, match="stop must exceed start"):
+        normalised_values("omega", "80Hz:20Hz:3", "omega", S)
+
+
+def test_scale_flags_make_the_presets_case():
+    case = case_from_flags(VHB, "3", "neo-hookean", "4")
+    ref = load_case("vhb4905")
+    assert case.scales == ref.scales  # the same floats: the same builder
+    assert case.electrode_mass_ratio == 4 and case.name == "command line"
+    radius = dict(VHB, radius=f"{ref.radius!r} m")  # A = 1.75 in / 3, as the preset has it
+    del radius["ring_radius"]
+    assert case_from_flags(radius, "3", None, None).scales == ref.scales
+    eps = dict(VHB, permittivity=f"{4.55 * 8.8541878128e-12!r} F/m")
+    assert case_from_flags(eps, "3", None, None).relative_permittivity == pytest.approx(4.55)
+    per_area = case_from_flags(VHB, "3", "gent:jm=97.2", "20 g/m^2")
+    # per area of the mounted membrane, as a case's electrode_mass_per_area: × λ0²
+    assert per_area.electrode_mass_ratio == pytest.approx(0.02 * 9 / (960 * 5e-4), rel=1e-14)
+    assert per_area.model == "gent" and per_area.model_parameter == 97.2
+
+
+@pytest.mark.parametrize(
+    "change,needle",
+    [
+        ({"density": None}, "missing --density"),
+        ({"radius": "1 cm"}, "give one of --radius"),
+        ({"thickness": "-1 mm"}, "--thickness"),
+        ({"modulus": "25 m"}, "material.shear_modulus"),
+    ],
+)
+def test_scale_flag_errors(change, needle):
+    flags = {k: v for k, v in (VHB | change).items() if v is not None}
+    with pytest.raises(InputError) as exc:
+        case_from_flags(flags, "3", None, None)
+    text = str(exc.value).replace("--modulus", "material.shear_modulus")
+    assert needle in text, exc.value
+
+
+def test_a_prestretch_list_needs_the_undeformed_radius():
+    with pytest.raises(InputError, match="give --radius"):
+        case_from_flags(VHB, "2,3", None, None)
+    flags = dict(VHB, radius="1 cm")
+    del flags["ring_radius"]
+    assert case_from_flags(flags, "2,3", None, None).radius == pytest.approx(0.01)
