@@ -67,10 +67,11 @@ def quantity(key: str, value, dim: str, unit: str) -> float:
         raise InputError(f"{key} must be a number or a quantity string, got {value!r}")
     if isinstance(value, str) and "," in value:
         # pint would read "1,000 Pa" as 0 Pa and "1,5 mm" as a tuple: refuse, never misread
+        expected = f"{unit} ({dim})" if unit else "a number"
         raise InputError(
-            f"{key} = {value!r}: a comma is not accepted inside one value (write 1000 Pa, "
-            "not 1,000 Pa; 1.5 mm, not 1,5 mm; several values go in a command's list flag, "
-            "e.g. --prestretch 2,3,4)"
+            f"{key} = {value!r}: a comma is not accepted inside one value; expected one "
+            f"value in {expected} (write 1000 Pa, not 1,000 Pa; 1.5 mm, not 1,5 mm; several "
+            "values go in a command's list flag, e.g. --prestretch 2,3,4)"
         )
     try:
         q = (
