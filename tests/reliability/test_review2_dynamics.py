@@ -111,7 +111,7 @@ def test_a_torn_membrane_of_a_case_is_reported_in_seconds(ac):
     [
         # a case: tip and threshold in the case's units (the tip of mode 1 is at ω1 ≈ 58.8 Hz)
         (
-            ["--case", "vhb4905", "--frequency", "50:70", "--ac", "0:2",
+            ["--case", "vhb4905", "--frequency", "50:70", "--ac", "0:2kV",
              "--set", "damping.ratio=0.02"],
             ["tip 58.8", " Hz", " kV"],
             ["Ω", "tip 1.07"],
@@ -204,8 +204,14 @@ def test_periodic_csv_holds_the_numbers_of_json(tmp_path):
     rc, _, err = run(*args, "--out", str(out))
     assert rc == 0, err
     row = next(csv.DictReader(out.open()))
-    for k in ("amplitude", "max_modulus", "mean_apex", "omega"):
-        assert float(row[k]) == ref[k], k  # repr round trip: exact (0 tolerance)
+    headers = {
+        "amplitude": "amplitude [A]",
+        "max_modulus": "max_modulus",
+        "mean_apex": "mean_apex [A]",
+        "omega": "omega [sqrt(mu/rho)/A]",
+    }
+    for k, header in headers.items():
+        assert float(row[header]) == ref[k], k  # repr round trip: exact (0 tolerance)
     assert row["stability"] == ref["stability"]
 
 

@@ -336,7 +336,7 @@ def test_cli_orders_listed_twice_make_one_tongue_each(monkeypatch, orders):
     r = CliRunner().invoke(main, args + ["--json"])
     assert r.exit_code == 0, r.output
     d = json.loads(r.stdout)
-    keys = [(t["mode"], t["k"]) for t in d["tongues"]]
+    keys = list(zip(d["tongue_tips"]["mode"], d["tongue_tips"]["order"]))
     # tips in 4…5 on this mesh: 2ω1 = 4.79 (k = 1) and 2ω4/3 = 4.68 (k = 3)
     assert len(keys) == len(set(keys)) == len(counted.jobs) == len(set(orders.split(",")))
 
@@ -412,7 +412,7 @@ def test_cli_reports_the_uncertain_stretch_in_text_and_json(monkeypatch, case):
     monkeypatch.setattr(parallel, "map_points", _Flagged())
     args = ["stability-chart", "--modes", "1", "--orders", "1", "--elements", "3", "--order", "4"]
     args += (
-        ["--case", "vhb4905", "--frequency", "40:80", "--ac", "0:1"]
+        ["--case", "vhb4905", "--frequency", "40:80", "--ac", "0:1kV"]
         if case
         else ["--omega", "3:6", "--pressure", "0.1", "--voltage", "0.1"]
     )
@@ -420,15 +420,16 @@ def test_cli_reports_the_uncertain_stretch_in_text_and_json(monkeypatch, case):
     assert r.exit_code == 0, r.output
     assert "boundary not resolved (uncertain) at φac" in r.stdout
     r = CliRunner().invoke(main, args + ["--json"])
-    t = json.loads(r.stdout)["tongues"][0]
-    assert t["uncertain"] == [False, False, False, True]
+    d = json.loads(r.stdout)
+    t = d["tongues"]
+    assert t["uncertain"] == [False, False, False, True] and set(t["mode"]) == {1}
     # the segments next to the flagged point span φac from half the top to the top and
     # back down to the tip
-    assert len(t["uncertain_ac_ranges"]) == 1
-    lo, hi = t["uncertain_ac_ranges"][0]
-    top = json.loads(r.stdout)["ac_max"]
+    ranges = d["uncertain_ranges"]
+    assert len(ranges["voltage_ac_low"]) == 1 and ranges["mode"] == [1]
+    lo, hi = ranges["voltage_ac_low"][0], ranges["voltage_ac_high"][0]
+    top = d["voltage_ac_max"]
     assert lo == 0.0 and hi == pytest.approx(top)
     if case:
-        kv = t["uncertain_ac_ranges_kv"][0]
-        # the kV range is the normalised one converted: it ends at --ac's 1 kV
-        assert kv[0] == 0.0 and kv[1] == pytest.approx(1.0)
+        # in SI (V): the range converted from the normalised one ends at --ac's 1 kV
+        assert d["units"]["voltage_ac_high"] == "V" and hi == pytest.approx(1000.0)

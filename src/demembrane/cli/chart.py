@@ -4,37 +4,58 @@ doubling), traced by continuation of their boundaries."""
 from __future__ import annotations
 
 import math
+import re
 
 import click
+import numpy as np
 
 from .. import present
+from ..errors import InputError
+from ..output import Table
 from .app import main
 from .inputs import inputs
 from .messages import FLAG_NAMES, case_names, option_names
 from .options import json_flag, orbit_options, out_option, quiet_option, workers_option
-from .outputs import check_out, check_plot, echo_json
-from .periodic import KEYS, orbit_setup, write_outputs
-from .values import parse_range
+from .outputs import check_out, check_plot, emit, write_figure
+from .periodic import KEYS, check_omega_units, frequency_flag, load_values, orbit_setup
+from .results import new_result
 
 
 def _ranges(given, omega_text, frequency_text, ac_text):
-    """(lo, hi, ac_max, flag): the Ω range and the largest φac as given (Hz and kV with a
-    case), checked, and the option of the frequencies."""
-    if given.case is not None and frequency_text is None:
-        raise click.UsageError("with --case give --frequency LO:HI in Hz")
-    text = frequency_text if given.case is not None else omega_text
-    flag = "--frequency" if given.case is not None else "--omega"
-    lo, hi = parse_range(flag, text, 2)
+    """(lo, hi, ac_max, flag): the Ω range and the largest φac (normalised) of --omega (a
+    quantity, or normalised) or --frequency (Hz) and --ac 0:MAX, checked in the user's
+    words, and the option of the frequencies."""
+    freq = frequency_flag(omega_text, frequency_text)
+    if freq is None:
+        if given.scales is not None:
+            raise click.UsageError(
+                "with a case give the frequency range: --frequency LO:HI in Hz, or --omega "
+                "with units (e.g. --omega 10Hz:80Hz)"
+            )
+        freq = ("--omega", "0.5:12", "omega")
+    flag, text, kind = freq
+    check_omega_units(given, flag, text.split(":"))
+    lo, hi = _pair(given, flag, text, kind)
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise click.BadParameter(
-            f"must be finite with 0 < start < stop, got {text!r}", param_hint=flag
-        )
-    a0, a1 = parse_range("--ac", ac_text, 2)
+        raise InputError(f"{flag} must be finite with 0 < start < stop, got {text!r}")
+    if ac_text is None:
+        if given.scales is not None:
+            raise click.UsageError("with a case give --ac 0:MAX with a unit, e.g. --ac 0:1.5kV")
+        ac_text = "0:0.05"
+    a0, a1 = _pair(given, "--ac", ac_text, "voltage")
     if a0 != 0:
-        raise click.BadParameter(f"must start at 0, got {ac_text!r}", param_hint="--ac")
+        raise InputError(f"--ac must start at 0, got {ac_text!r}")
     if not (math.isfinite(a1) and a1 > 0):
-        raise click.BadParameter(f"must end above 0 (finite), got {ac_text!r}", param_hint="--ac")
+        raise InputError(f"--ac must end above 0 (finite), got {ac_text!r}")
     return lo, hi, a1, flag
+
+
+def _pair(given, flag, text, kind) -> tuple:
+    """start:stop of a quantity flag, each normalised with the run's scales."""
+    parts = str(text).split(":")
+    if len(parts) != 2:
+        raise InputError(f"{flag} must be start:stop, got {text!r}")
+    return tuple(given.quantity(flag, p, kind) for p in parts)
 
 
 def _orders(orders: str) -> tuple:
@@ -57,22 +78,22 @@ def _orders(orders: str) -> tuple:
 @click.option(
     "--omega",
     "omega_text",
-    default="0.5:12",
-    show_default=True,
-    help="AC frequency range start:stop (normalised).",
+    default=None,
+    help="AC frequency range start:stop: quantities (10Hz:80Hz) or, without a case, "
+    "normalised (default 0.5:12).",
 )
 @click.option(
     "--frequency",
     "frequency_text",
     default=None,
-    help="With --case: AC frequency range in Hz, start:stop.",
+    help="AC frequency range in Hz, start:stop (needs a case or the scale flags).",
 )
 @click.option(
     "--ac",
     "ac_text",
-    default="0:0.05",
-    show_default=True,
-    help="φac range 0:max (normalised); with --case in kV.",
+    default=None,
+    help="φac range 0:MAX: with a case a voltage with its unit (0:1.5kV), without one "
+    "normalised (default 0:0.05).",
 )
 @click.option("--modes", type=int, default=7, show_default=True, help="Tongues of modes 1…n.")
 @click.option(
@@ -103,9 +124,6 @@ def stability_chart(inputs, plot_path, omega_text, frequency_text, ac_text, orde
         if value is not None and value < 1:
             raise click.BadParameter(f"must be ≥ 1, got {value}", param_hint=flag_of_count)
     s = inputs.scales
-    if s is not None:
-        lo, hi = (present.normalised(w, "sqrt(mu/rho)/A", s, "Hz") for w in (lo, hi))
-        a1 = present.normalised(a1, "H*sqrt(mu/epsilon)", s, "kV")
     names = case_names(
         inputs.case, FLAG_NAMES | {"modes": "--modes"}, inputs.flags["damping_ratio"] is None
     )
@@ -124,11 +142,11 @@ def stability_chart(inputs, plot_path, omega_text, frequency_text, ac_text, orde
             workers=workers,
             progress=not options["quiet"],
         )
-    d = _chart_record(ch, inputs.case, lo, hi, a1)
+    result = _chart_result(inputs, setup, ch, lo, hi)
     kw = {} if s is None else _plot_in_case_units(s)
-    write_outputs(out_path, plot_path, ch.to_xarray(), d, lambda: ch.plot(**kw))
+    write_figure(plot_path, lambda: ch.plot(**kw))
+    emit(result, options["as_json"], out_path)
     if options["as_json"]:
-        echo_json(d)
         return
     _chart_table(ch, s)
 
@@ -142,28 +160,83 @@ def _plot_in_case_units(s) -> dict:
     }
 
 
-def _chart_record(ch, case, lo, hi, a1) -> dict:
-    """The --json record of a chart; with a case its ranges and tongues in Hz and kV too."""
-    d = ch.to_dict()
-    if case is None:
-        return d
-    s = case.scales
+def _chart_result(given, setup, ch, lo, hi):
+    """The `Result` of a chart: the loads and ranges as values; the tables `tongues` (one
+    row per boundary point), `tongue_tips` (one row per tongue: tip, threshold),
+    `uncertain_ranges` (the φac where a boundary is not resolved) and `natural_modes` (ω_n)."""
+    result = new_result("stability-chart", given)
+    values = load_values(setup)
+    values.pop("voltage_ac")
+    result.values = values | {
+        "omega_start": float(lo),
+        "omega_stop": float(hi),
+        "voltage_ac_max": float(ch.ac_max),
+        "conservative": bool(ch.conservative),
+    }
+    cols = {k: [] for k in ("mode", "order", "kind", "omega", "voltage_ac", "uncertain")}
+    for t in ch.tongues:
+        b = np.asarray(t.boundary, float).reshape(-1, 2)
+        cols["mode"] += [int(t.mode)] * len(b)
+        cols["order"] += [int(t.k)] * len(b)
+        cols["kind"] += [t.kind] * len(b)
+        cols["omega"] += b[:, 0].tolist()
+        cols["voltage_ac"] += b[:, 1].tolist()
+        cols["uncertain"] += [bool(u) for u in t.uncertain]
+    result.tables["tongues"] = Table("point", cols)
+    result.tables["tongue_tips"] = Table(
+        "tongue",
+        {
+            "mode": [int(t.mode) for t in ch.tongues],
+            "order": [int(t.k) for t in ch.tongues],
+            "kind": [t.kind for t in ch.tongues],
+            "tip_omega": [float(t.tip) for t in ch.tongues],
+            "voltage_ac_threshold": [t.threshold for t in ch.tongues],
+        },
+    )
+    runs = [(t, r) for t in ch.tongues for r in t.uncertain_ranges()]
+    result.tables["uncertain_ranges"] = Table(
+        "range",
+        {
+            "mode": [int(t.mode) for t, _ in runs],
+            "order": [int(t.k) for t, _ in runs],
+            "voltage_ac_low": [float(r[0]) for _, r in runs],
+            "voltage_ac_high": [float(r[1]) for _, r in runs],
+        },
+    )
+    result.tables["natural_modes"] = Table("mode", _natural_modes(ch))
+    restate = _notes_in(given.scales)
+    result.notes = [f"mode {t.mode}, k = {t.k}: {restate(n)}" for t in ch.tongues for n in t.notes]
+    result.stats = dict(ch.stats)
+    return result
 
-    def hz(w):
-        return present.quantity("omega", w, s, "Hz")
 
-    def kv(v):
-        return present.quantity("ac", v, s, "kV")
+_NUMBERS = r"([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?(?:, [-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)*)"
 
-    d["case"] = case.name
-    d["units"] = {"frequency_hz": "Hz", "ac_kv": "kV"}
-    d["frequency_range_hz"] = [hz(w) for w in (lo, hi)]
-    d["ac_max_kv"] = kv(a1)
-    for t in d["tongues"]:
-        t["boundary_hz_kv"] = [[hz(u), kv(v)] for u, v in t["boundary"]]
-        t["tip_hz"] = hz(t["tip"])
-        t["uncertain_ac_ranges_kv"] = [[kv(v) for v in r] for r in t["uncertain_ac_ranges"]]
-    return d
+
+def _notes_in(s):
+    """A tongue's note with its φac and Ω levels in kV and Hz with the scales `s`."""
+    if s is None:
+        return lambda note: note
+
+    def numbers(kind, unit):
+        def sub(m):
+            vals = (float(v) for v in m.group(2).split(", "))
+            shown = ", ".join(f"{present.quantity(kind, v, s, unit):.4g}" for v in vals)
+            return f"{m.group(1)} = {shown} {unit}"
+
+        return sub
+
+    def restate(note):
+        note = re.sub(r"(φac) = " + _NUMBERS, numbers("ac", "kV"), note)
+        return re.sub(r"(Ω) = " + _NUMBERS, numbers("omega", "Hz"), note)
+
+    return restate
+
+
+def _natural_modes(ch) -> dict:
+    """ω_n of every mode at the static state."""
+    w = np.asarray(ch.natural_frequencies, float)
+    return {"mode": list(range(1, w.size + 1)), "natural_omega": w.tolist()}
 
 
 def _wording(s):

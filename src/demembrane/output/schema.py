@@ -25,8 +25,13 @@ TABLES = (
     "curve",
     "multipliers",
     "orbit",
+    "history",
     "natural_modes",
     "tongues",
+    "tongue_tips",
+    "uncertain_ranges",
+    "events",
+    "jumps",
     "parameters",
     "data",
 )
