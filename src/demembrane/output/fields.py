@@ -13,6 +13,17 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+SCHEMA_ID = "demembrane/1"
+
+#: The scales in the JSON and the netCDF attributes: name → (Scales attribute, SI unit).
+SCALES = {
+    "radius": ("radius", "m"),
+    "thickness": ("thickness", "m"),
+    "shear_modulus": ("shear_modulus", "Pa"),
+    "permittivity": ("permittivity", "F/m"),
+    "density": ("density", "kg/m^3"),
+}
+
 
 @dataclass(frozen=True)
 class Field:

@@ -19,9 +19,8 @@ import json
 
 import numpy as np
 
+from .fields import SCALES, is_word
 from .fields import field as field_of
-from .fields import is_word
-from .result import SCALES
 
 SUFFIX = "_normalised"
 

@@ -21,19 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..scaling import NORMALISED_UNITS, Scales, si_unit
+from .fields import SCALES, SCHEMA_ID, hz_name, is_word
 from .fields import field as field_of
-from .fields import hz_name, is_word
-
-SCHEMA_ID = "demembrane/1"
-
-#: The scales in the JSON and the netCDF attributes: name → (Scales attribute, SI unit).
-SCALES = {
-    "radius": ("radius", "m"),
-    "thickness": ("thickness", "m"),
-    "shear_modulus": ("shear_modulus", "Pa"),
-    "permittivity": ("permittivity", "F/m"),
-    "density": ("density", "kg/m^3"),
-}
 
 
 @dataclass

@@ -13,8 +13,7 @@ import re
 from pathlib import Path
 
 from ..scaling import NORMALISED_UNITS
-from .fields import FIELDS, WORDS
-from .result import SCALES, SCHEMA_ID
+from .fields import FIELDS, SCALES, SCHEMA_ID, WORDS
 
 #: The names of the tables (objects of equal-length columns) a command's JSON may hold.
 TABLES = (
