@@ -124,8 +124,8 @@ def test_ctrl_c_stops_within_2_s_keeping_the_journal_then_resume_completes(tmp_p
     p = _cli(*SWEEP, "--out", str(out), "--resume")
     assert p.wait(timeout=300) == 0, p.stderr.read()
     d = json.loads(out.read_text())
-    assert d["stats"]["resumed"] == done and len(d["omega"]) == 24
-    assert all(a is not None for a in d["amplitude"]) and not journal.exists()
+    assert d["stats"]["resumed"] == done and len(d["points"]["omega"]) == 24
+    assert all(a is not None for a in d["points"]["amplitude"]) and not journal.exists()
 
 
 @pytest.mark.parametrize(

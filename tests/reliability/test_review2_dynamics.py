@@ -66,8 +66,8 @@ def test_a_damaged_journal_entry_is_computed_again(tmp_path, entry):
     assert rc == 0, err
     got = json.loads((tmp_path / "s.json").read_text())
     # the recomputed point is the fresh one, bit for bit (the run is deterministic)
-    assert got["amplitude"] == fresh["amplitude"]
-    assert got["omega"] == fresh["omega"]
+    assert got["points"]["amplitude"] == fresh["points"]["amplitude"]
+    assert got["points"]["omega"] == fresh["points"]["omega"]
     assert got["stats"]["resumed"] == 0
 
 
@@ -184,13 +184,15 @@ def test_respond_csv_holds_the_numbers_of_json(tmp_path, args):
     ref = json.loads(stdout)
     rc, _, err = run("respond", *args, *SMALL, "--out", str(out))
     assert rc == 0, err
-    rows = list(csv.DictReader(out.open()))
+    rows = [{k.split(" [")[0]: v for k, v in row.items()} for row in csv.DictReader(out.open())]
+    header = {"schema", "command", "version", "command_line", "units_system", "case"}
     for k, v in ref.items():
         if isinstance(v, float):
             # repr round trip of a float64 in CSV: exact (0 relative tolerance)
             assert float(rows[0][k]) == v, k
-        elif isinstance(v, str):
+        elif isinstance(v, str) and k not in header:
             assert rows[-1][k] == v, k
+    assert "response" in rows[0] and "amplitude" in rows[0] and "apex_height" in rows[0]
 
 
 def test_periodic_csv_holds_the_numbers_of_json(tmp_path):

@@ -78,7 +78,8 @@ def test_a_run_too_short_for_the_spectrum_is_flagged_in_every_output(tmp_path, d
     )
     rc, out, err = run("sweep", *args, "--quiet", "--workers", "1", "--json")
     assert rc == 0 and (
-        any("dominant frequency not resolved" in f for f in json.loads(out)["flags"][0]) == flagged
+        any("dominant frequency not resolved" in f for f in json.loads(out)["points"]["flags"][0])
+        == flagged
     )
 
 
@@ -108,7 +109,8 @@ def test_the_library_refuses_and_flags_by_the_same_rule():
             ["sweep", "--frequency", "10:20:2", "--set", "duration=1e6 s", "--quiet"],
             ["loads.duration", "--frequency"],
         ),
-        (["respond", "--settle", "0.49"], ["loads.duration", "--settle", "0.49 s"]),
+        (["respond", "--settle", "0.49 s"], ["loads.duration", "--settle", "0.49 s"]),
+        (["respond", "--settle", "0.49"], ["--settle", "0.49 s", "a unit"]),
         (["periodic", "--frequency", "1e9"], ["--frequency", "Hz", "1e+09 Hz"]),
     ],
 )

@@ -173,15 +173,17 @@ def test_partly_failed_sweep_reports_the_reasons_in_every_output(tmp_path):
     rc, out, err = run(*PARTLY, "--json")
     d = json.loads(out)
     assert rc == 0 and d["failed"] == 1 and "1 of 4" in err
-    assert d["errors"][0] and all(e is None for e in d["errors"][1:])
-    assert d["amplitude"][0] is None and all(a is not None for a in d["amplitude"][1:])
+    points = d["points"]
+    assert points["error"][0] and all(e == "" for e in points["error"][1:])
+    assert points["amplitude"][0] is None and all(a is not None for a in points["amplitude"][1:])
+    assert points["response"][0] == "failed" and "1 of 4" in d["notes"][0]
     for ext in ("json", "csv", "nc"):
         path = tmp_path / f"s.{ext}"
         rc, _, err = run(*PARTLY, "--out", str(path))
         assert rc == 0 and "1 of 4" in err
         if ext == "json":
             d = json.loads(path.read_text())
-            assert d["failed"] == 1 and d["errors"][0]
+            assert d["failed"] == 1 and d["points"]["error"][0]
         elif ext == "csv":
             assert "error" in path.read_text().splitlines()[0]
             assert "stretches" in path.read_text()  # the reason itself
@@ -210,7 +212,7 @@ def test_respond_and_sweep_carry_the_same_flags(tmp_path, omega):
     rc, _, _ = run("respond", *SLACK, "--omega", omega, "--out", str(path))
     assert rc == 0 and any("loss of tension" in f for f in json.loads(path.read_text())["flags"])
     rc, out, _ = run("sweep", *SLACK, "--omega", omega, "--json", "--quiet")
-    assert rc == 0 and any("loss of tension" in f for f in json.loads(out)["flags"][0])
+    assert rc == 0 and any("loss of tension" in f for f in json.loads(out)["points"]["flags"][0])
     rc, out, _ = run("sweep", *SLACK, "--omega", omega, "--quiet")
     assert rc == 0 and "loss of tension" in out
 

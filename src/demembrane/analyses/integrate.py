@@ -8,6 +8,8 @@ every step.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import time
 
 import numpy as np
@@ -47,6 +49,8 @@ def integrate(
     viscoelastic_start: str = "relaxed",
     steps_per_period: int = STEPS_PER_PERIOD,
     memory_limit: float = DEFAULT_MEMORY_LIMIT,
+    progress=None,
+    chunk_steps: int | None = None,
 ) -> Trajectory:
     """Integrate the equations of motion M ẍ + ∂Π/∂x = 0 (eqs 11–12) over [0, duration].
 
@@ -66,6 +70,9 @@ def integrate(
     that a whole number of steps spans `duration`.  A run of more than `MAX_STEPS` steps, or
     whose recorded histories would exceed `memory_limit` bytes, is refused before it starts.
     Every recorded state must lie in the material's domain (`Membrane.check_admissible`).
+
+    `progress(steps done, steps)` (or the one of `reporting_steps`) reports the run as it
+    goes, split into calls of `chunk_steps` steps, bit-identical to one (`_steps`).
     """
     m = as_membrane(membrane, "dynamics")
     T = check_finite("duration", duration)
@@ -85,7 +92,7 @@ def integrate(
     C, extra = _rayleigh(m, damping, x, P0, phi0)
     xi = _internal_start(m, x, viscoelastic, viscoelastic_start)
     stepper = Integrator(m, damping=C, viscoelastic=viscoelastic)
-    done, rec = stepper.trajectory(x, v, dt, P, phi, sample_every=sample_every, xi=xi)
+    done, rec = _steps(stepper, (x, v, dt, P, phi), sample_every, xi, chunk_steps, progress)
     if viscoelastic is not None:
         extra["internal_state"] = xi
     elapsed = time.perf_counter() - t1
@@ -103,6 +110,35 @@ def integrate(
     tr = Trajectory(m, loads, t, rec.apex, rec.stretch, *samples, dt, stats)
     object.__setattr__(tr, "damping_band", C)
     return tr
+
+
+#: The progress callback of the runs within `reporting_steps` (None: no reporting).
+_PROGRESS = contextvars.ContextVar("demembrane_integrate_progress", default=None)
+
+
+@contextlib.contextmanager
+def reporting_steps(progress):
+    """Within this block every `integrate` reports ``progress(steps done, steps)`` (for a
+    caller, e.g. the command line's progress bar, above an analysis that integrates)."""
+    token = _PROGRESS.set(progress)
+    try:
+        yield
+    finally:
+        _PROGRESS.reset(token)
+
+
+def _steps(stepper, state, sample_every, xi, chunk_steps, progress):
+    """(steps done, `Recording`) of `stepper.trajectory` from `state` = (x, v, dt, P, φ).
+    With `progress` (else the one `reporting_steps` set), ``progress(done, steps)`` is
+    called as the run goes: an undamped elastic run is split into compiled calls of
+    `chunk_steps` steps (default about 1 % of the run), its result bit-identical to one
+    call (`Integrator.trajectory`); `chunk_steps` alone splits it without reporting."""
+    progress = progress if progress is not None else _PROGRESS.get()
+    if chunk_steps is None and progress is not None:
+        chunk_steps = max(sample_every, (state[3].size - 1) // 100)
+    return stepper.trajectory(
+        *state, sample_every=sample_every, xi=xi, chunk=chunk_steps, progress=progress
+    )
 
 
 def _time_grid(m: Membrane, loads: LoadHistory, T: float, dt: float, sample_every, memory_limit):

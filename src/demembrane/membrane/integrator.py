@@ -123,7 +123,9 @@ class Integrator:
         self._dense = None  # (M, M⁻¹, C), dense, for the tangent vectors
         self._kicks = {}  # dt -> (DampedKick, B1ᵀ, B2ᵀ)
 
-    def trajectory(self, x, v, dt, P, phi, *, sample_every: int, xi=None):
+    def trajectory(
+        self, x, v, dt, P, phi, *, sample_every: int, xi=None, chunk=None, progress=None
+    ):
         """Step (x, v) in place under the loads P[k], φ[k] at t = k·dt, k = 0 … len(P) − 1.
 
         `xi` = (ξ1, ξ2), the branches' inelastic stretches (branches × elements × Gauss
@@ -131,7 +133,59 @@ class Integrator:
         `Recording`): the apex height and stretch at every step, x and v every
         `sample_every` steps; fewer steps than len(P) − 1 if a state became inadmissible
         (x is then that state).
+
+        With `chunk` (steps), the run is split into compiled calls of about that many
+        steps (a multiple of `sample_every`), calling ``progress(done, total)`` after each,
+        so that a long run can report its progress.  Only where a restart is exact — no
+        damping and no Maxwell branches, when the acceleration at a call's start is
+        −M⁻¹f as at the end of the step before — is it split: the result is then
+        bit-identical to one call (`chunkable`).
         """
+        if chunk is not None and self.chunkable:
+            return self._chunked(x, v, dt, P, phi, sample_every, int(chunk), progress)
+        done, rec = self._trajectory(x, v, dt, P, phi, sample_every, xi)
+        if progress is not None:
+            progress(done, P.size - 1)
+        return done, rec
+
+    @property
+    def chunkable(self) -> bool:
+        """Whether a trajectory split into several compiled calls is bit-identical to one:
+        undamped and elastic (the damped kick's acceleration and the branches' internal
+        state are not carried exactly across a restart)."""
+        return self.damping is None and self.viscoelastic is None
+
+    def _chunked(self, x, v, dt, P, phi, sample_every, chunk, progress):
+        """`trajectory` in calls of `chunk` steps (rounded up to a multiple of
+        `sample_every`) writing into one `Recording` (each call into its rows)."""
+        nsteps = P.size - 1
+        every = sample_every
+        chunk = max(every, -(-max(chunk, 1) // every) * every)
+        samples = np.empty((nsteps // every + 1, x.size))
+        rec = Recording(
+            np.empty(nsteps + 1), np.empty(nsteps + 1), every, samples, np.empty_like(samples)
+        )
+        kick = self._undamped()
+        k0 = 0
+        while True:
+            k1 = min(k0 + chunk, nsteps)
+            part = Recording(
+                rec.apex[k0 : k1 + 1],
+                rec.stretch[k0 : k1 + 1],
+                every,
+                rec.samples[k0 // every : k1 // every + 1],
+                rec.vsamples[k0 // every : k1 // every + 1],
+            )
+            loads = (P[k0 : k1 + 1], phi[k0 : k1 + 1])
+            done = self._call(x, v, dt, *loads, part, None, _NO_TANGENTS, kick)
+            if progress is not None:
+                progress(k0 + done, nsteps)
+            if done < k1 - k0 or k1 == nsteps:
+                return k0 + done, rec
+            k0 = k1
+
+    def _trajectory(self, x, v, dt, P, phi, sample_every, xi):
+        """One compiled call of `trajectory`."""
         m = self.membrane
         ve = self.viscoelastic
         shape = (0, *m.mesh.Rq.shape)
@@ -193,11 +247,19 @@ class Integrator:
             samples,
             np.empty_like(samples),
         )
-        done = self.kernels.verlet(
+        return self._call(x, v, dt, P, phi, rec, maxwell, tangents, kick), rec
+
+    def _call(self, x, v, dt, P, phi, rec, maxwell, tangents, kick=None):
+        """One call of the compiled `verlet` recording into `rec` (an elastic, undamped
+        trajectory where `maxwell` and `kick` are None)."""
+        if maxwell is None:
+            shape = (0, *self.membrane.mesh.Rq.shape)
+            maxwell = MaxwellState(1.0, np.zeros(0), np.zeros(0), np.zeros(shape), np.zeros(shape))
+        return self.kernels.verlet(
             self.law,
             self.mesh,
             self._mass,
-            kick,
+            self._undamped() if kick is None else kick,
             maxwell,
             LoadSamples(_readonly(P), _readonly(phi)),
             rec,
@@ -206,7 +268,6 @@ class Integrator:
             v,
             dt,
         )
-        return done, rec
 
     def _undamped(self) -> DampedKick:
         ub = self.membrane.bandwidth

@@ -82,7 +82,15 @@ def _progress(total, desc, enabled, initial=0):
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, initial=initial, desc=desc, file=sys.stderr, unit="pt", leave=False)
+    return tqdm(
+        total=total,
+        initial=initial,
+        desc=desc,
+        file=sys.stderr,
+        unit="pt",
+        leave=False,
+        disable=None,  # on a terminal only: piped or captured output stays clean
+    )
 
 
 def map_points(
