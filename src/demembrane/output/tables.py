@@ -1,7 +1,8 @@
 """A `Result` as CSV: one tidy table per file, headers ``name [unit]``.
 
 The main table (the result's first) carries the result's scalar values as constant
-columns and its flags (joined by "; ") on every row, so the file stands alone; each
+columns and its flags (joined by "; ") on every row (as ``run_flags`` when the table has
+flags per row of its own), so the file stands alone; each
 further table goes to a file of its own, ``<stem>.<table>.csv``.  A result of values
 only is one row.  Headers give the run's unit: SI with scales, the normalised unit
 (e.g. ``pressure [mu*H/A]``) without; a pure number or a word has none.  `fit` reads
@@ -60,7 +61,8 @@ def csv_tables(result) -> dict:
             for key, v in scalars.items():
                 if key not in df.columns:
                     df[key] = [v] * len(df)
-            df["flags"] = flags
+            # the run's flags on every row; a table with flags per row keeps them
+            df["run_flags" if "flags" in df.columns else "flags"] = flags
         tables[tname] = df
     for df in tables.values():
         floats = df.select_dtypes("float").columns
