@@ -5,8 +5,8 @@ A load, frequency or time flag takes a quantity with a unit ("80 Pa", "2kV", "50
 `cli.scale_flags`) or a bare normalised number (docs/model.md): P = pA/(μH),
 φ = Φ/(H√(μ/ε)), Ω in √(μ/ρ)/A, times in A√(ρ/μ).  `membrane_options(mesh)` are the
 membrane's (material, mₑ, mesh); the prestretch and the loads have their own factories
-because their defaults and help differ by command.  `cli.inputs.inputs` turns the values of all of them, or a --case, into a
-`Setup`.
+because their defaults and help differ by command.  `cli.inputs.inputs` turns the values
+of all of them, or a --case, into a `Setup`.
 """
 
 from __future__ import annotations
