@@ -3,9 +3,11 @@ the prestretch or the volume, through limit points."""
 
 from __future__ import annotations
 
+import time
+
 import click
 
-from .. import present
+from ..errors import InputError
 from .app import main, warm_up
 from .inputs import given_on_command_line, inputs
 from .options import (
@@ -18,9 +20,15 @@ from .options import (
     prestretch_option,
     quiet_option,
 )
-from .outputs import check_plot, echo_json, fmt, write_figure, write_out
-from .stability import STATE_KEYS, checked_harmonics, state_flags, units
-from .values import parse_values
+from .outputs import check_out, check_plot, emit, write_figure
+from .path_output import cli_note, path_result, path_table
+from .stability import checked_harmonics, span, state_flags
+
+#: The help of --volume.
+VOLUME_HELP = (
+    "For --parameter volume: volumes as start:stop:count or a list, increasing from 0 or "
+    "more (units A³; with --case a unit on each, e.g. '0 ml:10 ml:21')."
+)
 
 
 @main.command()
@@ -35,12 +43,14 @@ from .values import parse_values
 @prestretch_option(help="λ0 (start value when tracing the prestretch).")
 @load_option("pressure", "Fixed P (unless traced).")
 @load_option("voltage", "Fixed φ (unless traced).")
-@click.option(
-    "--volume", default=None, help="For --parameter volume: volumes as start:stop:count (units A³)."
-)
+@click.option("--volume", default=None, metavar="VALUES", help=VOLUME_HELP)
 @click.option("--steps", type=int, default=200, show_default=True, help="Most continuation steps.")
 @click.option(
-    "--step-size", type=float, default=0.02, show_default=True, help="Initial arclength step."
+    "--step-size",
+    type=float,
+    default=0.02,
+    show_default=True,
+    help="Initial arclength step (normalised, also with --case).",
 )
 @click.option(
     "--stretch-limit",
@@ -67,7 +77,7 @@ def path(inputs, parameter, volume, steps, step_size, stretch_limit, count, harm
     frequencies under pressure control, its stability against every harmonic of
     --harmonics (and those it is unstable against) and its flags (loss of
     tension; with --case, a true field above the breakdown field); limit points
-    are refined with the extended system.  A traced load starts from 0 (the
+    are refined with the extended system.  A traced load starts from its flag or 0 (the
     prestretch from --prestretch).  The path stops after --steps steps, past
     --stretch-limit (default max(10, 3·prestretch)), above an apex height of 50 A,
     or where the material's limit is reached; the note says which.  An option that
@@ -75,31 +85,74 @@ def path(inputs, parameter, volume, steps, step_size, stretch_limit, count, harm
     --step-size and --stretch-limit belong to one kind of path; --pressure is the
     unknown under volume control).
 
-    --out: .json holds the --json record; .nc has the points over `point`
-    (omega over `point` × `mode`) and the limit points over a second dimension
-    `limit_point` (limit_kind, limit_pressure, …); .csv has one row per point with
-    omega1…omegaK, and the refined limit points as extra rows, placed beside the
-    nearest path point and marked in the column `limit_point` ("maximum" or
-    "minimum"; empty on ordinary points).
+    With --case or the scale flags loads and volumes take units (--voltage 2kV,
+    --volume "0 ml:10 ml:21") and the output is SI (omega in rad/s and Hz).
+    --json and --out (.json, .csv, .nc) hold the tables `points` (omega_1 …
+    omega_K per point) and `limit_points`; a .csv writes the limit points to
+    FILE.limit_points.csv.
     """
     out_path, plot_path = shown["out_path"], shown["plot_path"]
     _check_applies(parameter, volume)
     _check_path_options(steps, step_size, stretch_limit)
+    check_out(out_path)
     check_plot(plot_path)
     ns = checked_harmonics(harmonics)
-    mem = inputs.membrane().build()
-    volumes = parse_values("volume", volume) if parameter == "volume" else None
+    volumes = _volumes(inputs, volume) if parameter == "volume" else None
+    _check_loads(inputs)
     warm_up()
     options = (steps, step_size, stretch_limit, count, ns)
-    p = _trace(inputs, mem, parameter, volumes, options, shown["quiet"])
-    out = _path_record(p, mem, inputs, parameter, steps)
-    if out_path:
-        write_out(out_path, _path_dataset(out, out_path), out)
+    p, result = _computed(inputs, parameter, volumes, options, shown["quiet"])
     write_figure(plot_path, lambda: _draw_path(p))
+    emit(result, shown["as_json"], out_path)
     if shown["as_json"]:
-        echo_json(out)
         return
-    _path_table(p, out)
+    path_table(result, span(p.harmonics))
+
+
+def _computed(given, parameter, volumes, options, quiet):
+    """The path of `parameter` and its `Result` (its points' flags, the note, stats)."""
+    mem = given.membrane().build()
+    t0 = time.perf_counter()
+    p = _trace(given, mem, parameter, volumes, options, quiet)
+    flags = _point_flags(p, mem, given.case)
+    stats = {"elapsed_s": time.perf_counter() - t0, "unknowns": mem.n_dof}
+    result = path_result(p, given, parameter, flags, "", stats)
+    result.values["note"] = cli_note(p.note, options[0], result)
+    return p, result
+
+
+def _check_loads(given):
+    """--pressure and --voltage ≥ 0, refused in the words (and units) they were given in."""
+    for name in ("pressure", "voltage"):
+        if given_on_command_line(name) and given.value(name) < 0:
+            raise InputError(f"--{name} must be ≥ 0, got {given.flags[name]!r}")
+
+
+def _volumes(given, text) -> list[float]:
+    """--volume: normalised volumes, ≥ 0 and increasing (checked in the user's words)."""
+    import numpy as np
+
+    vols = given.quantities("--volume", text, "volume")
+    if any(v < 0 for v in vols) or np.any(np.diff(vols) <= 0):
+        raise InputError(f"--volume {text!r}: the volumes must be ≥ 0 and increasing")
+    if vols[-1] <= 0:
+        raise InputError(f"--volume {text!r}: give at least one volume above 0")
+    return vols
+
+
+def _point_flags(p, mem, case) -> list:
+    """The flags of each path point (loss of tension; with a case, breakdown)."""
+    return [
+        state_flags(
+            mem.with_prestretch(float(p.prestretch[i])) if p.parameter == "prestretch" else mem,
+            x,
+            float(p.pressure[i]),
+            float(p.voltage[i]),
+            case,
+            stable=bool(p.stable[i]),
+        )
+        for i, x in enumerate(p.states)
+    ]
 
 
 def _check_applies(parameter, volume):
@@ -140,16 +193,19 @@ def _traced(given, mem, parameter, volumes, options, progress):
     steps, step_size, stretch_limit, count, ns = options
     pressure, voltage = given.value("pressure"), given.value("voltage")
     if parameter == "volume":
-        return volume_path(
+        zero = volumes[0] == 0.0  # the flat state: solved apart (volume control needs v > 0)
+        p = volume_path(
             mem,
-            volumes,
+            volumes[1:] if zero else volumes,
             voltage,
             count=count,
             stop_on_failure=True,
             harmonics=ns,
             progress=progress,
         )
-    if given.case:  # the traced load starts from 0 (the membrane is at the prestretch)
+        return _with_flat_start(p, voltage, count, ns) if zero else p
+    if given.case and not given_on_command_line(parameter):
+        # the case's traced load is replaced by 0 (the membrane at the prestretch)
         pressure = 0.0 if parameter == "pressure" else pressure
         voltage = 0.0 if parameter == "voltage" else voltage
     return trace_path(
@@ -167,78 +223,31 @@ def _traced(given, mem, parameter, volumes, options, progress):
     )
 
 
-def _path_record(p, mem, given, parameter, steps) -> dict:
-    """The --json record of a path: its points and limit points (loads, volume and apex
-    height in SI with a case), their flags and the path's note."""
-    from ..analyses.equilibrium import span
+def _with_flat_start(p, voltage, count, ns):
+    """The volume path `p` with the flat state (volume 0, pressure 0) as its first point."""
+    import dataclasses
 
-    case, s = given.case, given.scales
-    lam = given.value("prestretch")
-    limits = [
-        present.record_to_si(
-            {
-                "kind": lp.kind,
-                "parameter": lp.parameter,
-                "pressure": lp.pressure,
-                "voltage": lp.voltage,
-                "volume": lp.volume,
-                "apex_height": lp.apex_height,
-                "apex_stretch": lp.apex_stretch,
-                "prestretch": (lp.value if lp.parameter == "prestretch" else lam),
-            },
-            s,
-            STATE_KEYS,
-        )
-        for lp in p.limit_points
-    ]
-    flags = [
-        state_flags(
-            mem.with_prestretch(float(p.prestretch[i])) if parameter == "prestretch" else mem,
-            x,
-            float(p.pressure[i]),
-            float(p.voltage[i]),
-            case,
-            stable=bool(p.stable[i]),
-        )
-        for i, x in enumerate(p.states)
-    ]
-    out = {"parameter": parameter, "prestretch": p.prestretch.tolist()}
-    out |= {k: present.quantity(k, getattr(p, k), s).tolist() for k in STATE_KEYS}
-    out |= {
-        "apex_stretch": p.apex_stretch.tolist(),
-        "omega": p.omega.tolist(),
-        "stable": [bool(v) for v in p.stable],
-        "unstable_harmonics": [list(u) for u in p.unstable_harmonics],
-        "harmonics": span(p.harmonics),
-        "flags": flags,
-        "limit_points": limits,
-        "note": _cli_note(p.note, steps),
-    }
-    if case is not None:
-        out["frequency_hz"] = present.quantity("omega", p.omega, s, "Hz").tolist()
-        out |= units(case, frequency_hz="Hz", omega="sqrt(mu/rho)/A")
-    return out
+    import numpy as np
 
+    from ..analyses import solve_equilibrium
+    from ..analyses.path import path_point
 
-def _path_table(p, out):
-    click.echo(
-        f"{'prestretch':>10} {'pressure':>10} {'voltage':>10} {'volume':>10} "
-        f"{'apex':>8} {'stretch':>8} {'omega1':>9}  stable"
+    m = p.membrane
+    x = solve_equilibrium(m, 0.0, voltage).x
+    vol, h, lam, w, stable, unstable = path_point(m, x, 0.0, voltage, count, ns)
+    return dataclasses.replace(
+        p,
+        prestretch=np.r_[m.prestretch, p.prestretch],
+        pressure=np.r_[0.0, p.pressure],
+        voltage=np.r_[voltage, p.voltage],
+        volume=np.r_[vol, p.volume],
+        apex_height=np.r_[h, p.apex_height],
+        apex_stretch=np.r_[lam, p.apex_stretch],
+        omega=np.vstack([np.reshape(w, (1, -1)), np.reshape(p.omega, (-1, len(w)))]),
+        stable=np.r_[bool(stable), p.stable],
+        unstable_harmonics=[tuple(unstable), *p.unstable_harmonics],
+        states=[x, *p.states],
     )
-    for i in range(len(p.pressure)):
-        click.echo(
-            f"{p.prestretch[i]:>10.5f} {fmt(out['pressure'][i], '>10.6g')} "
-            f"{fmt(out['voltage'][i], '>10.6g')} {fmt(out['volume'][i], '>10.4g')} "
-            f"{fmt(out['apex_height'][i], '>8.4g')} {p.apex_stretch[i]:>8.4f} "
-            f"{fmt(p.omega[i, 0], '>9.5f')}  {_stable_words(p, i)}"
-            + "".join(f"  warning: {f}" for f in out["flags"][i])
-        )
-    for lp in out["limit_points"]:
-        value = lp[lp["parameter"]] if lp["parameter"] in lp else None
-        click.echo(f"limit point ({lp['kind']} of {lp['parameter']}): {fmt(value, '.10g')}")
-    if out["note"]:
-        click.echo(f"note: {out['note']}")
-    click.echo(f"stable: against every harmonic n in {out['harmonics']} (pressure control)")
 
 
 #: The y-axis label of a --plot figure by the traced parameter (the one drawn against v).
@@ -274,16 +283,6 @@ def _draw_path(p):
     return ax
 
 
-def _stable_words(p, i) -> str:
-    """'yes', or 'no' with the harmonics the point is unstable against."""
-    if p.stable[i]:
-        return "yes"
-    from ..analyses.equilibrium import span
-
-    u = p.unstable_harmonics[i]
-    return "no" + (f" (n = {span(u)})" if u and tuple(u) != (0,) else "")
-
-
 #: Apex height (units A) at which `path` ends a pressure, voltage or prestretch path.
 PATH_APEX_LIMIT = 50.0
 
@@ -306,107 +305,3 @@ def _check_path_options(steps, step_size, stretch_limit):
         raise click.BadParameter(
             f"must be a finite number > 1, got {stretch_limit:g}", param_hint="--stretch-limit"
         )
-
-
-def _cli_note(note: str, steps: int) -> str:
-    """`Path.note` restated with this command's options instead of `trace_path`'s keywords."""
-    import re
-
-    note = note.replace(
-        f"stopped after max_steps = {steps} steps",
-        f"stopped after --steps {steps} continuation steps; pass a larger --steps to go further",
-    )
-    note = note.replace("stretch_limit = ", "--stretch-limit ")
-    note = note.replace("pass a larger stretch_limit", "pass a larger --stretch-limit")
-    note = re.sub(
-        r"> apex_limit = (\S+) \(A\)", r"> \1 A, where the path command ends a path", note
-    )
-    return note.replace("start = ", "its start, ")
-
-
-def _point_columns(out: dict, i: int) -> dict:
-    """Stability, flags and limit-point mark of the path point i, as table columns."""
-    return {
-        "stable": out["stable"][i],
-        "unstable_harmonics": ",".join(map(str, out["unstable_harmonics"][i])),
-        "flags": out["flags"][i],
-        "limit_point": "",
-    }
-
-
-_PATH_COLUMNS = ("prestretch", "pressure", "voltage", "volume", "apex_height", "apex_stretch")
-
-
-def _path_dataset(out: dict, out_path):
-    """The path as a Dataset for --out .nc (limit points over `limit_point`) or .csv
-    (limit points as marked rows beside the nearest point); see `path`."""
-    import numpy as np
-    import xarray as xr
-
-    from ..io import dataset_from_record
-
-    n = len(out["pressure"])
-    omega = np.array(out["omega"], float).reshape(n, -1)
-    units = out.get("units", {})
-    rows = [
-        {k: out[k][i] for k in _PATH_COLUMNS}
-        | {f"omega{j + 1}": omega[i, j] for j in range(omega.shape[1])}
-        | _point_columns(out, i)
-        for i in range(n)
-    ]
-    if str(out_path).lower().endswith(".csv"):
-        vol = np.array(out["volume"])
-        for lp in sorted(out["limit_points"], key=lambda q: -q["volume"]):
-            i = int(np.argmin(np.abs(vol - lp["volume"]))) if n else 0
-            at = i + 1 if n and lp["volume"] > vol[i] else i
-            rows.insert(
-                at,
-                {k: lp[k] for k in _PATH_COLUMNS}
-                | {f"omega{j + 1}": None for j in range(omega.shape[1])}
-                | {"stable": None, "unstable_harmonics": "", "flags": []}
-                | {"limit_point": lp["kind"]},
-            )
-            vol = np.insert(vol, at, lp["volume"])
-        table = {k: [r[k] for r in rows] for k in rows[0]} if rows else {}
-        return dataset_from_record(
-            table
-            | {
-                "parameter": out["parameter"],
-                "note": out["note"],
-                "harmonics": out["harmonics"],
-                "units": units,
-            }
-        )
-    ds = xr.Dataset(
-        {k: ("point", np.asarray(out[k], float)) for k in _PATH_COLUMNS}
-        | {
-            "omega": (("point", "mode"), omega),
-            "stable": ("point", np.asarray(out["stable"], bool)),
-            "unstable_harmonics": (
-                "point",
-                np.array([",".join(map(str, u)) for u in out["unstable_harmonics"]], dtype=str),
-            ),
-            "flags": ("point", np.array(["; ".join(f) for f in out["flags"]], dtype=str)),
-        }
-        | {
-            f"limit_{k}": (
-                "limit_point",
-                np.array(
-                    [lp[k] for lp in out["limit_points"]], dtype=str if k == "kind" else float
-                ),
-            )
-            for k in ("kind",) + _PATH_COLUMNS
-        },
-        coords={
-            "point": np.arange(n),
-            "mode": np.arange(1, omega.shape[1] + 1),
-            "limit_point": np.arange(len(out["limit_points"])),
-        },
-    )
-    for k in _PATH_COLUMNS:
-        if k in units:
-            ds[k].attrs["units"] = units[k]
-            ds[f"limit_{k}"].attrs["units"] = units[k]
-    ds["omega"].attrs["units"] = "sqrt(mu/rho)/A"
-    ds.attrs.update(parameter=out["parameter"], note=out["note"], harmonics=out["harmonics"])
-    return ds
