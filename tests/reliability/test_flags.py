@@ -118,8 +118,9 @@ def test_path_flags_each_point_that_loses_tension():
             "--json",
         )  # fmt: skip
     )
-    assert len(d["flags"]) == len(d["pressure"])
-    assert any(any("loss of tension" in f for f in fl) for fl in d["flags"])
+    pts = d["points"]
+    assert len(pts["point_flags"]) == len(pts["pressure"])
+    assert any(any("loss of tension" in f for f in fl) for fl in pts["point_flags"])
 
 
 @pytest.mark.parametrize("field", ["1 V/m", "1 kV/m", "1 MV/m"])

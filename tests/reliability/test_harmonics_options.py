@@ -34,7 +34,8 @@ def test_the_records_name_the_harmonics_checked():
     rc, out, err = run("path", "--steps", "2", "--harmonics", "1:2", "--json")
     assert rc == 0, err
     d = json.loads(out)
-    assert d["harmonics"] == "1:2" and d["unstable_harmonics"] == [[], [], []]
+    assert d["stability_harmonics"] == [1, 2]
+    assert d["points"]["unstable_harmonics"] == ["", "", ""]
     rc, out, err = run("tune", "--pressure", "0.1", "--harmonic", "2", "--json")
     assert rc == 0, err
     d = json.loads(out)

@@ -94,27 +94,28 @@ def test_path_out_keeps_the_limit_points(tmp_path, gent_path, ext):
     out = tmp_path / f"path{ext}"
     run(*GENT, "--out", out)
     limits = gent_path["limit_points"]
-    assert [lp["kind"] for lp in limits] == ["maximum", "minimum"]  # Gent snap-through
+    n = len(gent_path["points"]["pressure"])
+    assert limits["kind"] == ["maximum", "minimum"]  # Gent snap-through
     d = read(out)
     if ext == ".json":
-        assert d["limit_points"] == limits
+        assert d["limit_points"] == limits and d["points"] == gent_path["points"]
         return
     if ext == ".nc":
-        assert d["limit_kind"].values.tolist() == [lp["kind"] for lp in limits]
-        got = d["limit_pressure"].values
-        assert d.sizes["point"] == len(gent_path["pressure"])
-        assert d["omega"].shape == (len(gent_path["pressure"]), 1)
+        assert d["kind"].values.tolist() == limits["kind"]
+        got = d["limit_points_pressure"].values
+        assert d.sizes["point"] == n and d.sizes["limit_point"] == 2
+        assert d["omega_1"].shape == (n,)
     else:
-        marked = d[d["limit_point"] != ""]
-        assert marked["limit_point"].tolist() == [lp["kind"] for lp in limits]
-        got = marked["pressure"].to_numpy(float)
-        assert len(d) == len(gent_path["pressure"]) + len(limits)
-        # each limit row sits between the two path points around it in volume
-        vol = d["volume"].to_numpy(float)
-        for i in marked.index:
-            assert min(vol[i - 1], vol[i + 1]) <= vol[i] <= max(vol[i - 1], vol[i + 1])
+        marked = pd.read_csv(out.with_name("path.limit_points.csv"), keep_default_na=False)
+        assert marked["kind"].tolist() == limits["kind"]
+        got = marked["pressure [mu*H/A]"].to_numpy(float)
+        assert len(d) == n  # one row per path point; the limit points in their own file
+        # each limit point lies between two neighbouring path points in volume
+        vol = d["volume [A^3]"].to_numpy(float)
+        for v in marked["volume [A^3]"].to_numpy(float):
+            assert any(min(a, b) <= v <= max(a, b) for a, b in zip(vol[:-1], vol[1:]))
     # decimal text or binary doubles read back: exact to print precision
-    np.testing.assert_allclose(got, [lp["pressure"] for lp in limits], rtol=1e-12)
+    np.testing.assert_allclose(got, limits["pressure"], rtol=1e-12)
 
 
 @pytest.mark.parametrize("count", [1, 2, 3])
@@ -127,8 +128,11 @@ def test_path_out_keeps_every_frequency(tmp_path, count):
     for i in range(count):
         # decimal text read back: exact to print precision
         np.testing.assert_allclose(
-            d[f"omega{i + 1}"].to_numpy(float), [w[i] for w in ref["omega"]], rtol=1e-12
+            d[f"omega_{i + 1} [sqrt(mu/rho)/A]"].to_numpy(float),
+            ref["points"][f"omega_{i + 1}"],
+            rtol=1e-12,
         )
+    assert f"omega_{count + 1} [sqrt(mu/rho)/A]" not in d.columns
 
 
 # -- record outputs that used to lose nested tables --------------------------------------------
