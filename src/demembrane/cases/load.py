@@ -84,7 +84,10 @@ def load_case(spec: str, sets=None) -> Case:
 def case_from_entries(name: str, data: dict) -> Case:
     """A case from its entries, ``{section: {key: value}}`` as a case file holds them
     (numbers in the schema's units, or quantity strings), checked as a file is."""
-    data = {s: dict(data.get(s) or {}) for s in set(data) | set(SCHEMA)}
+    data = {
+        s: dict(data.get(s) or {}) if isinstance(data.get(s) or {}, dict) else data.get(s)
+        for s in set(data) | set(SCHEMA)
+    }  # a section that is not a table stays as it is, for _check_keys to refuse
     _check_keys(data)
     vals: dict = {}
     for section, keys in SCHEMA.items():
