@@ -316,7 +316,7 @@ def test_tune_point_beyond_critical_is_still_a_per_point_result():
     code, out, err = run("tune", "--pressure", "0.1,5", *MESH, "--json")
     assert code == 0, err
     pts = json.loads(out)["points"]
-    assert pts[0]["omega"] is not None and pts[1]["omega"] is None and pts[1]["error"]
+    assert pts["omega_1"][0] is not None and pts["omega_1"][1] is None and pts["error"][1]
 
 
 def test_tune_with_every_point_beyond_critical_is_not_exit_0():

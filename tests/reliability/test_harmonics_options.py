@@ -29,8 +29,8 @@ def test_the_records_name_the_harmonics_checked():
     rc, out, err = run("critical", "--voltage", "0.1", "--harmonics", "0:3", "--json")
     assert rc == 0, err
     d = json.loads(out)
-    assert d["kind"] == "fold" and d["harmonic"] == 0 and d["harmonics"] == "0:3"
-    assert d["fold"] == d["pressure"]
+    assert d["kind"] == "fold" and d["harmonic"] == 0 and d["stability_harmonics"] == [0, 1, 2, 3]
+    assert d["fold_pressure"] == d["pressure"]
     rc, out, err = run("path", "--steps", "2", "--harmonics", "1:2", "--json")
     assert rc == 0, err
     d = json.loads(out)
@@ -39,7 +39,8 @@ def test_the_records_name_the_harmonics_checked():
     rc, out, err = run("tune", "--pressure", "0.1", "--harmonic", "2", "--json")
     assert rc == 0, err
     d = json.loads(out)
-    assert d["harmonic"] == 2 and d["harmonics"] == "0:8" and d["points"][0]["stable"]
+    assert d["harmonic"] == 2 and d["stability_harmonics"] == list(range(9))
+    assert d["points"]["stable"][0]
 
 
 def test_tune_of_a_harmonic_gives_its_modes_in_the_whole_spectrum():

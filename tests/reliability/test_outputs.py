@@ -64,18 +64,23 @@ def test_tune_out_keeps_every_frequency_flag_and_error(tmp_path, ext, count):
     if ext == ".json":
         assert d["points"] == ref
         return
-    n = len(ref)
-    col = (lambda k: d[k].tolist()) if ext == ".csv" else (lambda k: d[k].values.tolist())
+    n = len(ref["prestretch"])
+
+    def col(k):  # a CSV header carries its unit: "omega_1 [sqrt(mu/rho)/A]"
+        if ext == ".nc":
+            return d[k].values.tolist()
+        return d[next(c for c in d.columns if c == k or c.startswith(f"{k} ["))].tolist()
+
     for i in range(count):
-        got = np.array([np.nan if v == "" else v for v in col(f"omega{i + 1}")], float)
-        want = np.array([p["omega"][i] if p["omega"] else np.nan for p in ref])
+        got = np.array([np.nan if v == "" else v for v in col(f"omega_{i + 1}")], float)
+        want = np.array([np.nan if w is None else w for w in ref[f"omega_{i + 1}"]])
         # written and read back as decimal text or binary doubles: exact to print precision
         np.testing.assert_allclose(got, want, rtol=1e-12)
-    assert [bool(s) for s in col("stable")] == [p["stable"] for p in ref]
-    assert col("flags") == ["; ".join(p["flags"]) for p in ref]
-    assert col("error") == [p.get("error", "") for p in ref]
+    assert [s in (True, "True") for s in col("stable")] == ref["stable"]
+    assert col("point_flags") == ["; ".join(f) for f in ref["point_flags"]]
+    assert col("error") == ref["error"]
     assert len(col("error")) == n
-    assert any("loss of tension" in f for f in col("flags"))
+    assert any("loss of tension" in f for f in col("point_flags"))
     assert any("critical" in e for e in col("error"))
 
 
@@ -141,9 +146,9 @@ def test_path_out_keeps_every_frequency(tmp_path, count):
 @pytest.mark.parametrize(
     "args,keys",
     [
-        (["snap-through", *MESH], ["maximum_pressure", "minimum_volume", "jump_up_volume_after"]),
+        (["snap-through", *MESH], ["kind", "pressure", "volume", "volume_after"]),
         (["critical", "--prestretch", "2", *MESH], ["pressure", "volume", "flags"]),
-        (["critical", "--prestretch", "3", "--pressure", "0.1", *MESH], ["voltage", "control"]),
+        (["critical", "--prestretch", "3", "--pressure", "0.1", *MESH], ["voltage_dc", "control"]),
     ],
 )
 @pytest.mark.parametrize("ext", [".csv", ".nc"])
@@ -152,6 +157,7 @@ def test_record_outputs_keep_nested_tables(tmp_path, args, keys, ext):
     run(*args, "--out", out)
     d = read(out)
     names = list(d.columns) if ext == ".csv" else list(d.attrs) + list(d.variables)
+    names = [n.split(" [")[0] for n in names]  # a CSV header carries its unit
     for k in keys:
         assert k in names, (k, names)
 

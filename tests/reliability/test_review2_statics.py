@@ -229,7 +229,8 @@ def test_tune_case_table_gives_hz_like_modes():
     hz_modes = [
         float(line.split()[5]) for line in mout.splitlines() if line.split()[:2] == ["0", "1"]
     ]
-    hz_tune = float(out.splitlines()[1].split("(")[1].split(",")[0])
+    # the row of tune's point (prestretch, Pa, V, then f in Hz): its mode 1
+    hz_tune = float(out.splitlines()[1].split()[3].rstrip(","))
     # the same equilibrium and eigensolve; both printed to 6 significant digits: 1e-5
     assert hz_tune == pytest.approx(hz_modes[0], rel=1e-5)
 

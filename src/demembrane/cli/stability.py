@@ -8,9 +8,9 @@ import time
 import click
 
 from .. import present
-from ..errors import NoEquilibriumError
+from ..errors import InputError, NoEquilibriumError
 from .app import main, warm_up
-from .inputs import inputs
+from .inputs import given_on_command_line, inputs
 from .options import (
     harmonics_option,
     json_flag,
@@ -22,13 +22,31 @@ from .options import (
     plot_option,
     prestretch_option,
 )
-from .outputs import check_plot, echo_json, fmt, write_figure, write_out
-from .tune_output import tune_dataset, tune_point, tune_table
+from .outputs import check_plot, emit, fmt, write_figure
+from .results import membrane_values, new_result
+from .tune_output import (
+    curve_result,
+    curve_text,
+    snap_result,
+    snap_text,
+    state_flags,
+    tune_result,
+    tune_table,
+)
 
 MEMBRANE_KEYS = ("prestretch", "material", "electrode_mass")
 
-#: The numbers of a critical or limit point that a case gives in SI.
+#: The numbers of a critical or limit point that a case gives in SI (for `cli.path`).
 STATE_KEYS = ("pressure", "voltage", "volume", "apex_height")
+
+
+def units(case, **extra) -> dict:
+    """The ``units`` entry of a record with a case (pressure, voltage, volume, apex height
+    and `extra`); empty without a case (for `cli.path`, until it is a `Result`)."""
+    if case is None:
+        return {}
+    return {"units": present.si_units_of(STATE_KEYS) | extra}
+
 
 #: The help of --harmonics where the first instability is looked for.
 HARMONICS_HELP = (
@@ -51,53 +69,29 @@ def span(ns) -> str:
     return text(ns)
 
 
-#: The numbers of a snap-through's jump, and their normalised units.
-JUMP_UNITS = {
-    "pressure": "mu*H/A",
-    "volume_before": "A^3",
-    "volume_after": "A^3",
-    "apex_height_before": "A",
-    "apex_height_after": "A",
-}
-
-
-def state_flags(membrane, x, pressure, voltage, case, stable=None):
-    """`cases.state_flags` of the state vector `x` (loss of tension, breakdown)."""
-    from ..analyses import build_equilibrium
-    from ..cases import state_flags as flags
-
-    return flags(build_equilibrium(membrane, x, pressure, voltage, stable=stable), case)
-
-
-def units(case, **extra) -> dict:
-    """The ``units`` entry of a record with a case (pressure, voltage, volume, apex height
-    and `extra`); empty without a case."""
-    if case is None:
-        return {}
-    return {"units": present.si_units_of(STATE_KEYS) | extra}
-
-
 def _fixed_load(given, find):
-    """(voltage, pressure) of `critical`: the flags, or the case's load that --find keeps."""
-    voltage, pressure = given.value("voltage"), given.value("pressure")
-    if voltage is not None and pressure is not None:
+    """(voltage, pressure) of `critical`, the one to find None: the load flag given (with
+    a case it overrides the case's), else with a case the case's load that --find keeps,
+    else φ = 0."""
+    has_v, has_p = given_on_command_line("voltage"), given_on_command_line("pressure")
+    if has_v and has_p:
         raise click.UsageError(
             "give --voltage (for the critical pressure) or --pressure "
             "(for the critical voltage), not both"
         )
-    if given.case is not None:
-        if voltage is not None or pressure is not None:
-            raise click.UsageError(
-                "with --case the fixed load comes from the case; use --find and --set"
-            )
-        loads = given.case_setup().loads
-        if find == "voltage":
-            pressure = loads.pressure
-        else:
-            voltage = loads.voltage
-    elif find is not None:
+    if find is not None and given.case is None:
         raise click.UsageError("--find needs --case; without it use --voltage or --pressure")
-    return voltage, pressure
+    if find is not None and (has_v if find == "voltage" else has_p):
+        other = "pressure" if find == "voltage" else "voltage"
+        raise click.UsageError(f"--find {find} solves for the {find}: give --{other}, not --{find}")
+    if has_p:
+        return None, given.value("pressure")
+    if has_v:
+        return given.value("voltage"), None
+    if given.case is not None:
+        loads = given.case_setup().loads
+        return (None, loads.pressure) if find == "voltage" else (loads.voltage, None)
+    return 0.0, None
 
 
 @main.command()
@@ -137,39 +131,78 @@ def critical(inputs, find, harmonics, as_json, out_path):
     mem = inputs.membrane().build()
     warm_up()
     t0 = time.perf_counter()
-    if pressure is not None:
-        c = critical_voltage(mem, pressure, harmonics=ns)
-    else:
-        c = critical_pressure(mem, voltage or 0.0, harmonics=ns)
+    try:
+        if pressure is not None:
+            c = critical_voltage(mem, pressure, harmonics=ns)
+        else:
+            c = critical_pressure(mem, voltage, harmonics=ns)
+    except InputError as exc:
+        raise _with_loads(exc, mem, voltage, pressure) from None
     elapsed = time.perf_counter() - t0
-    case = inputs.case
-    d = present.record_to_si(c.to_dict(), inputs.scales, STATE_KEYS)
-    for key in ("fold", "tension_lost"):  # values of the controlled load
-        if d[key] is not None:
-            d[key] = present.quantity(c.control, d[key], inputs.scales)
-    if case is not None:
-        d.update(case=case.name, normalised={"pressure": c.pressure, "voltage": c.voltage})
-        d |= units(case)
-    d["flags"] = state_flags(mem, c.x, c.pressure, c.voltage, case, stable=False)
-    d["stats"] = {"elapsed_s": elapsed, "unknowns": mem.n_dof}
-    if out_path:
-        write_out(out_path, None, d)
-    if as_json:
-        echo_json(d)
-        return
-    _critical_text(c, d, inputs)
+    result = _critical_result(inputs, mem, c, ns)
+    result.flags = state_flags(mem, c.x, c.pressure, c.voltage, inputs.case, stable=False)
+    result.stats = {"elapsed_s": elapsed, "unknowns": mem.n_dof}
+    emit(result, as_json, out_path)
+    if not as_json:
+        _critical_text(c, result, inputs)
 
 
-def _critical_text(c, d, given):
+def _with_loads(exc, mem, voltage, pressure):
+    """`exc` carrying the fixed load (and the flat membrane's critical voltage where it
+    is the reason), so that an SI run restates it in Pa and V (`messages.in_case_units`)."""
+    from ..analyses.flat import flat_critical_voltage
+
+    if getattr(exc, "voltage", None) is None and getattr(exc, "pressure", None) is None:
+        exc.voltage, exc.pressure = voltage, pressure
+        if voltage is not None and "critical voltage" in str(exc):
+            exc.critical_voltage = float(flat_critical_voltage(mem))
+    return exc
+
+
+def _critical_result(inputs, mem, c, ns):
+    """The `Result` of `critical`: the membrane and the critical state (values only)."""
+    result = new_result("critical", inputs)
+    control = c.control  # the load found: fold_<control>, tension_lost_<control>
+    result.values = membrane_values(mem) | {
+        "control": control,
+        "critical": c.to_dict()["critical"],
+        "kind": c.kind,
+        "harmonic": None if c.harmonic is None else int(c.harmonic),
+        "family": c.family,
+        "pressure": float(c.pressure),
+        "voltage_dc": float(c.voltage),
+        f"fold_{control}": None if c.fold is None else float(c.fold),
+        "volume": float(c.volume),
+        "apex_height": float(c.apex_height),
+        "stretch1": float(c.stretch1),
+        "stretch2": float(c.stretch2),
+        "tension_lost": c.tension_lost is not None,
+        f"tension_lost_{control}": None if c.tension_lost is None else float(c.tension_lost),
+        "stability_harmonics": [int(n) for n in ns],
+        "note": c.note,
+    }
+    return result
+
+
+def _si(result, name, value=None):
+    """Field `name` of `result` (or `value` of it) in the run's units, a float."""
+    value = result.values[name] if value is None else value
+    return float(result.convert(name, value))
+
+
+def _critical_text(c, result, given):
     case, s = given.case, given.scales
+    key = "pressure" if c.control == "pressure" else "voltage_dc"
     unit = ("Pa" if c.control == "pressure" else "V") if case is not None else ""
-    value = d["pressure"] if c.control == "pressure" else d["voltage"]
     click.echo(
         f"critical {c.control} at prestretch {given.value('prestretch'):g}: "
-        f"{fmt(value, '.8g')} {unit}".rstrip()
+        f"{fmt(_si(result, key), '.8g')} {unit}".rstrip()
     )
     if case is not None:
-        click.echo(f"  pressure {fmt(d['pressure'])} Pa, voltage {fmt(d['voltage'])} V")
+        click.echo(
+            f"  pressure {fmt(_si(result, 'pressure'))} Pa, "
+            f"voltage {fmt(_si(result, 'voltage_dc'))} V"
+        )
         click.echo(
             f"  volume {fmt(present.quantity('volume', c.volume, s, 'ml'))} ml, apex height "
             f"{fmt(present.quantity('apex_height', c.apex_height, s, 'mm'))} mm, apex "
@@ -181,21 +214,22 @@ def _critical_text(c, d, given):
             f"  volume {fmt(c.volume)} A^3, apex height {fmt(c.apex_height)} A, "
             f"apex stretches {c.stretch1:.6g}, {c.stretch2:.6g}"
         )
-    click.echo(f"  first instability: {_instability_words(c, d, unit)}")
+    fold = None if c.fold is None else _si(result, f"fold_{c.control}")
+    checked = f"(harmonics {span(result.values['stability_harmonics'])} checked)"
+    click.echo(f"  first instability: {_instability_words(c, fold, unit, checked)}")
     if c.note:
         click.echo(f"  note: {c.note}")
-    for flag in d["flags"]:
+    for flag in result.flags:
         click.echo(f"warning: {flag}")
 
 
-def _instability_words(c, d, unit) -> str:
+def _instability_words(c, fold, unit, checked) -> str:
     """What goes unstable at a critical state, with the harmonics checked."""
-    checked = f"(harmonics {d['harmonics']} checked)"
     if c.kind == "bifurcation":
         what = "the n = 0 torsional family" if c.harmonic == 0 else f"harmonic n = {c.harmonic}"
         fold = (
-            f"before the fold at {c.control} {fmt(d['fold'], '.8g')} {unit}".rstrip()
-            if d["fold"] is not None
+            f"before the fold at {c.control} {fmt(fold, '.8g')} {unit}".rstrip()
+            if fold is not None
             else "the path has no fold"
         )
         return f"bifurcation into {what}, {fold} {checked}"
@@ -245,8 +279,8 @@ def critical_curve_cmd(inputs, points, harmonics, as_json, out_path, plot_path):
     Each curve runs from the pure-pressure end (φ = 0) to the pure-voltage
     end (P = 0).  At each voltage the pressure is the first instability: the
     fold, or a bifurcation into a harmonic n of --harmonics before it (kind,
-    harmonic; fold_pressure keeps the fold's).  With --case, one curve for the
-    case's membrane, in Pa and V.
+    harmonic; fold_pressure keeps the fold's).  With --case, in Pa and V: one curve
+    for the case's prestretch, or one per --prestretch (A stays the case's).
     """
     from ..analyses.critical_curve import critical_curve
 
@@ -256,49 +290,15 @@ def critical_curve_cmd(inputs, points, harmonics, as_json, out_path, plot_path):
     _check_points(lams, points)
     mems = [inputs.membrane(lam).build() for lam in lams]
     warm_up()
-    s, case = inputs.scales, inputs.case
-    curves, results = [], []
-    for lam, mem in zip(lams, mems):
-        cc = critical_curve(mem, points=points, harmonics=ns)
-        results.append(cc)
-        curves.append(
-            {
-                "prestretch": lam,
-                "pressure": present.quantity("pressure", cc.pressure, s).tolist(),
-                "voltage": present.quantity("voltage", cc.voltage, s).tolist(),
-                "kind": cc.kind.tolist(),
-                "harmonic": [None if n < 0 else int(n) for n in cc.harmonic],
-                "fold_pressure": present.quantity("pressure", cc.fold_pressure, s).tolist(),
-                "harmonics": span(ns),
-                "elapsed_s": cc.stats["elapsed_s"],
-            }
-        )
-    if out_path:
-        # .nc/.csv: the curves one after another over `point`, each point with its prestretch
-        from ..io import dataset_from_record
-
-        table = {"prestretch": [c["prestretch"] for c in curves for _ in c["pressure"]]}
-        for key in ("pressure", "voltage", "kind", "harmonic", "fold_pressure"):
-            table[key] = [-1 if v is None else v for c in curves for v in c[key]]
-        record = {"curves": curves} | units(case)
-        write_out(out_path, dataset_from_record(table | units(case)), record)
+    results = [critical_curve(mem, points=points, harmonics=ns) for mem in mems]
+    result = curve_result(inputs, mems[0], lams, results, ns)
+    emit(result, as_json, out_path)
     if plot_path:
         from ..plotting import plot_critical_curves
 
         write_figure(plot_path, lambda: plot_critical_curves(results))
-    if as_json:
-        echo_json({"curves": curves} | units(case))
-        return
-    for c in curves:
-        click.echo(
-            f"prestretch {c['prestretch']:g} ({len(c['pressure'])} points, {c['elapsed_s']:.2f} s)"
-        )
-        unit = " (Pa, V)" if case is not None else ""
-        click.echo(f"  {'pressure':>10}  {'voltage':>10}  first instability{unit}")
-        for P, f, kind, n in zip(c["pressure"], c["voltage"], c["kind"], c["harmonic"]):
-            what = f"{kind} (n = {n})" if kind == "bifurcation" else kind
-            click.echo(f"  {fmt(P, '>10.6g')}  {fmt(f, '>10.6g')}  {what}")
-        click.echo(f"  (harmonics {c['harmonics']} checked)")
+    if not as_json:
+        curve_text(result, lams, results, inputs.case is not None)
 
 
 _VALUES = "A value, a comma list or start:stop:count."
@@ -332,10 +332,12 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
     before any work.  The frequencies are those of --harmonic; stable means stable
     against every harmonic of --harmonics.  A point beyond the critical state gets
     omega null and an error message.  Each point carries its flags (loss of
-    tension; with --case, a true field above the breakdown field).  --out keeps
-    every point: .nc/.csv have omega1…omegaK (and frequency_hz1…K with --case),
-    stable, unstable_harmonics, flags (joined by '; ') and error per point; .json
-    the same record as --json.  With --case, the case's point (vary it with --set), in Hz.
+    tension; with --case, a true field above the breakdown field).  The output is one
+    table `points`, a row per point (prestretch, ring_radius, pressure, voltage_dc,
+    omega_1…omega_K, stable, unstable_harmonics, branch, point_flags, error); with a case
+    (or the scale flags) in SI, frequency_hz_1…K beside omega.  With --case the case's
+    point unless a flag overrides it (--prestretch 2:5:4, --voltage 0kV:2kV:5); A
+    stays the case's, so the ring radius a = λ0·A changes with λ0.
     """
     from ..analyses import tune as run_tune
     from ..analyses.tuning import MAX_POINTS as MAX_TUNE_POINTS
@@ -357,9 +359,8 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
     for P, phi in [(P, 0.0) for P in Ps] + [(0.0, phi) for phi in phis]:
         check_loads(P, phi)  # every load before any work
     warm_up()
-    m0 = mems[0]
     res = run_tune(
-        m0,
+        mems[0],
         Ps,
         phis,
         prestretches=lams,
@@ -368,21 +369,18 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
         harmonic=harmonic,
         harmonics=ns,
     )
-    points = [tune_point(p.to_dict(), inputs.scales) for p in res.points]
-    record = {"points": points, "harmonic": harmonic, "harmonics": span(ns), "stats": res.stats}
-    record |= units(inputs.case, frequency_hz="Hz", omega="sqrt(mu/rho)/A")
-    if out_path:
-        table_units = units(inputs.case).get("units", {})
-        write_out(out_path, tune_dataset(points, count, inputs.case, table_units), record)
+    result = tune_result(inputs, mems[0], res, count, harmonic, ns)
+    emit(result, as_json, out_path)
     x = "pressure" if len(lams) == 1 and len(Ps) > 1 else "prestretch"
     write_figure(plot_path, lambda: res.plot(x=x))
-    if as_json:
-        echo_json(record)
-    else:
-        tune_table(points, record, hz=inputs.case is not None)
-    if points and all(p["omega"] is None for p in points):
+    if not as_json:
+        tune_table(result)
+    if res.points and all(p.omega is None for p in res.points):
+        first = res.points[0]
         raise NoEquilibriumError(
-            f"no point of the grid has an equilibrium, e.g. {points[0]['error']}"
+            f"no point of the grid has an equilibrium, e.g. {first.error}",
+            pressure=first.pressure,
+            voltage=first.voltage,
         )
 
 
@@ -409,34 +407,8 @@ def snap_through_cmd(inputs, as_json, out_path, plot_path):
         # the library's hint names its keyword stop_pressure, not an option of this command
         exc.args = (str(exc).split("; trace further")[0],)
         raise
-    case, s = inputs.case, inputs.scales
-    d = st.to_dict()
-    for key in ("maximum", "minimum"):
-        lp = getattr(st, key)
-        d[key]["flags"] = state_flags(mem, lp.x, lp.pressure, lp.voltage, case, stable=False)
-        d[key] = present.record_to_si(d[key], s, STATE_KEYS)
-    for key in ("jump_up", "jump_down"):
-        d[key] = present.record_to_si(d[key], s, units=JUMP_UNITS)
-    d |= units(case)
-    if out_path:
-        write_out(out_path, None, d)
+    result = snap_result(inputs, mem, st)
+    emit(result, as_json, out_path)
     write_figure(plot_path, st.plot)
-    if as_json:
-        echo_json(d)
-        return
-    vu, lu = ("m^3", "m") if case is not None else ("A^3", "A")
-    for key in ("maximum", "minimum"):
-        p = d[key]
-        click.echo(
-            f"{key}: pressure {fmt(p['pressure'], '.8g')}, volume {fmt(p['volume'])} {vu}, "
-            f"apex stretch {p['apex_stretch']:.6g}"
-        )
-        for flag in p["flags"]:
-            click.echo(f"  warning: {flag}")
-    for key in ("jump_up", "jump_down"):
-        j = d[key]
-        click.echo(
-            f"{key.replace('_', ' ')} at pressure {j['pressure']:.8g}: volume "
-            f"{j['volume_before']:.6g} -> {j['volume_after']:.6g} {vu}, apex height "
-            f"{j['apex_height_before']:.6g} -> {j['apex_height_after']:.6g} {lu}"
-        )
+    if not as_json:
+        snap_text(result)
