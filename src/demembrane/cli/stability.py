@@ -36,17 +36,6 @@ from .tune_output import (
 
 MEMBRANE_KEYS = ("prestretch", "material", "electrode_mass")
 
-#: The numbers of a critical or limit point that a case gives in SI (for `cli.path`).
-STATE_KEYS = ("pressure", "voltage", "volume", "apex_height")
-
-
-def units(case, **extra) -> dict:
-    """The ``units`` entry of a record with a case (pressure, voltage, volume, apex height
-    and `extra`); empty without a case (for `cli.path`, until it is a `Result`)."""
-    if case is None:
-        return {}
-    return {"units": present.si_units_of(STATE_KEYS) | extra}
-
 
 #: The help of --harmonics where the first instability is looked for.
 HARMONICS_HELP = (
