@@ -131,9 +131,7 @@ def test_case_in_si_equals_normalised_flags():
     flags = json.loads(out)
     s = load_case("vhb4905").scales
     # the same normalised problem: ω in rad/s is the normalised ω times √(μ/ρ)/A exactly
-    np.testing.assert_array_equal(
-        si["modes"]["omega"], np.array(flags["modes"]["omega"]) * s.omega
-    )
+    np.testing.assert_array_equal(si["modes"]["omega"], np.array(flags["modes"]["omega"]) * s.omega)
     assert si["units"]["frequency_hz"] == "Hz" and si["units"]["pressure"] == "Pa"
     np.testing.assert_allclose(
         si["modes"]["frequency_hz"], s.to_hz(np.array(flags["modes"]["omega"])), rtol=1e-14
