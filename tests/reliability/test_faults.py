@@ -77,7 +77,7 @@ def test_sigkill_midway_then_resume_is_bitwise_identical(tmp_path):
     a, b = json.loads(full.read_text()), json.loads(out.read_text())
     assert b["stats"]["resumed"] >= done_before
     for key in ("omega", "amplitude", "stretch_amplitude", "dominant_omega", "response"):
-        assert a[key] == b[key], key  # bitwise: JSON floats round-trip exactly
+        assert a["points"][key] == b["points"][key], key  # bitwise: JSON floats round-trip
     assert not journal.exists()
 
 

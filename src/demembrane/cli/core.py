@@ -327,6 +327,10 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
     for flag in flags:
         click.echo(f"warning: {flag}")
     click.echo("  ".join(f"{c:>10}" for c in table))
+    if case is not None:  # the units of the columns (m, V/m, Pa)
+        click.echo(
+            "  ".join(f"{result.unit(c) if result.unit(c) != '1' else '':>10}" for c in table)
+        )
     for row in zip(*table.values()):
         click.echo("  ".join(fmt(v, ">10.6g") for v in row))
 
