@@ -143,6 +143,7 @@ def frequency_response(
     with_backbone: bool = True,
     breakdown_field: float | None = None,
     memory_limit: float = DEFAULT_MEMORY_LIMIT,
+    progress=None,
 ) -> FrequencyResponse:
     """Continue the periodic response to P and φ = φdc + φac sin Ωt (eq 24) in Ω from
     `omega_start` to `omega_stop`.
@@ -156,7 +157,9 @@ def frequency_response(
     `count` ≤ `MAX_COUNT`; the orbits kept (each with its multipliers, eigenvectors and apex
     history) must fit `memory_limit` bytes.  Each orbit carries its flags (loss of tension;
     breakdown with `breakdown_field`, normalised by √(μ/ε)).  With `with_backbone`, the
-    backbone of the mode nearest the peak tells how the resonance bends.
+    backbone of the mode nearest the peak tells how the resonance bends.  `progress`, if
+    given, is called as ``progress(stage, done, total)``: per branch, the per cent of the
+    range [Ω_start, Ω_stop] its last orbit has reached.
     """
     a, lo, hi = _check_range(ac, omega_start, omega_stop, count, max_points, max_amplitude)
     t0 = time.perf_counter()
@@ -166,8 +169,9 @@ def frequency_response(
     max_points = max_points or 5 * count
     _check_memory(pm, max_points, memory_limit)
     orbits, branch, tom, notes = _trace(
-        pm, a, lo, hi, (hi - lo) / (count - 1), max_points, max_amplitude, breakdown_field
-    )
+        pm, a, lo, hi, (hi - lo) / (count - 1), max_points, max_amplitude, breakdown_field,
+        progress,
+    )  # fmt: skip
     events = find_events(orbits, tom, branch)
     bb = None
     if with_backbone and orbits:
@@ -246,7 +250,21 @@ def _check_memory(pm, max_points, memory_limit):
         )
 
 
-def _trace(pm, a, lo, hi, hmax, max_points, max_amplitude, breakdown_field):
+def _per_cent(progress, b, lo, hi):
+    """Ω → ``progress(stage, per cent of [lo, hi] covered, 100)`` of branch `b` (up from
+    `lo`, or down from `hi`); None without `progress`."""
+    if progress is None:
+        return None
+    stage = "branch up from the start" if b == 0 else "branch down from the stop"
+
+    def report(om):
+        covered = (om - lo) if b == 0 else (hi - om)
+        progress(stage, int(round(100 * min(max(covered / (hi - lo), 0.0), 1.0))), 100)
+
+    return report
+
+
+def _trace(pm, a, lo, hi, hmax, max_points, max_amplitude, breakdown_field, progress=None):
     """The orbits in [lo, hi] of the branch continued up from `lo` and, if it does not
     reach `hi`, of a second one continued down from `hi`: (orbits, branch index of each
     as an array, dΩ/ds at each, notes on where a branch ended early)."""
@@ -257,8 +275,9 @@ def _trace(pm, a, lo, hi, hmax, max_points, max_amplitude, breakdown_field):
             break
         y0, _, _, _ = shoot_or_ramp(pm, om0, a)
         pts, reason = continue_branch(
-            pm, a, y0, om0, direction, lo, hi, hmax, max_points, max_amplitude
-        )
+            pm, a, y0, om0, direction, lo, hi, hmax, max_points, max_amplitude,
+            progress=_per_cent(progress, b, lo, hi),
+        )  # fmt: skip
         if b == 0:
             reached_top = pts[-1][1] >= hi
         if reason != "range":

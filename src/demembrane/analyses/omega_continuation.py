@@ -77,7 +77,9 @@ def _correct(pm, ac, Yp, t, w, tol):
     return None, its
 
 
-def continue_branch(pm, ac, y, om, direction, lo, hi, hmax, max_points, max_amplitude, tol=1e-9):
+def continue_branch(
+    pm, ac, y, om, direction, lo, hi, hmax, max_points, max_amplitude, tol=1e-9, progress=None
+):
     """One branch from the orbit (y, Ω) in the direction of sign(dΩ) = `direction`.
 
     The arclength step starts at hmax/2, grows (at most to `hmax`) after quick corrector
@@ -85,6 +87,7 @@ def continue_branch(pm, ac, y, om, direction, lo, hi, hmax, max_points, max_ampl
     the amplitude (max − min of the apex height, units A) passes `max_amplitude`, the step
     falls below 1e-5·hmax, or `max_points` orbits are reached.  Returns the points
     [(y, Ω, monodromy, dΩ/ds)] and why it ended ("range" when Ω left the range).
+    `progress`, if given, is called with Ω after each orbit found.
     """
     n2 = y.size
     w = 1.0 / (STATE_SCALE * np.sqrt(n2))  # metric weight of the state components
@@ -107,6 +110,8 @@ def continue_branch(pm, ac, y, om, direction, lo, hi, hmax, max_points, max_ampl
         y, om = Y[:n2].copy(), float(Y[n2])
         t = _tangent(mon, Fom, t, w)
         pts.append((y.copy(), om, mon, t[n2]))
+        if progress is not None:
+            progress(om)
         if not (lo <= om <= hi):
             break
         if np.ptp(pm(y, om, ac, tangent=False, record=True)[2]) > max_amplitude:

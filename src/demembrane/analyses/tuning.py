@@ -148,6 +148,7 @@ def tune(
     breakdown_field: float | None = None,
     harmonic: int = 0,
     harmonics=None,
+    progress=None,
 ) -> Tuning:
     """Natural frequencies at every (λ0, P, φ) of the Cartesian product (Figs 8–9).
 
@@ -170,6 +171,8 @@ def tune(
         (`natural_modes`); n ≥ 1, the modes with n nodal diameters (each one of a pair).
     harmonics : optional
         What each point's `stable` is checked against (default 0 … 8).
+    progress : callable, optional
+        Called as ``progress("points", done, total)`` after each prestretch's points.
 
     Every value is checked before any work (an `InputError` naming the parameter); a
     prestretch outside the material's domain, or a load with no stable equilibrium,
@@ -201,6 +204,8 @@ def tune(
         points += _tune_at(
             spec.with_prestretch(lam), pressures, voltages, (count, breakdown_field, harmonic, ns)
         )
+        if progress is not None:
+            progress("points", len(points), n_points)
     stats = {"elapsed_s": time.perf_counter() - t0, "points": len(points)}
     return Tuning(points, count, stats, harmonic, ns)
 

@@ -14,7 +14,14 @@ from ..output import Table
 from .app import main
 from .inputs import inputs
 from .messages import FLAG_NAMES, case_names, option_names, restate_note
-from .options import json_flag, load_option, memory_option, orbit_options, out_option
+from .options import (
+    group_quiet,
+    json_flag,
+    load_option,
+    memory_option,
+    orbit_options,
+    out_option,
+)
 from .outputs import check_out, check_plot, emit, write_figure
 from .quantities import has_unit, is_zero
 from .results import membrane_values, new_result
@@ -262,9 +269,11 @@ def _orbit_result(given, setup, o):
 
 def _continuation(given, setup, mem, omegas, plot_path, limit, **options):
     from ..analyses.frequency_response import frequency_response
+    from ..reports.progress import StagedProgress
 
     lo, hi, count = omegas
     loads = setup.loads
+    bar = StagedProgress("periodic", show=not group_quiet())  # on a terminal only
     fr = frequency_response(
         mem,
         loads.pressure,
@@ -278,7 +287,9 @@ def _continuation(given, setup, mem, omegas, plot_path, limit, **options):
         max_amplitude=options["max_amplitude"],
         breakdown_field=setup.breakdown_field,
         memory_limit=limit,
+        progress=bar,
     )
+    bar.close()
     s = given.scales
     result = _response_result(given, setup, fr, omegas, options)
     write_figure(plot_path, fr.plot)

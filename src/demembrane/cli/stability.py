@@ -9,9 +9,11 @@ import click
 
 from .. import present
 from ..errors import InputError, NoEquilibriumError
+from ..reports.progress import StagedProgress
 from .app import main, warm_up
 from .inputs import given_on_command_line, inputs
 from .options import (
+    group_quiet,
     harmonics_option,
     json_flag,
     load_option,
@@ -279,7 +281,15 @@ def critical_curve_cmd(inputs, points, harmonics, as_json, out_path, plot_path):
     _check_points(lams, points)
     mems = [inputs.membrane(lam).build() for lam in lams]
     warm_up()
-    results = [critical_curve(mem, points=points, harmonics=ns) for mem in mems]
+
+    def curves(bar):  # a bar over the curves (on a terminal only)
+        out = []
+        for mem in mems:
+            out.append(critical_curve(mem, points=points, harmonics=ns))
+            bar("curves", len(out), len(mems))
+        return out
+
+    results = _with_bar("critical-curve", curves)
     result = curve_result(inputs, mems[0], lams, results, ns)
     emit(result, as_json, out_path)
     if plot_path:
@@ -291,6 +301,16 @@ def critical_curve_cmd(inputs, points, harmonics, as_json, out_path, plot_path):
 
 
 _VALUES = "A value, a comma list or start:stop:count."
+
+
+def _with_bar(desc: str, run):
+    """`run(bar)` with a progress bar of its stages (`StagedProgress`; on a terminal only,
+    hidden by demembrane -q), closed when it returns."""
+    bar = StagedProgress(desc, show=not group_quiet())
+    try:
+        return run(bar)
+    finally:
+        bar.close()
 
 
 @main.command()
@@ -348,7 +368,7 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
     for P, phi in [(P, 0.0) for P in Ps] + [(0.0, phi) for phi in phis]:
         check_loads(P, phi)  # every load before any work
     warm_up()
-    res = run_tune(
+    res = _with_bar("tune", lambda bar: run_tune(
         mems[0],
         Ps,
         phis,
@@ -357,7 +377,8 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
         breakdown_field=inputs.breakdown_field,
         harmonic=harmonic,
         harmonics=ns,
-    )
+        progress=bar,
+    ))  # fmt: skip
     result = tune_result(inputs, mems[0], res, count, harmonic, ns)
     emit(result, as_json, out_path)
     x = "pressure" if len(lams) == 1 and len(Ps) > 1 else "prestretch"
