@@ -66,7 +66,7 @@ def test_tune_out_keeps_every_frequency_flag_and_error(tmp_path, ext, count):
         return
     n = len(ref["prestretch"])
 
-    def col(k):  # a CSV header carries its unit: "omega_1 [sqrt(mu/rho)/A]"
+    def col(k):  # a CSV header carries its unit: "omega_1 [normalised: sqrt(mu/rho)/A]"
         if ext == ".nc":
             return d[k].values.tolist()
         return d[next(c for c in d.columns if c == k or c.startswith(f"{k} ["))].tolist()
@@ -113,11 +113,11 @@ def test_path_out_keeps_the_limit_points(tmp_path, gent_path, ext):
     else:
         marked = pd.read_csv(out.with_name("path.limit_points.csv"), keep_default_na=False)
         assert marked["kind"].tolist() == limits["kind"]
-        got = marked["pressure [mu*H/A]"].to_numpy(float)
+        got = marked["pressure [normalised: mu*H/A]"].to_numpy(float)
         assert len(d) == n  # one row per path point; the limit points in their own file
         # each limit point lies between two neighbouring path points in volume
-        vol = d["volume [A^3]"].to_numpy(float)
-        for v in marked["volume [A^3]"].to_numpy(float):
+        vol = d["volume [normalised: A^3]"].to_numpy(float)
+        for v in marked["volume [normalised: A^3]"].to_numpy(float):
             assert any(min(a, b) <= v <= max(a, b) for a, b in zip(vol[:-1], vol[1:]))
     # decimal text or binary doubles read back: exact to print precision
     np.testing.assert_allclose(got, limits["pressure"], rtol=1e-12)
@@ -133,11 +133,11 @@ def test_path_out_keeps_every_frequency(tmp_path, count):
     for i in range(count):
         # decimal text read back: exact to print precision
         np.testing.assert_allclose(
-            d[f"omega_{i + 1} [sqrt(mu/rho)/A]"].to_numpy(float),
+            d[f"omega_{i + 1} [normalised: sqrt(mu/rho)/A]"].to_numpy(float),
             ref["points"][f"omega_{i + 1}"],
             rtol=1e-12,
         )
-    assert f"omega_{count + 1} [sqrt(mu/rho)/A]" not in d.columns
+    assert f"omega_{count + 1} [normalised: sqrt(mu/rho)/A]" not in d.columns
 
 
 # -- record outputs that used to lose nested tables --------------------------------------------

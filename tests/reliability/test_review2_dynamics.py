@@ -207,10 +207,10 @@ def test_periodic_csv_holds_the_numbers_of_json(tmp_path):
     assert rc == 0, err
     row = next(csv.DictReader(out.open()))
     headers = {
-        "amplitude": "amplitude [A]",
+        "amplitude": "amplitude [normalised: A]",
         "max_modulus": "max_modulus",
-        "mean_apex": "mean_apex [A]",
-        "omega": "omega [sqrt(mu/rho)/A]",
+        "mean_apex": "mean_apex [normalised: A]",
+        "omega": "omega [normalised: sqrt(mu/rho)/A]",
     }
     for k, header in headers.items():
         assert float(row[header]) == ref[k], k  # repr round trip: exact (0 tolerance)

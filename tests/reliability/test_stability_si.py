@@ -76,9 +76,15 @@ def test_critical_curve_out_has_units_and_the_json_numbers(tmp_path, ext):
     if ext == ".csv":
         df = pd.read_csv(out)
         assert len(df) == 10
-        assert "pressure [mu*H/A]" in df and "voltage_dc [H*sqrt(mu/epsilon)]" in df
-        heads = {"pressure": "pressure [mu*H/A]", "voltage_dc": "voltage_dc [H*sqrt(mu/epsilon)]"}
-        heads |= {"fold_pressure": "fold_pressure [mu*H/A]", "prestretch": "prestretch"}
+        assert (
+            "pressure [normalised: mu*H/A]" in df
+            and "voltage_dc [normalised: H*sqrt(mu/epsilon)]" in df
+        )
+        heads = {
+            "pressure": "pressure [normalised: mu*H/A]",
+            "voltage_dc": "voltage_dc [normalised: H*sqrt(mu/epsilon)]",
+        }
+        heads |= {"fold_pressure": "fold_pressure [normalised: mu*H/A]", "prestretch": "prestretch"}
         got = {k: df[h].to_numpy(float) for k, h in heads.items()}
         assert df["kind"].tolist() == ref["kind"]
     else:

@@ -51,7 +51,8 @@ def test_equilibrium_csv_and_json():
     assert code == 0
     lines = out.strip().splitlines()
     # normalised: each header names its unit (A: the undeformed radius)
-    assert lines[0].startswith("R [A],r [A],z [A],stretch1,stretch2")
+    head = "R [normalised: A],r [normalised: A],z [normalised: A],stretch1,stretch2"
+    assert lines[0].startswith(head)
     last = [float(v) for v in lines[-1].split(",")]
     assert last[0] == 1.0 and last[1] == pytest.approx(3.0) and last[4] == pytest.approx(3.0)
     code, out, _ = run("equilibrium", "--pressure", "0.1", "--json")
@@ -255,7 +256,7 @@ def test_sweep_json_and_out(tmp_path, ext):
     for key in ("omega", "amplitude", "stretch_amplitude", "dominant_omega", "response"):
         assert len(d["points"][key]) == 4
     assert len(d["points"]["flags"]) == len(d["points"]["error"]) == 4
-    assert d["failed"] == 0 and len(d["natural_modes"]["omega"]) > 0
+    assert d["failed"] == 0 and len(d["natural_modes"]["natural_omega"]) > 0
     assert d["voltage_dc"] == 0.1 and d["voltage_ac"] == 0.01 and d["pressure"] == 0.1
     assert out.stat().st_size > 100
 
@@ -347,8 +348,11 @@ def test_periodic_csv_is_one_tidy_table_per_file(tmp_path):
     mu, orbit = pd.read_csv(out), pd.read_csv(tmp_path / "p.orbit.csv")
     assert 10 < len(mu) < 200 and 10 < len(orbit) < 2000  # 78 multipliers, 386 samples
     assert {"multiplier_real", "multiplier_imag", "multiplier_modulus"} <= set(mu.columns)
-    assert (mu["omega [sqrt(mu/rho)/A]"] == 4.557).all()  # the values on every row
-    assert list(orbit.columns) == ["time [A*sqrt(rho/mu)]", "apex_height [A]"]
+    assert (mu["omega [normalised: sqrt(mu/rho)/A]"] == 4.557).all()  # the values on every row
+    assert list(orbit.columns) == [
+        "time [normalised: A*sqrt(rho/mu)]",
+        "apex_height [normalised: A]",
+    ]
 
 
 def test_periodic_continuation_json_and_outputs(tmp_path):

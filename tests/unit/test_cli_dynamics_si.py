@@ -134,7 +134,7 @@ def test_sweep_frequency_in_hz_with_a_case(tmp_path):
     assert all(a > 0 for a in pts["amplitude"]) and d["failed"] == 0
     for key in ("stretch_amplitude", "dominant_omega", "response", "error", "flags"):
         assert len(pts[key]) == 3, key
-    assert 55 < d["natural_modes"]["frequency_hz"][0] < 62  # mode 1 of the preset, 58.7 Hz
+    assert 55 < d["natural_modes"]["natural_frequency_hz"][0] < 62  # mode 1 of the preset, 58.7 Hz
     assert d["voltage_ac"] == pytest.approx(1500) and d["pressure"] == pytest.approx(80)
     # the same sweep by --omega with units, and by bare Hz
     rc, out, err = run(*base, "--omega", "20Hz:40Hz:3", "--json")
@@ -151,7 +151,9 @@ def test_sweep_frequency_in_hz_with_a_case(tmp_path):
     csv = pd.read_csv(tmp_path / "s.csv")
     np.testing.assert_array_equal(csv["amplitude [m]"], pts["amplitude"])
     modes = pd.read_csv(tmp_path / "s.natural_modes.csv")
-    np.testing.assert_array_equal(modes["frequency_hz [Hz]"], d["natural_modes"]["frequency_hz"])
+    np.testing.assert_array_equal(
+        modes["natural_frequency_hz [Hz]"], d["natural_modes"]["natural_frequency_hz"]
+    )
 
 
 @pytest.mark.parametrize(

@@ -113,7 +113,7 @@ def test_out_files_state_complete_below(tmp_path):
         rows = list(csv.reader(f))  # list-valued cells are quoted JSON
     header = rows[0]
     assert len(rows) == 1 + n and "harmonic" in header
-    col = header.index("complete_below [sqrt(mu/rho)/A]")
+    col = header.index("complete_below [normalised: sqrt(mu/rho)/A]")
     assert {float(r[col]) for r in rows[1:]} == {cb}
     m = meshio.read(tmp_path / "s.vtu")
     assert m.field_data["complete_below"][0] == cb

@@ -206,8 +206,8 @@ def _check_csv(obj, out):
         assert name in columns, f"{name!r} ({table or 'value'}) not in the CSV {list(columns)}"
         unit, column = columns[name]
         want = obj["units"][name]  # "1", or an SI unit for a field SI in every run
-        if normalised:
-            want = obj["normalised_by"].get(name, want)
+        if normalised and name in obj["normalised_by"]:
+            want = f"normalised: {obj['normalised_by'][name]}"  # never "[A]" (ampere)
         assert unit == want, (name, unit, want)
         same(column.to_numpy(dtype=float), values, f"CSV {table or 'value'} {name}")
 

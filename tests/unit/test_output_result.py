@@ -84,7 +84,7 @@ def test_csv_one_tidy_table_per_file(tmp_path):
     other = pd.read_csv(files[1])
     assert len(other) == 3 and "pressure [Pa]" not in other
     normalised = write(_result(None), tmp_path / "n.csv")
-    assert "omega [sqrt(mu/rho)/A]" in pd.read_csv(normalised[0]).columns
+    assert "omega [normalised: sqrt(mu/rho)/A]" in pd.read_csv(normalised[0]).columns
 
 
 def test_values_only_is_one_row_and_nothing_is_an_error(tmp_path):

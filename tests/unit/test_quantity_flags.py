@@ -128,3 +128,25 @@ def test_a_prestretch_list_needs_the_undeformed_radius():
     flags = dict(VHB, radius="1 cm")
     del flags["ring_radius"]
     assert case_from_flags(flags, "2,3", None, None).radius == pytest.approx(0.01)
+
+
+def test_fit_reads_the_csv_demembrane_writes(tmp_path):
+    """fit reads its own --out .csv (voltage_dc [V] and the tool's other columns passed
+    over), and still refuses a column it does not know (a misspelt voltage never goes
+    silently missing)."""
+    from demembrane.cases.measurements import read_pv_csv
+
+    path = tmp_path / "own.csv"
+    path.write_text(
+        "point,volume [m^3],pressure [Pa],voltage_dc [V],fitted_pressure [Pa],flags\n"
+        "1,1e-05,100,500,101,\n2,2e-05,150,500,149,\n"
+    )
+    data = read_pv_csv(path)
+    np.testing.assert_array_equal(data.voltage, [500.0, 500.0])
+    np.testing.assert_array_equal(data.volume, [1e-05, 2e-05])
+    path.write_text("volume [ml],pressure [Pa],votlage [kV]\n10,100,1\n")
+    with pytest.raises(InputError, match="unknown column 'votlage"):
+        read_pv_csv(path)
+    path.write_text("volume [normalised: A^3],pressure [normalised: mu*H/A]\n1,0.1\n")
+    with pytest.raises(InputError):  # a normalised table is not measured data
+        read_pv_csv(path)

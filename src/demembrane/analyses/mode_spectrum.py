@@ -173,14 +173,18 @@ class ModeSpectrum:
                     self.cylindrical_shares,
                     {"units": "1"},
                 ),
-                "shape": (("mode", "field", "R"), self.shapes, {"units": "A"}),
+                "shape": (
+                    ("mode", "field", "R"),
+                    self.shapes,
+                    {"units": "1", "long_name": "mode shape (u_r, u_θ, u_z; arbitrary scale)"},
+                ),
             },
             coords={
                 "mode": mode,
                 "surface_direction": list(SURFACE_SHARES),
                 "cylindrical_direction": list(CYLINDRICAL_SHARES),
                 "field": ["u_r", "u_theta", "u_z"],
-                "R": ("R", eq.R, {"units": "A"}),
+                "R": ("R", eq.R, {"units": "A", "long_name": "undeformed radial coordinate R"}),
             },
         )
         ds.attrs.update(

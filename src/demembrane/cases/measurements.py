@@ -26,8 +26,9 @@ _DIMENSIONS = {
 
 def read_pv_csv(path) -> PVData:
     """Measured p–v points (SI) from a CSV file: columns named volume, pressure and
-    optionally voltage, each with its unit in brackets, e.g.
-    ``volume [ml],pressure [Pa],voltage [kV]``.
+    optionally voltage (or voltage_dc, as demembrane writes it), each with its unit in
+    brackets, e.g. ``volume [ml],pressure [Pa],voltage [kV]``; the other columns of a
+    file demembrane wrote (its output fields) are passed over.
 
     The file must be UTF-8 text (a byte-order mark, as spreadsheets write, is
     accepted) of at most 1 MB, every row as long as the header, volumes and
@@ -68,10 +69,13 @@ def _columns(path, header: list) -> tuple[dict, dict]:
     for i, h in enumerate(header):
         name, _, unit = h.partition("[")
         name = name.strip().lower()
+        name = {"voltage_dc": "voltage"}.get(name, name)  # demembrane's own output
         if name not in ("volume", "pressure", "voltage"):
+            if _output_field(name):
+                continue  # another column of a demembrane output (e.g. fit's own)
             raise InputError(
                 f"{path}: unknown column {h!r}; use volume [unit], "
-                "pressure [unit] and optionally voltage [unit]"
+                "pressure [unit] and optionally voltage [unit] (or voltage_dc [unit])"
             )
         if not unit.endswith("]"):
             raise InputError(
@@ -84,6 +88,21 @@ def _columns(path, header: list) -> tuple[dict, dict]:
         if need not in cols:
             raise InputError(f"{path}: missing column {need!r}")
     return cols, units
+
+
+def _output_field(name: str) -> bool:
+    """Whether `name` is a field of demembrane's own outputs (`output.fields`): such a
+    column of a file the tool wrote is passed over; any other unknown name is refused,
+    so that a misspelt voltage column is never silently dropped."""
+    from ..output.fields import field, is_word
+
+    if is_word(name) or name == "run_flags":
+        return True
+    try:
+        field(name)
+    except KeyError:
+        return False
+    return True
 
 
 def _values(path, rows: list, cols: dict, factor: dict) -> dict:

@@ -206,6 +206,13 @@ def _chart_result(given, setup, ch, lo, hi):
     result.tables["natural_modes"] = Table("mode", _natural_modes(ch))
     restate = _notes_in(given.scales)
     result.notes = [f"mode {t.mode}, k = {t.k}: {restate(n)}" for t in ch.tongues for n in t.notes]
+    unsure = sum(bool(u) for u in cols["uncertain"])
+    if unsure:  # an uncertain result says so in every format (the flags)
+        result.flags.append(
+            f"{unsure} boundary point(s) in {len(runs)} range(s) not "
+            "resolved (uncertain: another mode's multipliers collide with the tracked pair); "
+            "see the table uncertain_ranges and the column uncertain"
+        )
     result.stats = dict(ch.stats)
     return result
 

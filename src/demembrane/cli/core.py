@@ -231,40 +231,51 @@ def _write_vtu(path, sp, result):
 
 
 def _modes_table(eq, sp, case, flags, elapsed, left_out):
+    """The text table of `modes`: ω normalised, or with a case in rad/s and Hz."""
     click.echo(_header(eq, case, sp))
     for flag in flags:
         click.echo(f"warning: {flag}")
-    hz = None if case is None else present.quantity("omega", sp.omega, case.scales, "Hz")
+    s = None if case is None else case.scales
+    w = sp.omega if s is None else present.quantity("omega", sp.omega, s)
+    hz = None if s is None else present.quantity("omega", sp.omega, s, "Hz")
     click.echo(_scope(sp, case, left_out))
-    head = f"{'n':>3} {'k':>3}  {'kind':<12}  {'mult':>4}  {'omega':>12}"
-    click.echo(head + (f"  {'f (Hz)':>10}" if hz is not None else ""))
+    head = f"{'n':>3} {'k':>3}  {'kind':<12}  {'mult':>4}  "
+    head += f"{'omega':>12}" if s is None else f"{'ω (rad/s)':>12}  {'f (Hz)':>10}"
+    click.echo(head)
     line_drawn = left_out  # the paper's list: its scope line says where it is complete
     for i in range(len(sp)):
         if not line_drawn and sp.omega[i] >= sp.complete_below:
             click.echo(
-                f"  --- complete below omega = {fmt(sp.complete_below)}; above, "
-                "modes may be missing between these ---"
+                f"  --- complete below {_below(sp, s)}; above, modes may be missing between "
+                "these ---"
             )
             line_drawn = True
         row = (
             f"{sp.harmonic[i]:>3} {sp.index[i]:>3}  {sp.kind[i]:<12}  "
-            f"{sp.multiplicity[i]:>4}  {fmt(sp.omega[i], '>12.7f')}"
+            f"{sp.multiplicity[i]:>4}  {fmt(w[i], '>12.7f' if s is None else '>12.4f')}"
         )
         click.echo(row + (f"  {fmt(hz[i], '>10.4f')}" if hz is not None else ""))
     if sp.note:
         click.echo(f"note: {sp.note}")
+    unit = "omega in units of sqrt(mu/rho)/A" if s is None else "ω = 2π f"
     click.echo(
         f"({sp.stats.get('unknowns')} nodal values per harmonic, {elapsed * 1e3:.1f} ms; "
-        "omega in units of "
-        "sqrt(mu/rho)/A; mult 2: a pair, cos n theta and sin n theta)"
+        f"{unit}; mult 2: a pair, cos n theta and sin n theta)"
     )
+
+
+def _below(sp, s) -> str:
+    """`complete_below` in words: normalised, or in rad/s and Hz with the scales `s`."""
+    if s is None:
+        return f"omega = {fmt(sp.complete_below)}"
+    w = present.quantity("omega", sp.complete_below, s)
+    hz = present.quantity("omega", sp.complete_below, s, "Hz")
+    return f"omega = {fmt(w)} rad/s ({fmt(hz)} Hz)"
 
 
 def _scope(sp, case, left_out) -> str:
     """The line that says what the list holds and below which ω it is complete."""
-    below = f"omega = {fmt(sp.complete_below)}"
-    if case is not None:
-        below += f" ({fmt(present.quantity('omega', sp.complete_below, case.scales, 'Hz'))} Hz)"
+    below = _below(sp, None if case is None else case.scales)
     if left_out:
         return (
             f"the paper's axisymmetric r–z modes (n = 0), {sp.count} lowest; the spectrum "

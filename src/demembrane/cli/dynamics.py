@@ -352,7 +352,7 @@ def _sweep_result(given, setup, s, damping):
     columns |= {"response": d["response"], "error": errors, "flags": d["flags"]}
     result.tables["points"] = Table("point", columns)
     modes = {"mode": list(range(1, len(s.natural_frequencies) + 1))}
-    modes |= {"omega": d["natural_frequencies"], "kind": list(d["natural_kinds"])}
+    modes |= {"natural_omega": d["natural_frequencies"], "kind": list(d["natural_kinds"])}
     result.tables["natural_modes"] = Table("mode", modes)
     result.flags = sorted({f for fs in s.flags for f in fs})
     summary = s.failure_summary()

@@ -156,6 +156,7 @@ FIELDS: dict[str, Field] = {
     "iterations": Field("1", "iterations"),
     "point": Field("1", "point number"),
     "count": Field("1", "count"),
+    "failed": Field("1", "number of points that failed"),
 }
 
 #: Fields that carry words, flags or truth values (no unit).
@@ -178,7 +179,6 @@ WORDS = frozenset(
         "point_flags",
         "stable",
         "conservative",
-        "failed",
         "parameter",
         "harmonics",
         "unstable_harmonics",

@@ -108,6 +108,9 @@ def _extra(result):
     ds = result.extra
     if result.scales is not None:
         ds = present.to_si(ds, result.scales)
+        for var in ds.variables.values():  # one attribute name in the whole file
+            if present.NORMALISED in var.attrs:
+                var.attrs["normalised_by"] = var.attrs.pop(present.NORMALISED)
     else:
         ds = ds.copy()
         for var in ds.variables.values():

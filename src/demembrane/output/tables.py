@@ -5,7 +5,8 @@ columns and its flags (joined by "; ") on every row (as ``run_flags`` when the t
 flags per row of its own), so the file stands alone; each
 further table goes to a file of its own, ``<stem>.<table>.csv``.  A result of values
 only is one row.  Headers give the run's unit: SI with scales, the normalised unit
-(e.g. ``pressure [mu*H/A]``) without; a pure number or a word has none.  `fit` reads
+without, marked so that no unit parser takes it for SI (``pressure [normalised: mu*H/A]``,
+never ``[A]``, which reads as ampere); a pure number or a word has none.  `fit` reads
 the same form (``volume [ml]``).
 """
 
@@ -21,7 +22,8 @@ def header(result, name: str) -> str:
         return name
     unit = result.unit(name)
     if result.scales is None and result.normalised_by(name):
-        unit = result.normalised_by(name)
+        # not "[A]" (ampere to a unit parser) but a form no parser takes for SI
+        unit = f"normalised: {result.normalised_by(name)}"
     return name if unit == "1" else f"{name} [{unit}]"
 
 
