@@ -14,7 +14,7 @@ attributes are left as they are.
 
 from __future__ import annotations
 
-from .scaling import Scales, si_unit
+from .scaling import SCALES, Scales, si_unit
 
 #: The normalised unit of the quantities that results' records (``to_dict()``) name.
 QUANTITY_UNITS = {
@@ -130,3 +130,34 @@ def _replace(ds, name: str, values, attrs: dict):
     if name in ds.coords:
         return ds.assign_coords({name: new})
     return ds.assign({name: new})
+
+
+def scale_attrs(scales: Scales) -> dict:
+    """The scales as netCDF global attributes: ``scale_radius`` … ``scale_density`` (SI)
+    and ``scale_units`` naming their units."""
+    out = {f"scale_{k}": float(getattr(scales, a)) for k, (a, _) in SCALES.items()}
+    return out | {"scale_units": ", ".join(f"{k}: {u}" for k, (_, u) in SCALES.items())}
+
+
+def with_normalised(ds, scales: Scales):
+    """`ds` for a file of an SI run, as the commands write it: every variable and
+    coordinate that declares a normalised unit in SI under its own name, and its
+    normalised value beside it as ``<name>_normalised`` (``units = "1"``,
+    ``normalised_by`` naming the unit); the scales as global attributes."""
+    out = to_si(ds, scales)
+    for name, unit in units_of(ds).items():
+        if si_unit(unit) == unit:
+            continue
+        var = ds.variables[name]
+        long_name = var.attrs.get("long_name", name.replace("_", " "))
+        attrs = {k: v for k, v in var.attrs.items() if k != "units"}
+        attrs |= {"units": "1", "normalised_by": unit, "long_name": f"{long_name} (normalised)"}
+        beside = var.copy(data=var.values)
+        beside.attrs = attrs
+        if name in ds.coords:
+            out = out.assign_coords({f"{name}_normalised": beside})
+        else:
+            out = out.assign({f"{name}_normalised": beside})
+        out.variables[name].attrs.pop(NORMALISED, None)
+    out.attrs |= scale_attrs(scales)
+    return out

@@ -51,6 +51,17 @@ def si_unit(unit: str) -> str:
     raise KeyError(f"unknown unit {unit!r}; normalised units: {', '.join(NORMALISED_UNITS)}")
 
 
+#: The scales a result records (JSON ``scales``, netCDF ``scale_*`` attributes): name →
+#: (`Scales` attribute, SI unit).
+SCALES = {
+    "radius": ("radius", "m"),
+    "thickness": ("thickness", "m"),
+    "shear_modulus": ("shear_modulus", "Pa"),
+    "permittivity": ("permittivity", "F/m"),
+    "density": ("density", "kg/m^3"),
+}
+
+
 def _display(si: str, to: str | None) -> tuple[str, float] | None:
     """(operation, number) from the SI unit `si` to the display unit `to` (None: none)."""
     if to is None or to == si:

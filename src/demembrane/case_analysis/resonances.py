@@ -8,9 +8,9 @@ from pathlib import Path
 
 from ..analyses.stability_chart import stability_chart
 from ..errors import DemembraneError
-from ..io import write_result
 from ..present import normalised, si
 from ..reports import new_figure, save_figure
+from .files import write_dataset
 
 
 def distortion_warnings(f1_hz: float, band, dc_voltage: float) -> list[str]:
@@ -61,8 +61,7 @@ def parametric_step(case, setup, ac: float, signal_hz, out: Path):
     save_figure(_chart_figure(case, ch, ac, signal_hz, hz, kv), out, "parametric")
     ds = ch.to_xarray()
     ds["frequency_hz"] = (ds["omega"] * hz).assign_attrs(units="Hz", long_name="AC frequency")
-    ds["ac_kv"] = (ds["ac"] * kv).assign_attrs(units="kV", long_name="AC voltage amplitude")
-    write_result(out / "parametric.nc", ds)
+    write_dataset(out / "parametric.nc", ds, case)
     rows, warnings = [], []
     for t in ch.tongues:
         row = _tongue_row(t, ac, hz, kv)

@@ -19,9 +19,9 @@ import numpy as np
 
 from ..analyses.mode_spectrum import ModeSpectrum, mode_spectrum
 from ..errors import NumericalError
-from ..io import write_result
 from ..membrane.harmonics import MAX_HARMONIC, RZ
 from ..present import normalised, si
+from .files import write_dataset
 
 #: How the axisymmetric loads drive a mode: directly (n = 0 r–z) or not at all.
 DIRECT = "loads (axisymmetric)"
@@ -159,7 +159,7 @@ def spectrum_step(case, eq, omega_top: float, out):
     ds.attrs.update(
         listed_up_to_hz=listed * hz, complete_below_hz=full.complete_below * hz, note=DRIVE_NOTE
     )
-    write_result(Path(out) / "spectrum.nc", ds)
+    write_dataset(Path(out) / "spectrum.nc", ds, case)
     summary = {
         "modes": {
             "harmonic": spec.harmonic.tolist(),

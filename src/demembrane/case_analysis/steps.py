@@ -17,18 +17,9 @@ from .. import natural_modes, plotting, solve_equilibrium
 from ..analyses.critical import critical_pressure, critical_voltage
 from ..analyses.sweep import sweep
 from ..errors import DemembraneError
-from ..io import write_result
-from ..present import normalised, si, to_si
+from ..present import normalised, si
 from ..reports import new_figure, save_figure
-
-#: The SI variables added to the equilibrium's dataset: normalised name -> SI name.
-EQUILIBRIUM_SI = {
-    "r": "r_m",
-    "z": "z_m",
-    "sigma1": "sigma1_pa",
-    "sigma2": "sigma2_pa",
-    "true_field": "true_field_v_per_m",
-}
+from .files import write_dataset
 
 
 def equilibrium_step(case, setup, membrane, out: Path):
@@ -43,15 +34,7 @@ def equilibrium_step(case, setup, membrane, out: Path):
     ax[0].set_title("equilibrium shape", fontsize="small")
     plotting.plot_stretches([eq], axes=ax[1:], vary=None)
     save_figure(fig, out, "equilibrium")
-    ds = eq.to_xarray()
-    in_si = to_si(ds[list(EQUILIBRIUM_SI)], s)
-    ds = ds.assign(
-        {
-            new: (in_si[old].dims, in_si[old].values, {"units": in_si[old].attrs["units"]})
-            for old, new in EQUILIBRIUM_SI.items()
-        }
-    )
-    write_result(out / "equilibrium.nc", ds)
+    write_dataset(out / "equilibrium.nc", eq.to_xarray(), case)
     return eq
 
 
@@ -98,7 +81,7 @@ def modes_step(case, eq, count: int, out: Path):
     plotting.plot_modes(md, list(range(1, min(count, 4) + 1)), axes=ax)
     save_figure(fig, out, "modes")
     ds = md.to_xarray().assign(frequency_hz=("mode", f_hz, {"units": "Hz"}))
-    write_result(out / "modes.nc", ds)
+    write_dataset(out / "modes.nc", ds, case)
     return md, f_hz
 
 
@@ -142,7 +125,7 @@ def response_step(case, setup, md, f_hz, band: Band, quick: bool, out: Path):
     fig = _response_figure(case, sw, md, f_hz, band)
     save_figure(fig, out, "response")
     ds = sw.to_xarray().assign_coords(signal_hz=("omega", band.signal_hz, {"units": "Hz"}))
-    write_result(out / "response.nc", ds)
+    write_dataset(out / "response.nc", ds, case)
 
 
 def _response_figure(case, sw, md, f_hz, band: Band):

@@ -13,16 +13,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-SCHEMA_ID = "demembrane/1"
+from ..scaling import SCALES  # noqa: F401  (the scales a result records)
 
-#: The scales in the JSON and the netCDF attributes: name → (Scales attribute, SI unit).
-SCALES = {
-    "radius": ("radius", "m"),
-    "thickness": ("thickness", "m"),
-    "shear_modulus": ("shear_modulus", "Pa"),
-    "permittivity": ("permittivity", "F/m"),
-    "density": ("density", "kg/m^3"),
-}
+SCHEMA_ID = "demembrane/1"
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,8 @@ import json
 
 import numpy as np
 
-from .fields import SCALES, is_word
 from .fields import field as field_of
+from .fields import is_word
 
 SUFFIX = "_normalised"
 
@@ -70,7 +70,7 @@ def _put(ds, result, var, name, values, dims):
     """Variable `var` of field `name` (SI and normalised, or normalised alone)."""
     if is_word(name):
         arr = np.asarray(["; ".join(v) if isinstance(v, (list, tuple)) else v for v in values])
-        if arr.dtype.kind in "OU":
+        if arr.dtype.kind in "OU" or arr.size == 0:  # an empty column stays text
             arr = arr.astype(str)
         return ds.assign({var: (dims, arr, {"long_name": name.replace("_", " ")})})
     f = field_of(name)
@@ -148,9 +148,9 @@ def _globals(result) -> dict:
         "notes": "; ".join(result.notes),
     }
     if result.scales is not None:
-        for key, (attr, _) in SCALES.items():
-            out[f"scale_{key}"] = float(getattr(result.scales, attr))
-        out["scale_units"] = ", ".join(f"{k}: {u}" for k, (_, u) in SCALES.items())
+        from .. import present
+
+        out |= present.scale_attrs(result.scales)
     if "electrode_mass" in result.values:
         out["electrode_mass_ratio"] = float(result.values["electrode_mass"])
     for key, value in result.stats.items():
