@@ -150,3 +150,38 @@ def test_fit_reads_the_csv_demembrane_writes(tmp_path):
     path.write_text("volume [normalised: A^3],pressure [normalised: mu*H/A]\n1,0.1\n")
     with pytest.raises(InputError):  # a normalised table is not measured data
         read_pv_csv(path)
+
+
+@pytest.mark.parametrize(
+    "text",
+    # pint alone reads these as 0 V, 160 Pa, 80 Pa, 1 Pa, 81 Pa, 80 Pa, 80 Pa, 5 mm
+    ["1.5.0 kV", "2'000 V", "80 Pa 2", "1 80 Pa", "Pa", "80 Pa + 1 Pa", "160 Pa/2",
+     "80 Pa # x", "1 5 mm", "８０ Pa"],
+)  # fmt: skip
+def test_one_number_and_a_unit_or_nothing(text):
+    from demembrane.cases.quantities import quantity
+
+    with pytest.raises(InputError, match="cannot read"):
+        quantity("--pressure", text, "a pressure", "Pa")
+
+
+@pytest.mark.parametrize(
+    "text,unit,value",
+    [("10 psi", "Pa", 68947.57293168364), ("1 N/m²", "Pa", 1.0), ("960 kg m^-3", "kg/m^3", 960),
+     ("3 kg/(m*s^2)", "Pa", 3.0), ("1.5 µm", "m", 1.5e-6), ("−80 Pa", "Pa", -80.0)],
+)  # fmt: skip
+def test_engineering_units_are_read(text, unit, value):
+    from demembrane.cases.quantities import quantity
+
+    assert quantity("x", text, "", unit) == pytest.approx(value, rel=1e-14)
+
+
+def test_a_negative_quantity_is_refused_as_written():
+    # the Unicode minus is a minus: refused in the user's own words, not as -0.0944 P
+    with pytest.raises(InputError, match="--pressure must be ≥ 0, got '−80 Pa'"):
+        normalised("pressure", "−80 Pa", "pressure", S)
+
+
+def test_a_relative_permittivity_below_one_is_refused():
+    with pytest.raises(InputError, match="--permittivity must be ≥ 1"):
+        case_from_flags(dict(VHB, permittivity="4.03e-11"), "3", None, None)

@@ -163,7 +163,12 @@ def _build(name: str, v: dict, source: dict) -> Case:
     lam, A, H, rho, me = _membrane(v)
     model, par = _model(v)
     mu = _positive("material.shear_modulus", v["shear_modulus"])
-    er = _positive("material.relative_permittivity", v["relative_permittivity"])
+    er = v["relative_permittivity"]
+    if not er >= 1:  # ε ≥ ε0 for every material: a smaller number is not εr (ε in F/m?)
+        raise InputError(
+            f"material.relative_permittivity must be ≥ 1 (εr = ε/ε0), got {er:g}; an "
+            "absolute permittivity goes with its unit, e.g. '4.03e-11 F/m'"
+        )
     _check_loads(v)
     band = _band(v)
     _check_scales(name, A, H, mu, er, rho)

@@ -52,6 +52,52 @@ def _powers(text: str) -> str:
     return _BARE_POWER.sub(fix, text)
 
 
+#: One quantity as written: a plain number (ASCII digits), then an optional unit.
+_FORM = re.compile(
+    r"\s*(?P<number>[-+]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
+    r"|(?i:inf|infinity|nan)))\s*(?P<unit>.*?)\s*$",  # inf, nan: refused as not finite
+    re.DOTALL,
+)
+#: A unit: names (letters, µ, Ω, °, _), each with an optional power ("m^3", "m^-3",
+#: "m3", "m²"), joined by "*", "/", "·" or spaces, with parentheses.
+_UNIT = re.compile(r"(?:1\s*/)?(?:[A-Za-zµμΩ°_]+(?:\^[-+]?[0-9]+|[0-9]+|[²³])?|[*/·()\s])*")
+
+#: The dimension strings of the case schema, in words (for the errors).
+_DIM_WORDS = {
+    "[length]": "a length",
+    "[length] ** 3": "a volume",
+    "[time]": "a time",
+    "1 / [time]": "a frequency",
+    "[mass] / [length] / [time] ** 2": "a pressure",
+    "[mass] / [length] ** 3": "a density",
+    "[mass] / [length] ** 2": "a mass per area",
+    "[mass] * [length] ** 2 / [current] / [time] ** 3": "a voltage",
+    "[mass] * [length] / [current] / [time] ** 3": "an electric field",
+}
+
+
+def dimension_words(dim: str) -> str:
+    """A pint dimension (or words already) in words: "[length]" → "a length"."""
+    return _DIM_WORDS.get(dim, dim) or "dimensionless"
+
+
+def _checked_form(key: str, value: str, dim: str, unit: str) -> str:
+    """`value` if it is one number and a unit, the minus sign as ASCII; else an
+    `InputError`.  pint alone would read "1.5.0 kV" as 0, "80 Pa 2" as 160 Pa, "1 5 mm"
+    as 5 mm and "160 Pa/2" as 80 Pa (it multiplies what stands side by side): one
+    number, then a unit with digits only in its powers, is all that is accepted."""
+    text = value.replace("\u2212", "-").replace("\u2013", "-")  # − (minus) and – read as -
+    m = _FORM.fullmatch(text)
+    if m is None or not _UNIT.fullmatch(m["unit"]):
+        if not unit:
+            raise InputError(f"{key}: cannot read {value!r} as one number")
+        raise InputError(
+            f"{key}: cannot read {value!r} as one quantity; expected one number and then a "
+            f"unit, in {unit} ({dimension_words(dim)}), e.g. '1.5 {unit}'"
+        )
+    return text
+
+
 def quantity(key: str, value, dim: str, unit: str) -> float:
     """The value of `key` in `unit`, checked against the pint dimension `dim`.
 
@@ -67,12 +113,14 @@ def quantity(key: str, value, dim: str, unit: str) -> float:
         raise InputError(f"{key} must be a number or a quantity string, got {value!r}")
     if isinstance(value, str) and "," in value:
         # pint would read "1,000 Pa" as 0 Pa and "1,5 mm" as a tuple: refuse, never misread
-        expected = f"{unit} ({dim})" if unit else "a number"
+        expected = f"{unit} ({dimension_words(dim)})" if unit else "a number"
         raise InputError(
             f"{key} = {value!r}: a comma is not accepted inside one value; expected one "
             f"value in {expected} (write 1000 Pa, not 1,000 Pa; 1.5 mm, not 1,5 mm; several "
             "values go in a command's list flag, e.g. --prestretch 2,3,4)"
         )
+    if isinstance(value, str):
+        value = _checked_form(key, value, dim, unit)
     try:
         q = (
             ureg.Quantity(_float_literals(_powers(value)))
@@ -88,7 +136,7 @@ def quantity(key: str, value, dim: str, unit: str) -> float:
         expected = unit or "no unit"
         raise InputError(
             f"{key} = {value!r} has the wrong dimension; expected {expected} "
-            f"({dim or 'dimensionless'})"
+            f"({dimension_words(dim)})"
         )
     v = float(q.to(unit or "dimensionless").magnitude)
     if v != v or v in (float("inf"), float("-inf")):

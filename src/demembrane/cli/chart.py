@@ -92,8 +92,8 @@ def _orders(orders: str) -> tuple:
     "--ac",
     "ac_text",
     default=None,
-    help="φac range 0:MAX: with a case a voltage with its unit (0:1.5kV), without one "
-    "normalised (default 0:0.05).",
+    help="φac range 0:MAX: with a case or the scale flags a voltage with its unit "
+    "(0:1.5kV), without them normalised (default 0:0.05).",
 )
 @click.option("--modes", type=int, default=7, show_default=True, help="Tongues of modes 1…n.")
 @click.option(

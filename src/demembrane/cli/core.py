@@ -34,8 +34,9 @@ _STATE_KEYS = ("pressure", "voltage", "apex_height", "volume")
 def _header(eq, case=None, spectrum=None) -> str:
     if case is not None:
         s = case.scales
+        radii = f" (A {fmt(s.radius * 1e3)} mm, ring {fmt(s.radius * eq.prestretch * 1e3)} mm)"
         return (
-            f"case {case.name}: prestretch {eq.prestretch:g}, pressure "
+            f"case {case.name}: prestretch {eq.prestretch:g}{radii}, pressure "
             f"{present.quantity('pressure', eq.pressure, s):.6g} Pa, voltage "
             f"{present.quantity('voltage', eq.voltage, s):.6g} V, "
             f"{eq.membrane.material!r}\n"
@@ -132,7 +133,8 @@ def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text, 
     The list is complete below the ω it states: above it, modes of harmonics
     beyond --harmonics or beyond --count may be missing.  --harmonics 0 alone
     lists the paper's axisymmetric (r–z) modes; the n = 0 torsional modes (u_θ
-    alone) come with any range, e.g. --harmonics 0:1.  With --case, also in Hz.
+    alone) come with any range, e.g. --harmonics 0:1.  With scales (--case or the
+    scale flags), in rad/s and Hz.
     """
     from ..analyses import harmonic_numbers, mode_spectrum
     from ..analyses.mode_spectrum import DEFAULT_COUNT
@@ -299,7 +301,8 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
     """Equilibrium shape and stretches at the nodes (paper §3, Figs 2–3).
 
     Columns: R, r, z, the stretches λ1 and λ2, the true field, and the nominal
-    (s1, s2) and true (σ1, σ2) stresses.  With --case, in m, V/m and Pa.
+    (s1, s2) and true (σ1, σ2) stresses.  With scales (--case or the scale flags), in m,
+    V/m and Pa.
     """
     from ..cases import state_flags
 

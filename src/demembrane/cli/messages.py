@@ -70,11 +70,23 @@ def case_names(case, names=None, case_damping=False) -> dict:
     """The names a library message is restated with: `names` (default `FLAG_NAMES`), with a
     case its keys (`CASE_NAMES`, and `CASE_DAMPING_NAMES` when its [damping] is used)."""
     out = dict(FLAG_NAMES if names is None else names)
-    if case is not None:
-        out |= {k: v for k, v in CASE_NAMES.items() if k not in (names or {})}
+    if case is not None:  # the case's key, unless the flag itself was given
+        out |= {k: v for k, v in CASE_NAMES.items() if k not in (names or {}) and not _given(k)}
         if case_damping:
             out |= CASE_DAMPING_NAMES
     return out
+
+
+def _given(name: str) -> bool:
+    """Whether the flag of parameter `name` was given on the command line."""
+    import click
+    from click.core import ParameterSource
+
+    ctx = click.get_current_context(silent=True)
+    try:
+        return ctx is not None and ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE
+    except (KeyError, TypeError):
+        return False
 
 
 def mark(exc, names: dict | None = None, case=None):
@@ -169,7 +181,11 @@ def in_case_units(exc, case, msg: str) -> str:
     parts += [f"voltage {volts('voltage')}"] if "voltage" in got else []
     crit = [f"critical pressure {pa('critical_pressure')}"] if "critical_pressure" in got else []
     if "critical_voltage" in got:
-        crit.append(f"critical voltage {volts('critical_voltage')}")
+        # at a pressure > 0 the library's voltage is the flat membrane's loss of tension
+        # (past it no pressure is held), not the critical voltage at that pressure
+        flat = got.get("pressure", 0.0) > 0
+        label = "the flat membrane loses tension at" if flat else "critical voltage"
+        crit.append(f"{label} {volts('critical_voltage')}")
     head = "no stable equilibrium" if isinstance(exc, NoEquilibriumError) else "refused"
     where = f" at {', '.join(parts)}" if parts else ""
     message = f"case {case.name}: {head}{where}" + (f"; {', '.join(crit)}" if crit else "")

@@ -183,7 +183,12 @@ def dynamics_options(f):
     return compose(
         *DYNAMIC_LOADS,
         load_option("ac", "AC amplitude φac, same unit as --voltage (eq 24)."),
-        load_option("duration", "Simulated time, units A√(ρ/μ).", default=300.0),
+        load_option(
+            "duration",
+            "Simulated time, e.g. '0.5 s' (with --case or the scale flags), or a bare number "
+            "in units A√(ρ/μ).",
+            default=300.0,
+        ),
         membrane_options("dynamics"),
         integration_options,
     )(f)

@@ -41,8 +41,8 @@ VOLUME_HELP = (
     help="The load traced along the path.",
 )
 @prestretch_option(help="λ0 (start value when tracing the prestretch).")
-@load_option("pressure", "Fixed P (unless traced).")
-@load_option("voltage", "Fixed φ (unless traced).")
+@load_option("pressure", "Fixed pressure unless traced, e.g. 80Pa, or a bare normalised P.")
+@load_option("voltage", "Fixed voltage unless traced, e.g. 1kV, or a bare normalised φ.")
 @click.option("--volume", default=None, metavar="VALUES", help=VOLUME_HELP)
 @click.option("--steps", type=int, default=200, show_default=True, help="Most continuation steps.")
 @click.option(

@@ -140,10 +140,10 @@ def _check_ac(given):
 )
 @click.option(
     "--max-amplitude",
-    type=float,
-    default=1.0,
+    default="1",
     show_default=True,
-    help="End a branch where the apex amplitude passes this (units A).",
+    help="End a branch where the apex amplitude passes this: a length (e.g. 5mm, with a "
+    "case or the scale flags) or a bare number in units of A.",
 )
 @memory_option
 @json_flag
@@ -155,7 +155,7 @@ def periodic(inputs, plot_path, omega_text, frequency_text, memory_limit, **opti
     frequency-response curve by continuation of periodic orbits in Ω (folds, period
     doubling, jumps of an up/down sweep), with amplitude, stability and the leading
     multipliers per point.  Without damping the system is conservative and stability is at
-    best neutral (all multipliers on the unit circle).  With a case every output is in SI.
+    best neutral (multipliers on the unit circle).  With scales every output is in SI.
     """
     check_out(options["out_path"])
     check_plot(plot_path)
@@ -172,6 +172,7 @@ def periodic(inputs, plot_path, omega_text, frequency_text, memory_limit, **opti
     names |= {"omega_start": f"{flag} start", "omega_stop": f"{flag} stop"}
     names |= {"count": f"{flag} count"}
     omegas = _omegas(inputs, flag, text, kind)
+    options["max_amplitude"] = inputs.quantity("max_amplitude", options["max_amplitude"], "length")
     _check_ac(inputs)
     with option_names(names, inputs.case):
         setup, mem = orbit_setup(inputs)

@@ -12,8 +12,6 @@ refused, so "80" is never taken as 80 normalised units when 80 Pa was meant.  Li
 
 from __future__ import annotations
 
-import re
-
 from ..errors import InputError, check_finite
 from .values import MAX_RANGE_COUNT, flag_name
 
@@ -39,12 +37,17 @@ DIMENSION_WORDS = {
     "volume": "a volume",
 }
 
-_NUMBER = re.compile(r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*")
-
 
 def has_unit(text) -> bool:
-    """Whether `text` is more than a bare number (a quantity with a unit)."""
-    return not (isinstance(text, (int, float)) or _NUMBER.fullmatch(str(text)))
+    """Whether `text` is more than a bare number (a quantity with a unit); "inf" and
+    "nan" are bare numbers (refused as not finite)."""
+    if isinstance(text, (int, float)):
+        return False
+    try:
+        float(str(text))
+    except ValueError:
+        return True
+    return False
 
 
 def is_zero(text) -> bool:
@@ -108,6 +111,8 @@ def normalised(flag: str, text, kind: str, scales=None) -> float:
     if scales is None:
         raise InputError(f"{flag} {text!r} has a unit and needs the membrane's scales: {_HOW}")
     value = si_value(flag, text, kind)
+    if value < 0:  # every quantity flag is a magnitude: refused in the user's own words
+        raise InputError(f"{flag} must be ≥ 0, got {text!r}")
     given = "Hz" if kind == "frequency" else None
     return _to_normalised(value, unit, scales, given)
 

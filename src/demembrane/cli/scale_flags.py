@@ -100,7 +100,7 @@ def _permittivity(value):
 
     if not has_unit(value):
         return value
-    return quantity("--permittivity", value, "", "F/m") / EPSILON_0
+    return quantity("--permittivity", value, "a permittivity", "F/m") / EPSILON_0
 
 
 def _prestretch(value, ring: bool) -> float:
@@ -155,6 +155,13 @@ def _in_flags(message: str) -> str:
     --modulus)."""
     for name, (entry, _) in SCALE_FLAGS.items():
         message = message.replace(entry, "--" + name.replace("_", "-"))
-    return message.replace("membrane.prestretch", "--prestretch").replace(
-        "membrane.electrode_mass", "--electrode-mass"
-    )
+    for entry, flag in (
+        ("membrane.prestretch", "--prestretch"),
+        ("membrane.electrode_mass_per_area", "--electrode-mass"),
+        ("membrane.electrode_mass_ratio", "--electrode-mass"),
+        ("membrane.electrode_mass", "--electrode-mass"),
+        ("membrane radius", "--radius (or --ring-radius)"),
+        ("an absolute permittivity goes with its unit", "--permittivity takes ε with its unit"),
+    ):
+        message = message.replace(entry, flag)
+    return message

@@ -88,10 +88,15 @@ def _fixed_load(given, find):
 @main.command()
 @inputs("static", *MEMBRANE_KEYS)
 @prestretch_option()
-@load_option("voltage", "Fixed φ: gives the critical pressure at this voltage.", None)
+@load_option(
+    "voltage",
+    "Fixed voltage (e.g. 1kV, or a bare normalised φ): the critical pressure at it.",
+    None,
+)
 @load_option(
     "pressure",
-    "Fixed P: gives the critical voltage at this pressure (P = 0: the pure-voltage case).",
+    "Fixed pressure (e.g. 80Pa, or a bare normalised P): the critical voltage at it (0: the "
+    "pure-voltage case).",
     None,
 )
 @click.option(
@@ -270,7 +275,7 @@ def critical_curve_cmd(inputs, points, harmonics, as_json, out_path, plot_path):
     Each curve runs from the pure-pressure end (φ = 0) to the pure-voltage
     end (P = 0).  At each voltage the pressure is the first instability: the
     fold, or a bifurcation into a harmonic n of --harmonics before it (kind,
-    harmonic; fold_pressure keeps the fold's).  With --case, in Pa and V: one curve
+    harmonic; fold_pressure keeps the fold's).  With scales, in Pa and V: one curve
     for the case's prestretch, or one per --prestretch (A stays the case's).
     """
     from ..analyses.critical_curve import critical_curve
@@ -397,7 +402,7 @@ def tune(inputs, count, harmonic, harmonics, as_json, out_path, plot_path):
 @main.command("snap-through")
 @inputs("static", "prestretch", "voltage", "material")
 @prestretch_option(1.2)
-@load_option("voltage", "Fixed φ.")
+@load_option("voltage", "Fixed voltage, e.g. 1kV, or a bare normalised φ.")
 @material_option("gent:jm=97.2", "A strain-stiffening material, e.g. gent:jm=97.2.")
 @mesh_options("Number of finite elements.", "Polynomial order of the elements.")
 @json_flag
