@@ -185,3 +185,22 @@ def test_a_negative_quantity_is_refused_as_written():
 def test_a_relative_permittivity_below_one_is_refused():
     with pytest.raises(InputError, match="--permittivity must be ≥ 1"):
         case_from_flags(dict(VHB, permittivity="4.03e-11"), "3", None, None)
+
+
+def test_periodic_max_amplitude_is_a_length():
+    """--max-amplitude takes a length with a case; its default (1, normalised) still
+    holds with a case (it was refused as a bare number once)."""
+    import json
+
+    from click.testing import CliRunner
+
+    from demembrane.cli import main
+
+    args = ["periodic", "--case", "vhb4905", "--omega", "29 Hz", "--elements", "3"]
+    args += ["--order", "4", "--json"]
+    for extra in ([], ["--max-amplitude", "5 mm"]):
+        res = CliRunner().invoke(main, [*args, *extra])
+        assert res.exit_code == 0, res.output
+        assert json.loads(res.stdout)["units"]["amplitude"] == "m"
+    res = CliRunner().invoke(main, [*args, "--max-amplitude", "5"])
+    assert res.exit_code == 2 and "give a unit" in res.output

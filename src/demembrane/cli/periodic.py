@@ -12,7 +12,7 @@ from .. import present
 from ..errors import InputError
 from ..output import Table
 from .app import main
-from .inputs import inputs
+from .inputs import given_on_command_line, inputs
 from .messages import FLAG_NAMES, case_names, option_names, restate_note
 from .options import (
     group_quiet,
@@ -101,8 +101,6 @@ def _omegas(given, flag, text, kind):
 
 def _check_ac(given):
     """--ac ≥ 0, said in the user's words."""
-    from .inputs import given_on_command_line
-
     if given_on_command_line("ac") and given.value("ac") < 0:
         raise InputError(f"--ac must be ≥ 0, got {given.flags['ac']!r}")
 
@@ -172,7 +170,8 @@ def periodic(inputs, plot_path, omega_text, frequency_text, memory_limit, **opti
     names |= {"omega_start": f"{flag} start", "omega_stop": f"{flag} stop"}
     names |= {"count": f"{flag} count"}
     omegas = _omegas(inputs, flag, text, kind)
-    options["max_amplitude"] = inputs.quantity("max_amplitude", options["max_amplitude"], "length")
+    amp, opt = options["max_amplitude"], "max_amplitude"  # the default, 1: normalised (A)
+    options[opt] = inputs.quantity(opt, amp, "length") if given_on_command_line(opt) else float(amp)
     _check_ac(inputs)
     with option_names(names, inputs.case):
         setup, mem = orbit_setup(inputs)
