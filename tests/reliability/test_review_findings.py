@@ -45,7 +45,6 @@ def test_case_quantity_with_a_huge_power_is_refused_at_once(value):
 @pytest.mark.parametrize(
     ("value", "pascal"),
     [
-        ("80 Pa*2**3", 640.0),
         ("8e1 Pa", 80.0),
         ("0.08 kPa", 80.0),
         ("1e-3 kPa", 1.0),
@@ -56,6 +55,13 @@ def test_case_quantity_with_a_huge_power_is_refused_at_once(value):
 def test_case_quantities_with_small_powers_still_read(value, pascal):
     case = load_case("vhb4905", [f"pressure={value}"])
     assert case.pressure == pytest.approx(pascal, rel=1e-12)  # unit conversion rounding only
+
+
+def test_case_quantities_are_one_number_and_a_unit():
+    # an expression ("80 Pa*2**3") is no longer evaluated: one number and a unit only,
+    # since pint multiplies what stands side by side ("1 5 mm" read as 5 mm)
+    with pytest.raises(InputError, match="cannot read '80 Pa\\*2\\*\\*3' as one quantity"):
+        load_case("vhb4905", ["pressure=80 Pa*2**3"])
 
 
 @pytest.mark.parametrize(

@@ -191,7 +191,7 @@ def test_partly_failed_sweep_reports_the_reasons_in_every_output(tmp_path):
             import xarray as xr
 
             with xr.open_dataset(path) as ds:
-                assert ds.attrs["failed"] == 1
+                assert int(ds["failed"]) == 1  # a number: a variable of its own
                 assert "stretches" in str(ds["error"].values[0])
                 assert all(str(e) == "" for e in ds["error"].values[1:])
 

@@ -122,7 +122,7 @@ def test_text_table_is_si_with_a_case():
 @pytest.mark.parametrize(
     ("volumes", "says"),
     [
-        ("-1 ml:10 ml:5", "'-1 ml:10 ml:5': the volumes must be ≥ 0 and increasing"),
+        ("-1 ml:10 ml:5", "--volume must be ≥ 0, got '-1 ml'"),  # refused as written
         ("2 ml,1 ml", "must be ≥ 0 and increasing"),
         ("0:10:5", "give a unit"),
         ("1 Pa:2 Pa:3", "volume"),

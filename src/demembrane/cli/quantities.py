@@ -111,8 +111,10 @@ def normalised(flag: str, text, kind: str, scales=None) -> float:
     if scales is None:
         raise InputError(f"{flag} {text!r} has a unit and needs the membrane's scales: {_HOW}")
     value = si_value(flag, text, kind)
-    if value < 0:  # every quantity flag is a magnitude: refused in the user's own words
-        raise InputError(f"{flag} must be ≥ 0, got {text!r}")
+    # every quantity flag is a magnitude (a frequency > 0): refused in the user's words
+    if value < 0 or (value == 0 and kind in ("omega", "frequency")):
+        op = "> 0" if kind in ("omega", "frequency") else "≥ 0"
+        raise InputError(f"{flag} must be {op}, got {text!r}")
     given = "Hz" if kind == "frequency" else None
     return _to_normalised(value, unit, scales, given)
 
