@@ -204,3 +204,13 @@ def test_periodic_max_amplitude_is_a_length():
         assert json.loads(res.stdout)["units"]["amplitude"] == "m"
     res = CliRunner().invoke(main, [*args, "--max-amplitude", "5"])
     assert res.exit_code == 2 and "give a unit" in res.output
+
+
+def test_a_library_refusal_of_a_case_names_its_loads_in_si():
+    from click.testing import CliRunner
+
+    from demembrane.cli import main
+
+    res = CliRunner().invoke(main, ["snap-through", "--case", "vhb4905", "--voltage", "1kV"])
+    assert res.exit_code == 2 and "voltage 1000 V" in res.output
+    assert "voltage=0.08" not in res.output  # not the normalised φ

@@ -154,6 +154,25 @@ def restate(exc) -> str:
     return msg if case is None else in_case_units(exc, case, msg)
 
 
+#: A normalised load written into a library message: "voltage=0.080126".
+_LOAD = re.compile(r"\b(pressure|voltage)=([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)(?![\w.])")
+
+
+def _loads_in_si(msg: str, case) -> str:
+    """`msg` with the normalised loads it writes as ``pressure=…``/``voltage=…`` in Pa
+    and V of the case."""
+    from .. import present
+    from .outputs import fmt
+
+    units = {"pressure": ("mu*H/A", "Pa"), "voltage": ("H*sqrt(mu/epsilon)", "V")}
+
+    def si(m):
+        unit, shown = units[m.group(1)]
+        return f"{m.group(1)} {fmt(present.si(float(m.group(2)), unit, case.scales))} {shown}"
+
+    return _LOAD.sub(si, msg)
+
+
 def in_case_units(exc, case, msg: str) -> str:
     """`msg` with the loads of `exc` restated in the case's units (Pa, V) when it carries
     them as normalised attributes (`pressure`, `voltage`, `critical_pressure`,
@@ -165,7 +184,7 @@ def in_case_units(exc, case, msg: str) -> str:
     }
     got = {k: float(v) for k, v in got.items() if isinstance(v, (int, float)) and v == v}
     if not got:
-        return msg
+        return _loads_in_si(msg, case)
     from .. import present
     from .outputs import fmt
 
