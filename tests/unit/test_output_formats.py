@@ -84,6 +84,7 @@ COMMANDS = {
         ],
     ),
     "fit": (None, ["{data}", "--case", "vhb4910"]),
+    "demo": ([], None),  # the paper's §4 table: normalised, no inputs
 }
 SYSTEMS = ("normalised", "si")
 FORMATS = (".json", ".csv", ".nc")
