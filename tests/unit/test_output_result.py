@@ -112,3 +112,21 @@ def test_unknown_field_names_are_refused():
 def test_unequal_columns_are_refused():
     with pytest.raises(ValueError, match="unequal length"):
         Table("point", {"omega": [1.0], "amplitude": [1.0, 2.0]})
+
+
+def test_a_text_run_of_modes_does_not_load_xarray():
+    """The mode shapes go to .nc only and are made only then: a plain run never imports
+    xarray (about 1 s of start-up, issue 17)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from demembrane.cli import main\n"
+        "sys.argv = ['demembrane', 'modes', '--harmonics', '0:1', '--count', '1',"
+        " '--elements', '3', '--order', '4']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print('xarray' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.stdout.strip().splitlines()[-1] == "False", out.stderr

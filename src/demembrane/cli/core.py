@@ -212,7 +212,7 @@ def _modes_result(inputs, eq, sp, flags, stats, left_out):
     result.flags = list(flags)
     result.notes = [sp.note] if sp.note else []
     result.stats = stats
-    result.extra = sp.to_xarray()[["shape"]]
+    result.extra = lambda: sp.to_xarray()[["shape"]]  # for .nc only (xarray is slow to load)
     return result
 
 

@@ -105,7 +105,7 @@ def _extra(result):
     from .. import present
     from ..scaling import si_unit
 
-    ds = result.extra
+    ds = result.extra() if callable(result.extra) else result.extra
     if result.scales is not None:
         ds = present.to_si(ds, result.scales)
         for var in ds.variables.values():  # one attribute name in the whole file

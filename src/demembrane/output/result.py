@@ -50,7 +50,8 @@ class Result:
     flags : sentences on the trust of the result (loss of tension, breakdown, …).
     notes : other sentences.  stats : timings and sizes (``elapsed_s`` …).
     extra : an xarray Dataset written to .nc only (e.g. mode shapes; normalised units
-    declared in ``attrs["units"]``).  command_line : the words of the command."""
+    declared in ``attrs["units"]``), or a function that makes it (called only for .nc,
+    so a run without one never imports xarray).  command_line : the words of the command."""
 
     command: str
     scales: Scales | None = None
