@@ -20,7 +20,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..errors import NumericalError
 from ..membrane import Membrane
@@ -167,6 +166,8 @@ def refine(watch: HarmonicWatch, problem: LoadProblem, xw: float) -> Bifurcation
             # the Cholesky verdict and the eigenvalue disagree only at ω² ≈ 0: an end
             s_root, evals = (0.0 if omega2(0.0, n, f) <= 0.0 else s_b), 0
         else:
+            from scipy.optimize import brentq  # lazy: scipy's submodule is slow to import
+
             s_root, info = brentq(
                 omega2, 0.0, s_b, args=(n, f), xtol=S_XTOL, rtol=S_RTOL, full_output=True
             )

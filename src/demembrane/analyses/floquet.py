@@ -22,7 +22,6 @@ g, is not defined.  `MembraneFloquetTest.clear` says so after each evaluation.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..errors import NumericalError
 from ..membrane import Damping, Membrane, MembraneSpec, as_membrane
@@ -121,6 +120,8 @@ class MathieuTest:
             q, qd, p, pd = y
             c = w * w * (1.0 + h * a * np.cos(omega * t))
             return [qd, -2 * z * w * qd - c * q, pd, -2 * z * w * pd - c * p]
+
+        from scipy.integrate import solve_ivp  # lazy: scipy's submodule is slow to import
 
         s = solve_ivp(rhs, (0, 2 * np.pi / omega), [1, 0, 0, 1], "DOP853", rtol=1e-12, atol=1e-14)
         y = s.y[:, -1]

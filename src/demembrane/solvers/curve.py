@@ -16,7 +16,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.optimize import brentq
 
 
 def gradient(g, p, scale, h=1e-4, g0=None):
@@ -155,6 +154,8 @@ def root_near(
             if (fa > 0) != (fb > 0):
                 known = {a: fa, b: fb}  # brentq starts by evaluating the ends
                 lo, hi = sorted((a, b))
+                from scipy.optimize import brentq  # lazy: scipy's submodule is slow to import
+
                 return float(brentq(lambda u, m=known: m[u] if u in m else f(u), lo, hi, xtol=xtol))
             if last:
                 return None

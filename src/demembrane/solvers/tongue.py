@@ -27,7 +27,6 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from ..errors import NumericalError
 from .curve import root_near, trace_curve
@@ -125,6 +124,8 @@ class _Tracer:
 
     def interior(self, lv):
         """The minimum of g over u in `bounds` at v = lv (scipy's OptimizeResult)."""
+        from scipy.optimize import minimize_scalar  # lazy: scipy's submodule is slow to import
+
         return minimize_scalar(
             lambda om: self.g(om, lv),
             bounds=self.bounds,
