@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 
 import click
+import numpy as np
 
 from .. import present
 from ..errors import InputError
@@ -326,10 +327,8 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
     emit(result, as_json, out_path)
     if as_json:
         return
-    ds = eq.to_xarray()
-    if case is not None:
-        ds = present.to_si(ds, case.scales)
-    table = {k: ds[k].values for k in eq.table()}
+    # the nodal table in the run's units (SI with scales), without loading xarray
+    table = {k: np.asarray(result.convert(k, v)) for k, v in eq.table().items()}
     if as_csv:
         from ..output.tables import header
 
