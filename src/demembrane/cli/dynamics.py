@@ -357,6 +357,8 @@ def _sweep_result(given, setup, s, damping):
     result.flags = sorted({f for fs in s.flags for f in fs})
     summary = s.failure_summary()
     result.notes = [summary] if summary else []
+    if summary:  # a partly failed sweep says so in every format, the CSV's flags too
+        result.flags.append(summary)
     result.stats = dict(s.stats)
     return result
 

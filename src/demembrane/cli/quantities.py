@@ -13,7 +13,7 @@ refused, so "80" is never taken as 80 normalised units when 80 Pa was meant.  Li
 from __future__ import annotations
 
 from ..errors import InputError, check_finite
-from .values import MAX_RANGE_COUNT, flag_name
+from .values import flag_name, parse_values
 
 #: kind → (SI unit a quantity is read in, normalised unit, what the bare number means).
 KINDS = {
@@ -132,34 +132,12 @@ def _to_normalised(value, unit, scales, given=None) -> float:
 
 
 def normalised_values(flag: str, text, kind: str, scales=None) -> list[float]:
-    """A value, a comma list or start:stop:count of `kind`, each normalised by
-    `normalised` (a unit on every value: ``20Hz:80Hz:61``, ``"1 kV,2 kV"``)."""
-    import numpy as np
-
+    """A value, a comma list or start:stop:count of `kind` (`values.parse_values`), each
+    normalised by `normalised` (a unit on every value: ``20Hz:80Hz:61``, ``"1 kV,2 kV"``)."""
     flag = flag_name(flag)
-    text = str(text).strip()
-    if ":" in text:
-        parts = text.split(":")
-        if len(parts) != 3:
-            raise InputError(f"{flag} range must be start:stop:count, got {text!r}")
-        try:
-            n = int(parts[2])
-        except ValueError:
-            raise InputError(
-                f"{flag} range must be start:stop:count with an integer count, got {text!r}"
-            ) from None
-        _same_units(flag, parts[:2], text)
-        a, b = (normalised(flag, p, kind, scales) for p in parts[:2])
-        if not 1 <= n <= MAX_RANGE_COUNT:
-            raise InputError(f"{flag} range count must be in 1…{MAX_RANGE_COUNT}, got {text!r}")
-        if n > 1 and b <= a:
-            raise InputError(f"{flag} range stop must exceed start, got {text!r}")
-        return [float(v) for v in np.linspace(a, b, n)]
-    items = text.split(",")
-    if len(items) > MAX_RANGE_COUNT:
-        raise InputError(f"{flag} takes at most {MAX_RANGE_COUNT} values")
-    _same_units(flag, items, text)
-    return [normalised(flag, item, kind, scales) for item in items]
+    return parse_values(
+        flag, text, lambda t: normalised(flag, t, kind, scales), together=_same_units
+    )
 
 
 def _same_units(flag, items, text):

@@ -17,20 +17,33 @@ def flag_name(name: str) -> str:
     return name if name.startswith("-") else "--" + name.replace("_", "-")
 
 
-def parse_values(name: str, text: str) -> list[float]:
+def parse_values(name: str, text: str, item=None, together=None) -> list[float]:
     """A value, a comma list or start:stop:count (1 ≤ count ≤ MAX_RANGE_COUNT, inclusive
-    ends, stop > start when count > 1); errors name the option ``--name``."""
+    ends, stop > start when count > 1); errors name the option ``--name``.
+
+    `item` reads one value (default: a finite float; a ValueError is a bad number);
+    `together(flag, values, text)`, if given, checks the values of a list or the ends of
+    a range as written, before any is read (e.g. a unit on every one)."""
     import numpy as np
 
     flag = flag_name(name)
     text = str(text).strip()
+    if item is None:
+
+        def item(t):
+            return check_finite(flag, float(t))
+
     if ":" in text:
         parts = text.split(":")
         if len(parts) != 3:
             raise InputError(f"{flag} range must be start:stop:count, got {text!r}")
+        if together is not None:
+            together(flag, parts[:2], text)
         try:
-            a, b = (check_finite(flag, float(p)) for p in parts[:2])
+            a, b = (item(p) for p in parts[:2])
             n = int(parts[2])
+        except InputError:  # the item's own refusal (an InputError is a ValueError)
+            raise
         except ValueError:
             raise InputError(
                 f"{flag} range must be start:stop:count with an integer count, got {text!r}"
@@ -43,10 +56,14 @@ def parse_values(name: str, text: str) -> list[float]:
     items = text.split(",")
     if len(items) > MAX_RANGE_COUNT:
         raise InputError(f"{flag} takes at most {MAX_RANGE_COUNT} values")
+    if together is not None:
+        together(flag, items, text)
     vals = []
-    for item in items:
+    for one in items:
         try:
-            vals.append(check_finite(flag, float(item)))
+            vals.append(item(one))
+        except InputError:
+            raise
         except ValueError:
             raise InputError(
                 f"{flag} must be a number, a comma list or start:stop:count, got {text!r}"
