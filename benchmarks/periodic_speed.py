@@ -1,8 +1,12 @@
-"""Periodic-orbit benchmark (issue 9): the cost of one shooting Newton step against the
-frequency (steps per period) and the mesh, the frequency-response continuation, and the
-full stability chart of the paper's case.
+"""Periodic-orbit benchmark (issues 9 and 17): the cost of one shooting Newton step against
+the frequency (steps per period) and against the mesh — dense monodromy and matrix-free
+Newton–Krylov, with the fitted exponents of cost against n —, Arnoldi Floquet multipliers
+against the dense ones, the frequency-response continuation, and the full stability
+chart of the paper's case.
 
-Targets: a Newton step ≤ 50 ms; the full map ≤ 60 s.  Prints figures; asserts nothing.
+Targets: a Newton step ≤ 50 ms; Newton–Krylov cost ∝ n^≤1.2 over 39…319 unknowns; Arnoldi
+multipliers equal to the dense ones to 1e-8; the full map ≤ 60 s.  Prints figures (best
+of 5, the core count first); asserts nothing.
 Run: python benchmarks/periodic_speed.py [--quick]
 """
 
@@ -15,8 +19,10 @@ import time
 import numpy as np
 
 from demembrane.analyses.frequency_response import frequency_response
+from demembrane.analyses.krylov import Monodromy
 from demembrane.analyses.period_map import PeriodMap
 from demembrane.analyses.response import dynamic_membrane
+from demembrane.analyses.shooting import shoot
 from demembrane.analyses.stability_chart import stability_chart
 from demembrane.membrane.dissipation import Damping
 
@@ -36,6 +42,77 @@ def newton_step(pm, omega, repeats=5):
     return best
 
 
+def krylov_step(pm, omega, repeats=5):
+    """Best time of one Newton–Krylov step (the map without tangents, then GMRES on the
+    Jacobian-vector products to the first step's forcing term 1e-2) and its products."""
+    y = pm.static_state()
+    best, products = np.inf, 0
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        G = pm(y, omega, AC, tangent=False)[0] - y
+        J = Monodromy(pm, y, omega, AC)
+        J.solve(-G, 1.0, rtol=1e-2)
+        best = min(best, time.perf_counter() - t0)
+        products = J.products
+    return best, products
+
+
+def mesh_scaling(quick=False):
+    """One Newton step at Ω = 2 on meshes of 39, 79, 159 and 319 unknowns: dense monodromy
+    (2n tangent vectors, dense products up to DENSE_TANGENT_LIMIT unknowns, banded above)
+    against Newton–Krylov, and the fitted exponents of cost against n."""
+    print("\n== one Newton step at Ω = 2 against the mesh (order 4 elements) ==")
+    print(
+        f"{'n':>4} {'steps':>6} {'dense ms':>9} {'µs/step':>8} {'NK ms':>8} {'µs/step':>8} "
+        f"{'products':>8}"
+    )
+    rows = []
+    for ne in (5, 10, 20) if quick else (5, 10, 20, 40):
+        mm = dynamic_membrane(3.0, elements=ne, order=4)
+        pm = PeriodMap(mm, P, DC, omega_min=2.0)
+        reps = 5 if mm.n_dof < 200 else 2
+        td = newton_step(pm, 2.0, reps) if mm.n_dof < 200 or not quick else np.nan
+        tk, prod = krylov_step(pm, 2.0, reps)
+        rows.append((mm.n_dof, pm.steps, td, tk))
+        print(
+            f"{mm.n_dof:>4d} {pm.steps:>6d} {td * 1e3:>9.1f} {td / pm.steps * 1e6:>8.1f} "
+            f"{tk * 1e3:>8.1f} {tk / pm.steps * 1e6:>8.1f} {prod:>8d}"
+        )
+    n, N, td, tk = (np.array(c, float) for c in zip(*rows))
+    fit = lambda t: np.polyfit(np.log(n), np.log(t), 1)[0]  # noqa: E731
+    ok = np.isfinite(td)
+    print(
+        f"fitted exponents of cost against n — per time step: dense {fit(td[ok] / N[ok]):.2f} "
+        f"(over n = {n[ok].astype(int).tolist()}), Newton–Krylov {fit(tk / N):.2f}; "
+        f"per Newton step (the steps per period grow with ω_max, about as n): dense "
+        f"{fit(td[ok]):.2f}, Newton–Krylov {fit(tk):.2f}"
+    )
+
+
+def arnoldi_check(quick=False):
+    """Floquet multipliers nearest ∓1 by shift-invert Arnoldi on the Jacobian-vector
+    products against the dense monodromy's, at the orbit at Ω = 2."""
+    print("\n== Floquet multipliers nearest ∓1: Arnoldi (matrix-free) against dense ==")
+    for ne in (5,) if quick else (5, 10):
+        mm = dynamic_membrane(3.0, elements=ne, order=4)
+        pm = PeriodMap(mm, P, DC, omega_min=2.0)
+        y, mon, _, _ = shoot(pm, 2.0, AC, method="dense")
+        t0 = time.perf_counter()
+        dense = np.linalg.eigvals(pm(y, 2.0, AC)[1])
+        td = time.perf_counter() - t0
+        for sigma in (-1.0, 1.0):
+            J = Monodromy(pm, y, 2.0, AC)
+            t0 = time.perf_counter()
+            mu, _ = J.near(sigma, 4)
+            ta = time.perf_counter() - t0
+            err = max(np.abs(dense - m).min() for m in mu)
+            print(
+                f"n = {mm.n_dof}, σ = {sigma:+.0f}: max |μ_Arnoldi − μ_dense| = {err:.1e} "
+                f"over the 4 nearest; {J.products} products, {ta:.2f} s (dense monodromy + "
+                f"eig {td * 1e3:.0f} ms)"
+            )
+
+
 def main(quick=False):
     print(f"cores: {os.cpu_count()}")
     m = dynamic_membrane(3.0)
@@ -45,23 +122,8 @@ def main(quick=False):
         pm = PeriodMap(m, P, DC, omega_min=om)
         t = newton_step(pm, om)
         print(f"{om:>6.3f} {pm.steps:>6d} {t * 1e3:>9.2f} {t / pm.steps * 1e6:>17.1f}")
-    print("\n== one Newton step at Ω = 2 against the mesh ==")
-    ns, ts = [], []
-    for ne, p in ((5, 4), (8, 4), (10, 6)):
-        mm = dynamic_membrane(3.0, elements=ne, order=p)
-        pm = PeriodMap(mm, P, DC, omega_min=2.0)
-        t = newton_step(pm, 2.0, 3)
-        ns.append(mm.n_dof)
-        ts.append(t / pm.steps)
-        print(
-            f"{ne}×{p}: {mm.n_dof} unknowns, {pm.steps} steps, {t * 1e3:.1f} ms "
-            f"({t / pm.steps * 1e6:.0f} µs per time step)"
-        )
-    k = np.polyfit(np.log(ns), np.log(ts), 1)[0]
-    print(
-        f"cost per time step grows as n^{k:.2f} (dense n×n products on 2n tangent vectors: "
-        "n³ at large n)"
-    )
+    mesh_scaling(quick)
+    arnoldi_check(quick)
     print("\n== frequency response by continuation, Ω 2:3, 100 points ==")
     for d in (Damping(0.02), None):
         t0 = time.perf_counter()

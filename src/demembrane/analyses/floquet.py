@@ -26,8 +26,18 @@ import numpy as np
 from ..errors import NumericalError
 from ..membrane import Damping, Membrane, MembraneSpec, as_membrane
 from ..solvers import banded
+from .krylov import Monodromy, dense_monodromy
 from .period_map import PeriodMap
 from .shooting import shoot_or_ramp
+
+#: Above this many unknowns the multipliers come from shift-invert Arnoldi about ∓1 (the
+#: `NEAREST` nearest, `krylov.Monodromy.near`) instead of the whole monodromy: Arnoldi
+#: takes a few hundred Jacobian-vector products, the whole monodromy 2n tangent vectors
+#: whose products grow as n² per step (benchmarks/periodic_speed.py).
+ARNOLDI_LIMIT = 300
+#: How many multipliers nearest ∓1 Arnoldi finds (the pair and its neighbours, for
+#: `clear`).
+NEAREST = 6
 
 
 def pair_test(mu, weight, target):
@@ -49,8 +59,9 @@ class MembraneFloquetTest:
 
     After each evaluation `clear` says whether the pair is unambiguous: mode n carries
     more than half of the modal energy ω_j²|q_j|² + |q̇_j|² of the eigenvectors of exactly
-    two multipliers.  Where another mode's multipliers collide with the pair (a Krein
-    collision: a combination resonance crossing the tongue) the eigenvectors mix, the pair
+    two multipliers (of all of them, or of the `NEAREST` to ∓1 found by Arnoldi on a mesh
+    finer than `ARNOLDI_LIMIT` unknowns).  Where another mode's multipliers collide with
+    the pair (a Krein collision: a combination resonance crossing the tongue) the eigenvectors mix, the pair
     is not defined, and neither is the boundary g = 0.  `evaluations` counts the calls.
     """
 
@@ -90,7 +101,10 @@ class MembraneFloquetTest:
             raise NumericalError("outside the chart")
         self.evaluations += 1
         _, mon = self.orbit(omega, a)
-        mu, vec = np.linalg.eig(mon)
+        if self.pm.n > ARNOLDI_LIMIT and isinstance(mon, Monodromy):
+            mu, vec = mon.near(self.target, NEAREST)
+        else:
+            mu, vec = np.linalg.eig(dense_monodromy(mon))
         n = self.pm.n
         q = self.psiM @ vec[:n]
         qd = self.psiM @ vec[n:]

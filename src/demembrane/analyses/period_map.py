@@ -131,10 +131,15 @@ class PeriodMap:
         self.stiffness = banded.to_dense(K0, ub)
         w2, self.modes = eigh(self.stiffness, self.mass)
         self.natural = np.sqrt(np.abs(w2))
+        #: ω_n² (signed: negative for a statically unstable mode) and the modal damping
+        #: c_n = α + βω_n² of C = αM + βK₀ (0 without damping), for `krylov.LinearMap`
+        self.omega_squared = w2
+        self.modal_damping = np.zeros(self.n)
         C = None
         if self.damping is not None:
             alpha, beta = self.damping.coefficients(self.natural)
             C = alpha * M + beta * K0
+            self.modal_damping = alpha + beta * w2
         self._integrator = Integrator(m, damping=C)
 
     @property
@@ -168,25 +173,43 @@ class PeriodMap:
         return np.concatenate([self.static.x, np.zeros(self.n)])
 
     def __call__(
-        self, y, omega, ac, tangent=True, t0=0.0, record=False, states=False, strict=False
+        self,
+        y,
+        omega,
+        ac,
+        tangent=True,
+        t0=0.0,
+        record=False,
+        states=False,
+        strict=False,
+        directions=None,
     ):
         """Φ(y) after one orbit period, and the monodromy ∂Φ/∂y (None unless `tangent`).
 
-        With `record`, also z(0) at every step (returns a third item); with `states` too,
-        x at every step (a fourth item, steps + 1 rows).  A motion that becomes
-        inadmissible raises NumericalError (so that Newton's line search can back off), or
-        with `strict` the membrane's InadmissibleStateError if it left the material's domain.
+        With `directions` (2n × m, or one 2n-vector), the second item is ∂Φ/∂y · directions
+        (2n × m) instead: the Jacobian-vector products of Newton–Krylov shooting
+        (`krylov`), carried as m tangent vectors (in band form for a few of them,
+        `membrane.integrator.banded_tangents`).  With `record`, also z(0) at every step
+        (returns a third item); with `states` too, x at every step (a fourth item,
+        steps + 1 rows).  A motion that becomes inadmissible raises NumericalError (so that
+        Newton's line search can back off), or with `strict` the membrane's
+        InadmissibleStateError if it left the material's domain.
         """
         self.check_omega(omega)
         n = self.n
         x = np.array(y[:n], float)
         v = np.array(y[n:], float)
-        m = 2 * n if tangent else 0
-        dX = np.zeros((m, n))
-        dV = np.zeros((m, n))
-        for j in range(min(m, n)):
-            dX[j, j] = 1.0
-            dV[n + j, j] = 1.0
+        if directions is not None:
+            D = np.asarray(directions, float).reshape(2 * n, -1)
+            dX, dV = D[:n].T.copy(), D[n:].T.copy()  # carried in place: never the caller's
+            tangent = True
+        else:
+            m = 2 * n if tangent else 0
+            dX = np.zeros((m, n))
+            dV = np.zeros((m, n))
+            for j in range(min(m, n)):
+                dX[j, j] = 1.0
+                dV[n + j, j] = 1.0
         N = self.steps
         dt = self.period(omega) / N
         t = t0 + np.arange(N + 1) * dt

@@ -26,6 +26,7 @@ from ..errors import InputError, check_finite
 from ..membrane import Membrane, MembraneSpec, as_membrane
 from .display import SummaryHTML
 from .integrate import check_motion_state
+from .krylov import dense_monodromy
 from .period_map import PeriodMap
 from .shooting import shoot, shoot_or_ramp
 from .trajectory import motion_flags
@@ -156,13 +157,14 @@ def orbit_from(
 ) -> PeriodicOrbit:
     """The `PeriodicOrbit` through the fixed point `y` of the period map `pm` at Ω, Φac.
 
-    `mon` is the monodromy at `y` (its eigenvalues are the Floquet multipliers, sorted by
+    `mon` is the monodromy at `y` (an array or a matrix-free `krylov.Monodromy`, formed
+    whole here: every multiplier is reported; its eigenvalues are the Floquet multipliers, sorted by
     modulus); the orbit is integrated once more to record the apex height and to check
     `ORBIT_CHECKS` of its states for the material's domain (InadmissibleStateError) and for
     the flags of `response.motion_flags` (`breakdown_field` normalised by √(μ/ε)).
     `iterations`, `residual` and `elapsed` (s) describe the shooting; `notes` are kept.
     """
-    mu, vec = np.linalg.eig(mon)
+    mu, vec = np.linalg.eig(dense_monodromy(mon))
     order = np.argsort(-np.abs(mu))
     mu, vec = mu[order], vec[:, order]
     stable, loss = classify_multipliers(mu)

@@ -200,16 +200,16 @@ class Integrator:
         kick = self._damped_kick(dt) if self.damping is not None else self._undamped()
         return self._run(x, v, dt, P, phi, sample_every, maxwell, kick, _NO_TANGENTS)
 
-    def period_map(self, x, v, dX, dV, dt, P, phi, *, states: bool = False):
+    def period_map(self, x, v, dX, dV, dt, P, phi, *, states: bool = False, banded=None):
         """Step (x, v) and the tangent vectors (rows of dX, dV; none if they have no rows)
         in place under P[k], φ[k], the acceleration at the start consistent with (x, v).
 
-        Returns (steps done, `Recording`): z(0) at every step, and x at every step if
-        `states` (else at the start only).
+        `banded` picks how the tangents' products are formed (`membrane.tangents`): True
+        for K, C and M in band form, False for dense matrices, None to choose by
+        `banded_tangents`.  Returns (steps done, `Recording`): z(0) at every step, and x at
+        every step if `states` (else at the start only).
         """
         n = x.size
-        kick, B1t, B2t = self._dense_kick(dt)
-        _, Minv, C = self._dense_matrices()
         m = self.membrane
         ne, nq = m.mesh.Rq.shape
         nn = m.mesh.n_nodes
@@ -217,14 +217,25 @@ class Integrator:
         maxwell = MaxwellState(1.0, np.zeros(0), np.zeros(0), np.zeros(shape), np.zeros(shape))
         every = 1 if states else P.size
         if dX.shape[0] == 0:
+            kick = self._damped_kick(dt) if self.damping is not None else self._undamped()
             return self._run(x, v, dt, P, phi, every, maxwell, kick, _NO_TANGENTS)
+        if banded is None:
+            banded = banded_tangents(n, dX.shape[0])
+        if banded:
+            kick = self._damped_kick(dt) if self.damping is not None else self._undamped()
+            none = np.zeros((0, 0))
+            Kd = Minv = C = B1t = B2t = none
+        else:
+            kick, B1t, B2t = self._dense_kick(dt)
+            _, Minv, C = self._dense_matrices()
+            Kd = np.zeros((n, n))
         tangents = Tangents(
             True,
             dX,
             dV,
             np.zeros(dX.shape),
             np.zeros((2 * m.bandwidth + 1, n)),
-            np.zeros((n, n)),
+            Kd,
             np.empty((ne * nq, 6)),
             np.empty(n),
             np.empty(nn),
@@ -234,6 +245,7 @@ class Integrator:
             B1t,
             B2t,
             self.damping is not None,
+            bool(banded),
         )
         return self._run(x, v, dt, P, phi, every, maxwell, kick, tangents)
 
@@ -321,6 +333,18 @@ class Integrator:
         return out
 
 
+#: Dense tangent products up to this many unknowns when the monodromy's 2n rows are
+#: carried (`banded_tangents`; measured by benchmarks/periodic_speed.py).
+DENSE_TANGENT_LIMIT = 60
+
+
+def banded_tangents(n: int, rows: int) -> bool:
+    """Whether `rows` tangent vectors of n entries are carried in band form: always for a
+    few of them (Jacobian-vector products), and for the whole monodromy above
+    `DENSE_TANGENT_LIMIT` unknowns (the dense products grow as n³)."""
+    return rows < n // 4 or n > DENSE_TANGENT_LIMIT
+
+
 def _readonly(a: np.ndarray) -> np.ndarray:
     """A read-only view of `a` (loads reach the kernel read-only, whoever made them, so
     trajectories and period maps share one compiled `verlet`)."""
@@ -334,5 +358,6 @@ _NO_TANGENTS = Tangents(
     *(np.zeros((0, 0)) for _ in range(6)),
     *(np.zeros(0) for _ in range(3)),
     *(np.zeros((0, 0)) for _ in range(4)),
+    False,
     False,
 )

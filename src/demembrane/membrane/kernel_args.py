@@ -47,8 +47,26 @@ TrajectoryWork = namedtuple("TrajectoryWork", ["r", "z", "Fr", "Fz", "f", "tmp",
 #: carried through the steps by the variational equations (`membrane.tangents`), and what
 #: they need: K (band) and K dense, Ŵ at the Gauss points, the residual and nodal fields of
 #: the tangent evaluation, M⁻¹ and C (dense), and the transposed kick matrices B1ᵀ, B2ᵀ of
-#: v' = B1 v½ − B2 f'.  `on` False (empty arrays) for a trajectory.
+#: v' = B1 v½ − B2 f'; `banded` to use K, C and M in band form instead (`membrane.tangents`;
+#: the dense matrices are then empty).  `on` False (empty arrays) for a trajectory.
 Tangents = namedtuple(
     "Tangents",
-    ["on", "dX", "dV", "dA", "K", "Kd", "hat", "f", "r", "z", "Minv", "C", "B1t", "B2t", "damped"],
+    [
+        "on",
+        "dX",
+        "dV",
+        "dA",
+        "K",
+        "Kd",
+        "hat",
+        "f",
+        "r",
+        "z",
+        "Minv",
+        "C",
+        "B1t",
+        "B2t",
+        "damped",
+        "banded",
+    ],
 )

@@ -167,7 +167,7 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
     a = np.empty(n)
     start_acceleration(mass, damping, f, v, a, rhs, tmp)
     if tang:
-        tangent_start(tangents, mesh.u)
+        tangent_start(tangents, mesh.u, mass, damping)
     apex, stretch, sample_every, samples, vsamples = record
     dN0, p, u = mesh.dN0, mesh.p, mesh.u
     damped, U, dU, ua, M = damping.damped, damping.U, damping.dU, damping.u, damping.M
@@ -209,6 +209,6 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
                 a[i] = -a[i]
                 v[i] += 0.5 * dt * a[i]
         if tang:
-            tangent_kick(tangents, u, dt)
+            tangent_kick(tangents, u, dt, mass, damping)
     xi_from_w(br, maxwell.xi1, maxwell.xi2)
     return nsteps

@@ -12,14 +12,24 @@ written v' = B1 v½ − B2 f' with B1 = (M + ½dt C)⁻¹M, B2 = ½dt (M + ½dt 
 B2 = ½dt M⁻¹ without damping), and δa₀ = −M⁻¹(K δx₀ + C δv₀) at the start.  K is the exact
 Hessian of the discrete energy (`kernels.assemble`), so with every unit vector as a start
 the tangents at the end are the columns of the monodromy matrix of the map the state
-follows.  The products are dense (2n tangent vectors of n entries, `kernel_args.Tangents`).
+follows.
+
+Two ways to form the products, chosen by `kernel_args.Tangents.banded`:
+- dense: K, C, M⁻¹, B1 and B2 as n × n matrices and one matrix product per step for all
+  rows (BLAS-friendly; the cost per step is ~2m·n², m the number of rows);
+- banded: each row multiplied by K and C in band form and solved with M (or M + ½dt C) by
+  its banded Cholesky factor (`membrane.mass`), ~m·n·u per step (u the bandwidth).  This is
+  the one for a few tangent vectors (the Jacobian-vector products of Newton–Krylov
+  shooting, `analyses.krylov`) and for fine meshes, where the dense products grow as n³.
 """
 
 from __future__ import annotations
 
 import numba as nb
+import numpy as np
 
 from .kernels import FAST
+from .mass import cho_solve, mass_solve
 
 
 @nb.njit(cache=True, inline="always")
@@ -32,9 +42,31 @@ def band_to_dense(K, u, D):
             D[i, j] = K[u + i - j, j]
 
 
+@nb.njit(cache=True, inline="always")
+def band_times(K, u, x, y):
+    """y = K x, K symmetric in full band form (``K[u + i − j, j] = K_ij``)."""
+    n = x.size
+    for i in range(n):
+        s = 0.0
+        for j in range(max(0, i - u), min(n, i + u + 1)):
+            s += K[u + i - j, j] * x[j]
+        y[i] = s
+
+
 @nb.njit(cache=True, fastmath=FAST)
-def tangent_start(t, u):
+def tangent_start(t, u, mass, damping):
     """δa₀ = −(δx K + δv C) M⁻¹ for the rows of t.dX, t.dV (K, C and M⁻¹ symmetric)."""
+    if t.banded:
+        n = t.dX.shape[1]
+        f, g, tmp = np.empty(n), np.empty(n), np.empty(n)
+        for k in range(t.dX.shape[0]):
+            band_times(t.K, u, t.dX[k], f)
+            if t.damped:
+                band_times(damping.C, u, t.dV[k], g)
+                f += g
+            mass_solve(mass, f, g, tmp)
+            t.dA[k, :] = -g
+        return
     band_to_dense(t.K, u, t.Kd)
     dF = t.dX @ t.Kd
     if t.damped:
@@ -52,10 +84,39 @@ def tangent_drift(t, dt):
 
 
 @nb.njit(cache=True, fastmath=FAST)
-def tangent_kick(t, u, dt):
-    """δv' = B1 δv½ − B2 K δx' (t.K at x'), δa' = 2(δv' − δv½)/dt."""
+def tangent_kick(t, u, dt, mass, damping):
+    """δv' = B1 δv½ − B2 K δx' (t.K at x'), δa' = 2(δv' − δv½)/dt.
+
+    Banded: without damping δa' = −M⁻¹K δx', δv' = δv½ + ½dt δa'; with damping
+    (M + ½dt C) δv' = M δv½ − ½dt K δx' by the kick's factor (`damping`, a `DampedKick`).
+    """
+    if t.banded:
+        _banded_kick(t, u, dt, mass, damping)
+        return
     band_to_dense(t.K, u, t.Kd)
     dVh = t.dV
     dVn = (dVh @ t.B1t if t.damped else dVh) - (t.dX @ t.Kd) @ t.B2t
     t.dA[:, :] = (2.0 / dt) * (dVn - dVh)
     dVh[:, :] = dVn
+
+
+@nb.njit(cache=True, fastmath=FAST)
+def _banded_kick(t, u, dt, mass, damping):
+    """`tangent_kick` row by row with K, M and C in band form."""
+    n = t.dX.shape[1]
+    f, g, tmp = np.empty(n), np.empty(n), np.empty(n)
+    for k in range(t.dX.shape[0]):
+        band_times(t.K, u, t.dX[k], f)
+        if damping.damped:
+            band_times(damping.M, u, t.dV[k], g)
+            for i in range(n):
+                g[i] -= 0.5 * dt * f[i]
+            cho_solve(damping.U, damping.dU, damping.u, g, f, 0, 1, tmp)
+            for i in range(n):
+                t.dA[k, i] = (2.0 / dt) * (f[i] - t.dV[k, i])
+                t.dV[k, i] = f[i]
+        else:
+            mass_solve(mass, f, g, tmp)
+            for i in range(n):
+                t.dA[k, i] = -g[i]
+                t.dV[k, i] += (0.5 * dt) * t.dA[k, i]
