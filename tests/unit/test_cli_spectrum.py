@@ -8,6 +8,7 @@ from click.testing import CliRunner
 
 import demembrane as dm
 from demembrane.cli import main
+from demembrane.materials.point import vectorised_kernels
 
 PAPER = ["--prestretch", "3", "--pressure", "0.1", "--voltage", "0.1"]
 #: A small mesh, for the runs that only check what is written (not the numbers).
@@ -31,10 +32,15 @@ def test_json_arrays_one_length_and_as_mode_spectrum(paper_eq):
     d = top["modes"]  # the table of modes: columns of arrays (schema demembrane/1)
     keys = ("harmonic", "index", "family", "kind", "multiplicity", "omega")
     assert len({len(d[k]) for k in keys}) == 1
-    sp = dm.mode_spectrum(paper_eq, harmonics="0:4", count=4)
+    with vectorised_kernels():  # what the command runs (no compilation)
+        eq = dm.solve_equilibrium(dm.Membrane(3.0), 0.1, 0.1)
+        sp = dm.mode_spectrum(eq, harmonics="0:4", count=4)
     assert len(d["omega"]) == len(sp) == 5 * 4 + 4  # 4 per family, two families at n = 0
     # the same equilibrium and eigensolve: equal to rounding in the JSON's 17 digits
     assert np.allclose(d["omega"], sp.omega, rtol=1e-14, atol=0)
+    # the compiled loops and Lanczos: the same to round-off
+    compiled = dm.mode_spectrum(paper_eq, harmonics="0:4", count=4)
+    assert np.allclose(d["omega"], compiled.omega, rtol=1e-11, atol=0)
     assert d["harmonic"] == sp.harmonic.tolist() and d["index"] == sp.index.tolist()
     assert d["kind"] == sp.kind.tolist() and d["multiplicity"] == sp.multiplicity.tolist()
     assert d["omega"] == sorted(d["omega"])
@@ -57,8 +63,11 @@ def test_harmonics_0_is_todays_axisymmetric_list(paper_eq):
     assert d["family"] == ["rz"] * 7 and d["harmonic"] == [0] * 7 and top["torsion_left_out"]
     # the torsional modes left out, the list is complete only below the lowest n = 1
     # mode (2.346 < the lowest torsional 3.82 on this case)
-    n1 = dm.mode_spectrum(paper_eq, harmonics=1, count=1).omega[0]
+    with vectorised_kernels():  # what the command runs; the compiled Lanczos to 1e-13
+        n1 = dm.mode_spectrum(paper_eq, harmonics=1, count=1).omega[0]
     assert top["complete_below"] == pytest.approx(n1, rel=1e-14)
+    n1 = dm.mode_spectrum(paper_eq, harmonics=1, count=1).omega[0]
+    assert top["complete_below"] == pytest.approx(n1, rel=1e-12)
     code, table, _ = run("modes", *PAPER, "--harmonics", "0")
     rows = [line.split() for line in table.splitlines() if line.split()[:1] == ["0"]]
     assert [float(r[4]) for r in rows] == pytest.approx(today.omega, abs=1e-7)

@@ -14,12 +14,14 @@ each command's own --quiet) and ``-v/--verbose`` (-v the steps, -vv details), th
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 
 import click
 
 from ..errors import DemembraneError
+from ..materials.point import compiled_kernels, vectorised_kernels
 from .messages import restate
 from .outputs import configure_logging, log
 
@@ -143,8 +145,24 @@ def _done(ctx, result, **_):
     return result
 
 
+def one_off(command):
+    """Run `command` with the static loops in NumPy (`materials.point.vectorised_kernels`):
+    a command that solves one equilibrium and its modes makes a few dozen assemblies, far
+    fewer than would pay back compiling them (seconds on a first run) or even loading numba."""
+
+    @functools.wraps(command)
+    def run(*args, **kwargs):
+        with vectorised_kernels():
+            return command(*args, **kwargs)
+
+    return run
+
+
 def warm_up():
-    """Load the compiled kernels on a tiny problem, so timings exclude start-up."""
+    """Load the compiled kernels on a tiny problem, so timings exclude start-up (nothing
+    to load in a `one_off` command)."""
+    if not compiled_kernels():
+        return
     from ..analyses import natural_modes, solve_equilibrium
     from ..membrane import Membrane
 

@@ -10,8 +10,9 @@ import numpy as np
 
 from .. import present
 from ..errors import InputError
+from ..materials.point import compiled_kernels
 from ..output import Table
-from .app import main, warm_up
+from .app import main, one_off, warm_up
 from .inputs import inputs
 from .options import json_flag, out_option, plot_option, static_options
 from .outputs import check_out, check_plot, emit, fmt, write_figure
@@ -124,6 +125,7 @@ def _state(eq, case) -> dict:
 @plot_option(
     "Write the frequency ladder, ω of every mode against n (normalised), to .png, .pdf or .svg."
 )
+@one_off
 def modes(inputs, harmonics, count, as_json, out_path, animate_path, mode_text, plot_path):
     """Natural frequencies of every harmonic n about the equilibrium, sorted by ω.
 
@@ -181,6 +183,8 @@ def _modes_stats(eq, sp, elapsed) -> dict:
 
 def _warm_spectrum():
     """Load the compiled harmonic kernels on a tiny problem (timings exclude start-up)."""
+    if not compiled_kernels():
+        return
     from ..analyses import mode_spectrum, solve_equilibrium
     from ..membrane import Membrane
 
@@ -298,6 +302,7 @@ def _scope(sp, case, left_out) -> str:
 @click.option("--csv", "as_csv", is_flag=True, help="Print the nodal table as CSV.")
 @out_option
 @plot_option("Write the shape z(r) (normalised by A) to .png, .pdf or .svg.")
+@one_off
 def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
     """Equilibrium shape and stretches at the nodes (paper §3, Figs 2–3).
 
@@ -351,6 +356,7 @@ def equilibrium(inputs, as_json, as_csv, out_path, plot_path):
 @main.command()
 @json_flag
 @out_option
+@one_off
 def demo(as_json, out_path):
     """Print the paper's §4 table: ω1…ω7 at λ0 = 3, P = 0.1, φ² = 0.01."""
     from ..analyses import natural_modes, solve_equilibrium

@@ -1,7 +1,8 @@
 """The built-in materials: neo-Hookean, Gent, Arruda–Boyce and Mooney–Rivlin (eqs 14–16).
 
 Each is an ideal dielectric with an isotropic elastic energy f(I1, I2) in units of μ,
-compiled once in `materials.kernels`; `material_by_name` builds one from a short name
+compiled in `materials.kernels` (the time stepping) and in NumPy in `materials.laws`;
+`material_by_name` builds one from a short name
 such as ``"gent:jm=97.2"``.
 """
 
@@ -10,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from . import kernels
+from . import laws
 from .base import Limit, Material, equibiaxial_stretch, first_invariant
 from .point import PointKernel, law
 
@@ -20,15 +21,16 @@ def _ideal_displacement(l1, l2, phi):
 
 
 def _builtin(name: str, model: int, params: dict, kernel_params, limit=None) -> Material:
-    """A built-in material: the point kernel `materials.kernels` with law `model`."""
-    kernel = PointKernel(kernels, law(model, kernel_params))
+    """A built-in material: the point kernel `materials.kernels` with law `model` (compiled
+    on first use, by the time stepping), evaluated at points by `laws.hat_points`."""
+    kernel = PointKernel("demembrane.materials.kernels", law(model, kernel_params), laws.hat_points)
     factory = BUILTIN[name][0]
     return Material(name, params, kernel, _ideal_displacement, limit, factory=factory)
 
 
 def neo_hookean() -> Material:
     """Ideal dielectric neo-Hookean elastomer (eq 14): W/μ = ½(I1 − 3)."""
-    return _builtin("neo-hookean", kernels.NEO_HOOKEAN, {}, [0.0])
+    return _builtin("neo-hookean", laws.NEO_HOOKEAN, {}, [0.0])
 
 
 def gent(jm: float) -> Material:
@@ -50,7 +52,7 @@ def gent(jm: float) -> Material:
         "the Gent lock",
         equibiaxial_stretch(3.0 + jm),
     )
-    return _builtin("gent", kernels.GENT, {"jm": jm}, [jm], limit)
+    return _builtin("gent", laws.GENT, {"jm": jm}, [jm], limit)
 
 
 #: The largest Arruda–Boyce locking stretch accepted: its series terms N^(1−i) are then
@@ -83,7 +85,7 @@ def arruda_boyce(stretch_limit: float) -> Material:
             "neo-Hookean to rounding: use neo-hookean)"
         )
     n = lm**2
-    factor = sum(2 * (i + 1) * c * 3.0**i / n**i for i, c in enumerate(kernels.AB_C))
+    factor = sum(2 * (i + 1) * c * 3.0**i / n**i for i, c in enumerate(laws.AB_C))
     limit = Limit(
         "chain stretch √(I1/3)",
         "stretch_limit",
@@ -94,7 +96,7 @@ def arruda_boyce(stretch_limit: float) -> Material:
     )
     return _builtin(
         "arruda-boyce",
-        kernels.ARRUDA_BOYCE,
+        laws.ARRUDA_BOYCE,
         {"stretch_limit": lm},
         [n, 1.0 / factor],
         limit,
@@ -112,7 +114,7 @@ def mooney_rivlin(alpha: float) -> Material:
     alpha = _parameter("mooney-rivlin", "alpha", alpha)
     if not (0 <= alpha < 1):
         raise InputError(f"mooney-rivlin alpha must be in [0, 1), got {alpha!r}")
-    return _builtin("mooney-rivlin", kernels.MOONEY_RIVLIN, {"alpha": alpha}, [alpha])
+    return _builtin("mooney-rivlin", laws.MOONEY_RIVLIN, {"alpha": alpha}, [alpha])
 
 
 def _parameter(material: str, name: str, value) -> float:

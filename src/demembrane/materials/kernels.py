@@ -25,13 +25,18 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-NEO_HOOKEAN = 0
-GENT = 1
-ARRUDA_BOYCE = 2
-MOONEY_RIVLIN = 3
+from .laws import AB_C, ARRUDA_BOYCE, GENT, MOONEY_RIVLIN, NEO_HOOKEAN
 
-# Arruda–Boyce eight-chain series (Arruda & Boyce 1993): C_i / N^(i-1), N = λm².
-AB_C = np.array([0.5, 1.0 / 20.0, 11.0 / 1050.0, 19.0 / 7000.0, 519.0 / 673750.0])
+__all__ = [
+    "AB_C",
+    "ARRUDA_BOYCE",
+    "GENT",
+    "MOONEY_RIVLIN",
+    "NEO_HOOKEAN",
+    "hat_points",
+    "point",
+    "stress",
+]
 
 
 @nb.njit(cache=True, inline="always")

@@ -20,11 +20,40 @@ material law gets its own compiled, disk-cached copy of them (`membrane.integrat
 
 from __future__ import annotations
 
+import importlib
 from collections import namedtuple
+from collections.abc import Callable
+from contextlib import contextmanager
 from dataclasses import dataclass
 from types import ModuleType
 
 import numpy as np
+
+#: Whether the static loops (a membrane's energy, residual, tangent, mass, harmonic
+#: stiffness, the eigen-solver of its spectrum) run compiled (numba: the library's hot
+#: loops, which pay back the compilation) or vectorised in NumPy (`vectorised_kernels`:
+#: a one-off command, which would spend most of its time compiling).
+_COMPILED = [True]
+
+
+def compiled_kernels() -> bool:
+    """True when the static loops run compiled (numba), False inside `vectorised_kernels`."""
+    return _COMPILED[-1]
+
+
+@contextmanager
+def vectorised_kernels():
+    """Run the static loops in NumPy within this block: no numba import, no compilation.
+
+    The results agree with the compiled loops' to round-off (the same sums, added in
+    another order); for a command that solves one equilibrium and its modes.
+    """
+    _COMPILED.append(False)
+    try:
+        yield
+    finally:
+        _COMPILED.pop()
+
 
 #: The arguments of a point kernel: the model code of a built-in law (see
 #: `materials.kernels`; 0 for a formula, which ignores it) and the parameter array.
@@ -37,19 +66,38 @@ class PointKernel:
 
     Attributes
     ----------
-    module : module
-        Holds the numba functions `point`, `stress` and `hat_points` (module docstring).
+    source : module or str
+        The module holding the numba functions `point`, `stress` and `hat_points` (module
+        docstring), or its dotted name: then it is imported (and numba loaded) on the
+        first use of `module`, which the compiled time stepping makes.
     law : Law
         (model code, parameter array) passed to them.
+    vectorised : callable, optional
+        ``vectorised(law, l1, l2, phi)`` -> (n × 6): `hat_points` in NumPy, used by
+        `evaluate_raw` in its place within `vectorised_kernels`; None: always the
+        compiled `hat_points`.
     """
 
-    module: ModuleType
+    source: ModuleType | str
     law: Law
+    vectorised: Callable | None = None
+
+    @property
+    def module(self) -> ModuleType:
+        """The point module (imported on first use when `source` is its name)."""
+        if isinstance(self.source, str):
+            return importlib.import_module(self.source)
+        return self.source
 
     def evaluate_raw(self, l1, l2, phi: float) -> np.ndarray:
         """(n × 6) array of Ŵ, Ŵ1, Ŵ2, Ŵ11, Ŵ12, Ŵ22 at the points (units of μ)."""
-        l1 = np.ascontiguousarray(l1, dtype=float).ravel()
-        l2 = np.ascontiguousarray(l2, dtype=float).ravel()
+        if self.vectorised is not None and not compiled_kernels():
+            a = np.asarray(l1, dtype=float).ravel()
+            b = np.asarray(l2, dtype=float).ravel()
+            return self.vectorised(self.law, a, b, float(phi))
+        # a fresh (writeable, contiguous) copy where needed: one compiled specialisation
+        l1 = np.require(np.asarray(l1, dtype=float).ravel(), requirements=("C", "W"))
+        l2 = np.require(np.asarray(l2, dtype=float).ravel(), requirements=("C", "W"))
         out = np.empty((l1.size, 6))
         self.module.hat_points(self.law, l1, l2, float(phi), out)
         return out

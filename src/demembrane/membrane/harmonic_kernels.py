@@ -35,10 +35,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-#: Below this relative difference |λ1 − λ2|/λ1 the divided difference D is replaced by
-#: its symmetric limit, whose error is O((λ1 − λ2)²): at 1e-5 the truncation (≈ 1e-10 of
-#: the moduli) and the cancellation of the quotient (≈ 1e-16/1e-5) are both below 1e-10.
-EQUAL_STRETCH = 1e-5
+from .assembly import EQUAL_STRETCH
 
 
 @nb.njit(cache=True, inline="always")

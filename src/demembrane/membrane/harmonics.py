@@ -3,9 +3,10 @@
 A perturbation of the axisymmetric equilibrium with n nodal diameters,
 δx = (u_r cos nΘ, u_θ sin nΘ, u_z cos nΘ) in (e_r, e_θ, e_z), has the stiffness K_n (the
 second variation of the full membrane energy Π, pressure load included) and the
-consistent mass M_n assembled by `harmonic_kernels.assemble_harmonic` on the same p-FEM
-mesh in R.  The other parity (−u_r sin, u_θ cos, −u_z sin) gives the same K_n and M_n for
-n ≥ 1, so those modes come in degenerate pairs; at n = 0 the two parities separate into
+consistent mass M_n assembled by `harmonic_kernels.assemble_harmonic` (compiled) or
+`assembly.assemble_harmonic` (NumPy, in `vectorised_kernels`) on the same p-FEM mesh in
+R.  The other parity (−u_r sin, u_θ cos, −u_z sin) gives the same K_n and M_n for n ≥ 1,
+so those modes come in degenerate pairs; at n = 0 the two parities separate into
 the paper's r–z problem (`family="rz"`, exactly the tangent and mass of `Membrane`) and
 the torsional one, u_θ alone (`family="torsion"`).
 
@@ -22,7 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from . import harmonic_kernels
+from ..materials.point import compiled_kernels
+from . import assembly
 from .model import GaussState, Membrane
 
 #: The three families of harmonic perturbations.
@@ -110,6 +112,13 @@ def harmonic_system(membrane: Membrane, g: GaussState, pressure: float, lay: Har
     """
     m = membrane.mesh
     u = lay.bandwidth
+    if not compiled_kernels():
+        sc = assembly.scatter(lay.dof, lay.sign, m.conn, lay.n_dof, u)
+        args = (g.hat, g.rq, g.a, g.b, g.l1, g.l2, m.Rq, m.wq, m.Nq, m.dNq, float(pressure))
+        mf = 1.0 + membrane.electrode_mass
+        return assembly.assemble_harmonic(float(lay.n), *args, sc, mf)
+    from . import harmonic_kernels
+
     K = np.empty((2 * u + 1, lay.n_dof))
     M = np.empty((2 * u + 1, lay.n_dof))
     harmonic_kernels.assemble_harmonic(

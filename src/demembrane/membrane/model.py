@@ -10,12 +10,14 @@ holds naturally.  All quantities are normalised: lengths by A, energy by
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from ..errors import InputError, NumericalError, check_finite
 from ..materials import Material, neo_hookean
-from . import kernels
+from ..materials.point import compiled_kernels
+from . import assembly
 from .mesh import Mesh
 
 #: Default discretisation: 10 elements of order 6 (117 unknowns).  It gives
@@ -261,11 +263,23 @@ class Membrane:
         return self.pack(self.prestretch * R, apex * (1 - R**2))
 
     # -- energy and its derivatives -------------------------------------------------
+    # Compiled (`kernels`, numba) or vectorised (`assembly`, NumPy) by `compiled_kernels`.
+    @cached_property
+    def scatter(self) -> assembly.BandScatter:
+        """Where the element entries of (r, z) go in the residual and the band matrices."""
+        dof = np.stack([self.dof_r, self.dof_z], axis=1)
+        return assembly.scatter(dof, np.ones(dof.shape), self.mesh.conn, self.n_dof, self.bandwidth)
+
     def gauss_state(self, x: np.ndarray, phi: float) -> GaussState:
         """Stretches and Ŵ derivatives at every Gauss point."""
         m = self.mesh
         r, z = self.fields(x)
-        rq, a, b, l1, l2 = kernels.gauss_state(r, z, m.Rq, m.Nq, m.dNq, m.order)
+        if compiled_kernels():
+            from . import kernels
+
+            rq, a, b, l1, l2 = kernels.gauss_state(r, z, m.Rq, m.Nq, m.dNq, m.order)
+        else:
+            rq, a, b, l1, l2 = assembly.gauss_state(r, z, m.Rq, m.Nq, m.dNq, m.conn)
         hat = self.material.evaluate_raw(l1, l2, phi)
         ok = self.material.admissible_points(hat)
         return GaussState(rq, a, b, l1, l2, hat, ok)
@@ -275,10 +289,19 @@ class Membrane:
         g = self.gauss_state(x, phi)
         if not g.valid:
             return np.inf
+        if not compiled_kernels():
+            return assembly.energy(g.hat, g.rq, g.b, self.mesh.Rq, self.mesh.wq, pressure)
+        from . import kernels
+
         return kernels.energy(g.hat, g.rq, g.b, self.mesh.Rq, self.mesh.wq, pressure)
 
     def _assemble(self, g: GaussState, pressure: float, tangent: bool):
         m = self.mesh
+        if not compiled_kernels():
+            args = (g.hat, g.rq, g.a, g.b, g.l1, m.Rq, m.wq, m.Nq, m.dNq, pressure)
+            return assembly.assemble(*args, self.scatter, tangent)
+        from . import kernels
+
         res = np.empty(self.n_dof)
         u = self.bandwidth
         band = np.empty((2 * u + 1, self.n_dof) if tangent else (1, 1))
@@ -327,6 +350,10 @@ class Membrane:
     def mass(self) -> np.ndarray:
         """Consistent mass matrix in band form (units ρHA³·2π)."""
         m = self.mesh
+        if not compiled_kernels():
+            return assembly.assemble_mass(m.Rq, m.wq, m.Nq, self.scatter, 1.0 + self.electrode_mass)
+        from . import kernels
+
         u = self.bandwidth
         band = np.empty((2 * u + 1, self.n_dof))
         kernels.assemble_mass(

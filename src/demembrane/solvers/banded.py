@@ -6,9 +6,8 @@ shape (2u + 1, n), the layout of `scipy.linalg.solve_banded`.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
-from scipy.linalg import lapack, solve_banded
+from scipy.linalg import blas, lapack, solve_banded
 
 
 def solve(band: np.ndarray, u: int, rhs: np.ndarray) -> np.ndarray:
@@ -49,13 +48,9 @@ def to_dense(band: np.ndarray, u: int) -> np.ndarray:
     return A
 
 
-@nb.njit(cache=True)
 def matvec(band, u, x):
-    """y = A x for A in band form with u sub- and super-diagonals."""
+    """y = A x for A in band form with u sub- and super-diagonals (BLAS dgbmv, whose
+    layout ``band[u + i - j, j]`` this is)."""
+    x = np.ascontiguousarray(x, dtype=float)
     n = x.size
-    y = np.zeros(n)
-    for j in range(n):
-        xj = x[j]
-        for i in range(max(0, j - u), min(n, j + u + 1)):
-            y[i] += band[u + i - j, j] * xj
-    return y
+    return blas.dgbmv(n, n, u, u, 1.0, np.asarray(band, dtype=float), x)

@@ -12,10 +12,10 @@ solver (LAPACK through `scipy.linalg.eigh`).  No physics here.
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse.linalg import ArpackError, LinearOperator, eigsh
 
 from ..errors import NumericalError
-from . import banded, lanczos
+from ..materials.point import compiled_kernels
+from . import banded
 
 #: Below this many unknowns the dense solver is used outright (exact, fast).
 DENSE_SIZE = 40
@@ -33,7 +33,7 @@ def signed_sqrt(w2):
 
 
 def band_matvec(band, u):
-    """A callable x -> A x for a band matrix (compiled)."""
+    """A callable x -> A x for a band matrix (BLAS)."""
     return lambda x: banded.matvec(band, u, np.ascontiguousarray(x, dtype=float).ravel())
 
 
@@ -71,6 +71,8 @@ def lowest_eigenpairs(K, M, u, k, sigma=-1.0, tol=1e-13):
         raise NumericalError("the mass matrix is not positive definite")
     if n <= DENSE_SIZE:
         return _dense(K, M, u, k)
+    from scipy.sparse.linalg import ArpackError
+
     sigma = _shift_below_spectrum(K, M, u, float(sigma))
     try:
         return _shift_invert(K, M, u, k, sigma, tol)
@@ -90,7 +92,8 @@ def lowest_eigenpairs_compiled(K, M, u, k):
     """The k lowest eigenpairs (values ascending, M-orthonormal vectors as columns).
 
     Compiled shift-invert Lanczos with a Sturm-count check (`solvers.lanczos`), O(n) per
-    call; the dense solver where the check fails (a repeated eigenvalue, no convergence).
+    call; the dense solver where the check fails (a repeated eigenvalue, no convergence),
+    and within `vectorised_kernels` (no compilation) up to `DENSE_FALLBACK_SIZE` unknowns.
     Same arguments and errors as `lowest_eigenpairs`; k is clipped to n.
     """
     K = np.asarray(K, float)
@@ -102,6 +105,13 @@ def lowest_eigenpairs_compiled(K, M, u, k):
             "the stiffness or mass matrix has non-finite entries (the state is outside the "
             "material's domain or the solution diverged)"
         )
+    if not compiled_kernels() and n <= DENSE_FALLBACK_SIZE:
+        if not banded.is_positive_definite(M, u):
+            raise NumericalError("the mass matrix is not positive definite")
+        vals, vecs = _dense(K, M, u, k)
+        return rayleigh_quotients(K, M, u, vecs), vecs
+    from . import lanczos
+
     if not lanczos.band_cholesky(lanczos.lower_rows(M, u, 0.0, M), u):
         raise NumericalError("the mass matrix is not positive definite")
     sigma = -1e-3
@@ -122,6 +132,20 @@ def lowest_eigenpairs_compiled(K, M, u, k):
             f"{DENSE_FALLBACK_SIZE}); use a coarser mesh"
         )
     return _dense(K, M, u, k)
+
+
+def rayleigh_quotients(K, M, u, vecs):
+    """vᵀKv / vᵀMv of each column v of `vecs`, from the band matrices themselves.
+
+    The dense solver's eigenvalues carry the round-off of its reduction to standard form
+    (up to 7e-13 relative on the paper's §4 case); the quotient of its vectors, whose error
+    enters squared, is as accurate as the compiled Lanczos' (≈ 1e-14).
+    """
+    out = np.empty(vecs.shape[1])
+    for j in range(vecs.shape[1]):
+        v = np.ascontiguousarray(vecs[:, j])
+        out[j] = (v @ banded.matvec(K, u, v)) / (v @ banded.matvec(M, u, v))
+    return out
 
 
 def _shift_below_spectrum(K, M, u, sigma):
@@ -145,6 +169,8 @@ def _dense(K, M, u, k):
 
 
 def _shift_invert(K, M, u, k, sigma, tol):
+    from scipy.sparse.linalg import LinearOperator, eigsh
+
     n = K.shape[1]
     lu = banded.BandLU(K - sigma * M, u)
     op = LinearOperator((n, n), matvec=lu.solve, dtype=float)
