@@ -71,7 +71,8 @@ def mesh_scaling(quick=False):
         mm = dynamic_membrane(3.0, elements=ne, order=4)
         pm = PeriodMap(mm, P, DC, omega_min=2.0)
         reps = 5 if mm.n_dof < 200 else 2
-        td = newton_step(pm, 2.0, reps) if mm.n_dof < 200 or not quick else np.nan
+        # the dense step on 319 unknowns (638 tangent vectors) takes minutes: skipped
+        td = newton_step(pm, 2.0, reps) if mm.n_dof < 200 else np.nan
         tk, prod = krylov_step(pm, 2.0, reps)
         rows.append((mm.n_dof, pm.steps, td, tk))
         print(
@@ -79,13 +80,16 @@ def mesh_scaling(quick=False):
             f"{tk * 1e3:>8.1f} {tk / pm.steps * 1e6:>8.1f} {prod:>8d}"
         )
     n, N, td, tk = (np.array(c, float) for c in zip(*rows))
-    fit = lambda t: np.polyfit(np.log(n), np.log(t), 1)[0]  # noqa: E731
     ok = np.isfinite(td)
+
+    def fit(t, sel=slice(None)):
+        return np.polyfit(np.log(n[sel]), np.log(t[sel]), 1)[0]
+
     print(
-        f"fitted exponents of cost against n — per time step: dense {fit(td[ok] / N[ok]):.2f} "
-        f"(over n = {n[ok].astype(int).tolist()}), Newton–Krylov {fit(tk / N):.2f}; "
-        f"per Newton step (the steps per period grow with ω_max, about as n): dense "
-        f"{fit(td[ok]):.2f}, Newton–Krylov {fit(tk):.2f}"
+        f"fitted exponents of cost against n — per time step: dense {fit(td / N, ok):.2f} "
+        f"(over n = {n[ok].astype(int).tolist()}), Newton–Krylov {fit(tk / N):.2f} (over "
+        f"n = {n.astype(int).tolist()}); per Newton step (the steps per period grow with "
+        f"ω_max, about as n): dense {fit(td, ok):.2f}, Newton–Krylov {fit(tk):.2f}"
     )
 
 

@@ -335,7 +335,7 @@ class Integrator:
 
 #: Dense tangent products up to this many unknowns when the monodromy's 2n rows are
 #: carried (`banded_tangents`; measured by benchmarks/periodic_speed.py).
-DENSE_TANGENT_LIMIT = 60
+DENSE_TANGENT_LIMIT = 120
 
 
 def banded_tangents(n: int, rows: int) -> bool:

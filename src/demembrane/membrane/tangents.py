@@ -57,15 +57,7 @@ def band_times(K, u, x, y):
 def tangent_start(t, u, mass, damping):
     """δa₀ = −(δx K + δv C) M⁻¹ for the rows of t.dX, t.dV (K, C and M⁻¹ symmetric)."""
     if t.banded:
-        n = t.dX.shape[1]
-        f, g, tmp = np.empty(n), np.empty(n), np.empty(n)
-        for k in range(t.dX.shape[0]):
-            band_times(t.K, u, t.dX[k], f)
-            if t.damped:
-                band_times(damping.C, u, t.dV[k], g)
-                f += g
-            mass_solve(mass, f, g, tmp)
-            t.dA[k, :] = -g
+        _banded_rows(t, u, 0.0, mass, damping, True)
         return
     band_to_dense(t.K, u, t.Kd)
     dF = t.dX @ t.Kd
@@ -91,7 +83,7 @@ def tangent_kick(t, u, dt, mass, damping):
     (M + ½dt C) δv' = M δv½ − ½dt K δx' by the kick's factor (`damping`, a `DampedKick`).
     """
     if t.banded:
-        _banded_kick(t, u, dt, mass, damping)
+        _banded_rows(t, u, dt, mass, damping, False)
         return
     band_to_dense(t.K, u, t.Kd)
     dVh = t.dV
@@ -101,13 +93,13 @@ def tangent_kick(t, u, dt, mass, damping):
 
 
 @nb.njit(cache=True, fastmath=FAST)
-def _banded_kick(t, u, dt, mass, damping):
-    """`tangent_kick` row by row with K, M and C in band form."""
+def _banded_rows(t, u, dt, mass, damping, start):
+    """`tangent_start` (`start`) or `tangent_kick` row by row, K, M and C in band form."""
     n = t.dX.shape[1]
     f, g, tmp = np.empty(n), np.empty(n), np.empty(n)
     for k in range(t.dX.shape[0]):
         band_times(t.K, u, t.dX[k], f)
-        if damping.damped:
+        if damping.damped and not start:  # (M + ½dt C) δv' = M δv½ − ½dt K δx'
             band_times(damping.M, u, t.dV[k], g)
             for i in range(n):
                 g[i] -= 0.5 * dt * f[i]
@@ -115,8 +107,12 @@ def _banded_kick(t, u, dt, mass, damping):
             for i in range(n):
                 t.dA[k, i] = (2.0 / dt) * (f[i] - t.dV[k, i])
                 t.dV[k, i] = f[i]
-        else:
-            mass_solve(mass, f, g, tmp)
-            for i in range(n):
-                t.dA[k, i] = -g[i]
+            continue
+        if damping.damped:  # δa₀ = −M⁻¹(K δx₀ + C δv₀)
+            band_times(damping.C, u, t.dV[k], g)
+            f += g
+        mass_solve(mass, f, g, tmp)
+        for i in range(n):
+            t.dA[k, i] = -g[i]
+            if not start:
                 t.dV[k, i] += (0.5 * dt) * t.dA[k, i]
