@@ -7,7 +7,7 @@ chart of the paper's case.
 Targets: a Newton step ≤ 50 ms; Newton–Krylov cost ∝ n^≤1.2 over 39…319 unknowns; Arnoldi
 multipliers equal to the dense ones to 1e-8; the full map ≤ 60 s.  Prints figures (best
 of 5, the core count first); asserts nothing.
-Run: python benchmarks/periodic_speed.py [--quick]
+Run: python benchmarks/periodic_speed.py [--quick] [--tongue]
 """
 
 from __future__ import annotations
@@ -117,6 +117,33 @@ def arnoldi_check(quick=False):
             )
 
 
+def tongue_on_meshes():
+    """Mode 1's principal tongue traced on the 39- and 79-unknown meshes: its widths at
+    several φac differ by the mesh error."""
+    print("\n== mode 1's principal tongue traced on 39 and 79 unknowns (Ω 4:5, φac ≤ 0.05) ==")
+    out = {}
+    for ne in (5, 10):
+        mm = dynamic_membrane(3.0, elements=ne, order=4)
+        t0 = time.perf_counter()
+        ch = stability_chart(mm, P, DC, (4.0, 5.0), 0.05, modes=1, orders=(1,), workers=1)
+        t = ch.tongue(1, 1)
+        out[mm.n_dof] = t
+        print(
+            f"n = {mm.n_dof}: tip {t.tip:.10f}, {t.evaluations} evaluations, "
+            f"{time.perf_counter() - t0:.1f} s"
+        )
+    for a in (0.01, 0.02, 0.03, 0.04, 0.05):
+        w39, w79 = out[39].width_at(a), out[79].width_at(a)
+        if w39 is None or w79 is None:
+            print(f"φac = {a:.2f}: not traced across on {'39' if w39 is None else '79'}")
+            continue
+        d = max(abs(w79[0] - w39[0]), abs(w79[1] - w39[1]))
+        print(
+            f"φac = {a:.2f}: 39 → {w39[0]:.8f}…{w39[1]:.8f}; 79 → {w79[0]:.8f}…"
+            f"{w79[1]:.8f}; largest difference {d:.1e}"
+        )
+
+
 def main(quick=False):
     print(f"cores: {os.cpu_count()}")
     m = dynamic_membrane(3.0)
@@ -128,6 +155,8 @@ def main(quick=False):
         print(f"{om:>6.3f} {pm.steps:>6d} {t * 1e3:>9.2f} {t / pm.steps * 1e6:>17.1f}")
     mesh_scaling(quick)
     arnoldi_check(quick)
+    if "--tongue" in sys.argv:  # minutes: the 79-unknown trace is ~4× the 39 one's cost
+        tongue_on_meshes()
     print("\n== frequency response by continuation, Ω 2:3, 100 points ==")
     for d in (Damping(0.02), None):
         t0 = time.perf_counter()
