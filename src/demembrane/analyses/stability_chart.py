@@ -35,7 +35,7 @@ from .display import SummaryHTML
 from .floquet import MembraneFloquetTest
 from .mathieu import single_mode_reduction
 from .period_map import PeriodMap, excitation_period
-from .tongue import Tongue, trace_tongue
+from .tongue import PredictedOrbits, Tongue, trace_tongue
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,6 +156,11 @@ class StabilityChart(SummaryHTML):
         )
 
 
+class _Test(PredictedOrbits, MembraneFloquetTest):
+    """The Floquet test function of a tongue, each orbit shot from the extrapolation of
+    the last ones found (`tongue.PredictedOrbits`)."""
+
+
 @dataclass(frozen=True)
 class _TongueJob:
     """One tongue to trace, as a worker process receives it."""
@@ -195,7 +200,7 @@ def _tongue(job: _TongueJob) -> Tongue:
     pt = red.principal_tongue(ac_max) if k == 1 else None
     if pt is not None:
         width = max(width, 0.75 * (pt[1] - pt[0]) / tip + 0.02)
-    g = MembraneFloquetTest(
+    g = _Test(
         membrane,
         job.pressure,
         job.voltage,

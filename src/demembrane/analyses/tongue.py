@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import NumericalError
 from ..solvers import polygon
 from ..solvers.tongue import MIN_WIDTH, SEARCH_WIDTH, Wording, trace_tongue_boundary
 
@@ -23,6 +24,111 @@ WORDING = Wording(
     lifted="with damping its threshold is not known",
     unresolved="uncertain, dotted in the figure",
 )
+
+
+def predicted_orbit(history, omega: float, a: float):
+    """The harmonic orbit's state y at (Ω, φac) extrapolated from `history`, the last
+    orbits found as [(Ω, φac, y)], most recent last: affine in (Ω, φac) through the last
+    three where they span the plane, else linear along the last step.  None with fewer
+    than two orbits, or where it would extrapolate beyond `MAX_EXTRAPOLATION` steps: the
+    caller then starts from the last orbit."""
+    if len(history) < 2:
+        return None
+    w1, a1, y1 = history[-1]
+    steps = [(np.array([w - w1, b - a1]), y - y1) for w, b, y in history[-3:-1]][::-1]
+    d, p = np.array([s for s, _ in steps]), np.array([omega - w1, a - a1])
+    scale = np.abs(np.vstack([d, p])).max(axis=0)
+    scale[scale == 0] = 1.0
+    d, p = d / scale, p / scale
+    norms = np.linalg.norm(d, axis=1)
+    if len(steps) == 2 and abs(np.linalg.det(d)) > 0.1 * norms.prod():
+        c = np.linalg.solve(d.T, p)
+    elif norms[0] > 0:
+        c, steps = np.array([p @ d[0] / norms[0] ** 2]), steps[:1]
+    else:
+        return None
+    if np.abs(c).max() > MAX_EXTRAPOLATION:
+        return None
+    return y1 + sum(ci * dy for ci, (_, dy) in zip(c, steps))
+
+
+#: How far (in multiples of the spacing of the orbits it uses) `predicted_orbit` may
+#: extrapolate.
+MAX_EXTRAPOLATION = 4.0
+
+
+#: ‖Φ(y) − y‖/(1 + ‖y‖) of an orbit found (as `shooting.shoot`'s default tolerance).
+ORBIT_TOL = 1e-10
+#: The most chord steps of `PredictedOrbits` before Newton takes over.
+CHORD_STEPS = 6
+
+
+class PredictedOrbits:
+    """Mix-in for a Floquet test function (`floquet.MembraneFloquetTest`): cheaper orbits
+    along a traced boundary, the same to the shooting tolerance.
+
+    Each orbit starts from `predicted_orbit` of the last three found (or the last one,
+    where that does not extrapolate), and is corrected by chord steps: Newton's steps
+    with the matrix M − I of the last orbit's monodromy M (factorised once), each costing
+    one period map without its tangent vectors.  The monodromy at the orbit found — the
+    one tangent pass an evaluation needs, for its multipliers — is then the only one
+    computed, and the orbit meets `shooting.shoot`'s test ‖Φ(y) − y‖ ≤ `ORBIT_TOL`·(1 +
+    ‖y‖) there.  Where the chord steps stall (they contract less than twofold, or
+    `CHORD_STEPS` are not enough) Newton (`shooting.shoot`) goes on from the last
+    iterate; for the first orbit, or where Newton fails, the test's own start (the last
+    orbit, else the ramp in φac) is taken.
+    """
+
+    def orbit(self, omega, a):
+        from .shooting import shoot
+
+        history = getattr(self, "history", [])
+        guess = predicted_orbit(history, omega, a)
+        if guess is None and history:
+            guess = self.y
+        found = None
+        if guess is not None:
+            try:
+                found = self._chord(omega, a, guess)
+                found = found if len(found) == 2 else shoot(self.pm, omega, a, found[0])[:2]
+            except NumericalError:
+                found = None
+        if found is None:
+            found = super().orbit(omega, a)
+        y, mon = found
+        self.y, self.a = y, a
+        self.history = [*history[-2:], (float(omega), float(a), y)]
+        self.chord = _factor(mon)
+        return y, mon
+
+    def _chord(self, omega, a, y):
+        """(y, monodromy) of the orbit by chord steps from y; (y,) of the last iterate
+        where they stall."""
+        lu = getattr(self, "chord", None)
+        if lu is None:
+            return (y,)
+        from scipy.linalg import lu_solve
+
+        last = np.inf
+        for _ in range(CHORD_STEPS):
+            g = self.pm(y, omega, a, tangent=False)[0] - y
+            res = float(np.linalg.norm(g)) / (1.0 + float(np.linalg.norm(y)))
+            if not res < 0.5 * last:
+                return (y,)
+            if res <= ORBIT_TOL:
+                yT, mon = self.pm(y, omega, a)
+                return (y, mon)
+            y, last = y - lu_solve(lu, g), res
+        return (y,)
+
+
+def _factor(mon):
+    """The LU factors of M − I for the chord steps; None where M is not a dense matrix."""
+    if not isinstance(mon, np.ndarray):
+        return None
+    from scipy.linalg import lu_factor
+
+    return lu_factor(mon - np.eye(len(mon)))
 
 
 @dataclass(frozen=True, eq=False)

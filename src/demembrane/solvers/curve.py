@@ -8,7 +8,7 @@ scaled by `scale` so that both directions count alike.  g may raise any of `fail
 it cannot be evaluated; the step is then halved.
 
 `root_near` solves g(u) = 0 in one variable (a level of the curve) from a prediction, by
-a bracket search in doubling steps and Brent's method.
+a bracket search in doubling steps and Brent's method; `brent_between` from a bracket.
 """
 
 from __future__ import annotations
@@ -152,14 +152,20 @@ def root_near(
                 b = bounds[0] if way < 0 else bounds[1]
             fb = f(b)
             if (fa > 0) != (fb > 0):
-                known = {a: fa, b: fb}  # brentq starts by evaluating the ends
-                lo, hi = sorted((a, b))
-                from scipy.optimize import brentq  # lazy: scipy's submodule is slow to import
-
-                return float(brentq(lambda u, m=known: m[u] if u in m else f(u), lo, hi, xtol=xtol))
+                return brent_between(f, (a, fa), (b, fb), xtol)
             if last:
                 return None
             a, fa, d, k = b, fb, 2 * d, k + 1
     except failures:
         return None
     return None
+
+
+def brent_between(f, end_a, end_b, xtol: float) -> float:
+    """The root of f between the ends (u, f(u)) `end_a` and `end_b`, where f changes sign,
+    by Brent's method to `xtol` (the ends are not evaluated again)."""
+    from scipy.optimize import brentq  # lazy: scipy's submodule is slow to import
+
+    known = dict((end_a, end_b))  # brentq starts by evaluating the ends
+    lo, hi = sorted(known)
+    return float(brentq(lambda u: known[u] if u in known else f(u), lo, hi, xtol=xtol))

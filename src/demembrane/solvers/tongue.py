@@ -29,7 +29,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import NumericalError
-from .curve import root_near, trace_curve
+from .curve import brent_between, root_near, trace_curve
 from .polygon import clip_top, lowest_level, uncertain_ranges
 from .tongue_stall import bridge
 
@@ -108,8 +108,18 @@ class _Tracer:
     def clear(self) -> bool:
         return bool(getattr(self.g, "clear", True))
 
-    def root(self, side, c, lv, fc):
-        """The boundary at v = lv on `side` of the interior point u = c (g = fc < 0)."""
+    def root(self, side, c, lv, fc, samples=()):
+        """The boundary at v = lv on `side` of the interior point u = c (g = fc < 0): by
+        Brent's method between the nearest of the `samples` [(u, g)] at that level where
+        g > 0 and the farthest on the way to it where g < 0, if there is one on that side;
+        else from c, by a bracket search in doubling steps."""
+        ahead = sorted(((u, f) for u, f in samples if (u - c) * side > 0), key=lambda p: p[0])
+        outside = [p for p in ahead[::side] if p[1] > 0][:1]
+        if outside:
+            b = outside[0]
+            inside = [(u, f) for u, f in ahead if f < 0 and (b[0] - u) * side > 0]
+            a = max(inside, key=lambda p: p[0] * side) if inside else (c, fc)
+            return brent_between(lambda u: self.g(u, lv), a, b, 1e-10 * self.tip)
         return root_near(
             lambda u: self.g(u, lv),
             c,
@@ -122,12 +132,19 @@ class _Tracer:
             failures=(),
         )
 
-    def interior(self, lv):
-        """The minimum of g over u in `bounds` at v = lv (scipy's OptimizeResult)."""
+    def interior(self, lv, samples=None):
+        """The minimum of g over u in `bounds` at v = lv (scipy's OptimizeResult); each
+        (u, g) evaluated is appended to the list `samples` if given."""
         from scipy.optimize import minimize_scalar  # lazy: scipy's submodule is slow to import
 
+        def g(u):
+            val = self.g(u, lv)
+            if samples is not None:
+                samples.append((float(u), val))
+            return val
+
         return minimize_scalar(
-            lambda om: self.g(om, lv),
+            g,
             bounds=self.bounds,
             method="bounded",
             options={"xatol": 1e-7 * self.tip},
@@ -182,15 +199,16 @@ class _Tracer:
         if none was found."""
         lvl = self.wording.level
         for level in (top, 0.7 * top, 0.5 * top):
+            samples = []  # the minimiser's (u, g): they bracket the boundary points
             try:
-                r = self.interior(level)
+                r = self.interior(level, samples)
                 if r.fun >= 0:
                     self.notes.append(
                         f"no instability up to {lvl} = {level:g} within ±{width:.0%} of the tip"
                     )
                     return None
                 center = r.x
-                left, right = (self.root(s, center, level, r.fun) for s in (-1, +1))
+                left, right = (self.root(s, center, level, r.fun, samples) for s in (-1, +1))
                 break
             except NumericalError as e:
                 self.notes.append(f"{self.wording.failed} at {lvl} = {level:g}: {e}")
