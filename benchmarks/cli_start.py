@@ -28,9 +28,19 @@ COMMANDS = {
 IMPORTS = ["demembrane.cli", "demembrane.analyses", "demembrane.membrane", "numba", "xarray"]
 
 
+def installed(env=None) -> dict:
+    """The environment `env` (default ours) as after an install: Python may write its
+    bytecode (pip compiles it on install; with PYTHONDONTWRITEBYTECODE every run would
+    compile the package's sources again, 0.4 s of a `modes` run)."""
+    env = dict(os.environ if env is None else env)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
 def wall(args, env=None, repeat=5) -> tuple[float, float]:
     """The best of `repeat` wall times of `demembrane ARGS` in a new process, and the best
     of its CPU times (user + system, s): on a loaded machine the CPU time is the steadier."""
+    env = installed(env)
     best, cpu = float("inf"), float("inf")
     for _ in range(repeat):
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -53,10 +63,11 @@ def import_time(module: str) -> float:
 
     def run(code):
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-c", code], check=True)
+        subprocess.run([sys.executable, "-c", code], check=True, env=installed())
         return time.perf_counter() - t0
 
     empty = min(run("pass") for _ in range(3))
+    run(f"import {module}")  # write the bytecode
     return min(run(f"import {module}") for _ in range(3)) - empty
 
 

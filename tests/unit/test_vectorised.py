@@ -81,3 +81,25 @@ def test_harmonic_loops_and_spectrum(mat):
     assert np.allclose(sp2.omega, sp.omega, rtol=1e-11, atol=0)
     assert list(sp2.kind) == list(sp.kind) and list(sp2.harmonic) == list(sp.harmonic)
     assert np.max(np.abs(sp2.surface_shares - sp.surface_shares)) < 1e-9
+
+
+def test_banded_solvers_without_scipy():
+    """`banded.solve` and `is_positive_definite` by NumPy's dense LAPACK agree with SciPy's
+    banded ones; the dense eigenpairs (Rayleigh quotients) with the compiled Lanczos."""
+    from demembrane.solvers import banded
+    from demembrane.solvers.eigen import lowest_eigenpairs_compiled
+
+    m = dm.Membrane(3.0)
+    eq = dm.solve_equilibrium(m, 0.1, 0.1)
+    _, K = m.residual_and_tangent(eq.x, 0.1, 0.1)
+    M, u = m.mass(), m.bandwidth
+    rhs = np.arange(m.n_dof, dtype=float)
+    y = banded.solve(K, u, rhs)
+    vals, _ = lowest_eigenpairs_compiled(K, M, u, 7)
+    with vectorised_kernels():
+        assert np.allclose(banded.solve(K, u, rhs), y, rtol=1e-12, atol=1e-12 * np.abs(y).max())
+        assert banded.is_positive_definite(K, u) and banded.is_positive_definite(M, u)
+        assert not banded.is_positive_definite(K - 10.0 * vals[0] * M, u)
+        vals2, vecs2 = lowest_eigenpairs_compiled(K, M, u, 7)
+    assert np.allclose(vals2, vals, rtol=1e-12, atol=0)
+    assert np.allclose(vecs2.T @ banded.to_dense(M, u) @ vecs2, np.eye(7), atol=1e-12)

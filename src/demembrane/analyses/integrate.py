@@ -16,6 +16,7 @@ import numpy as np
 from scipy.linalg import eigh
 
 from ..errors import InputError, NumericalError, check_finite
+from ..materials.point import vectorised_kernels
 from ..membrane import Membrane
 from ..membrane.integrator import Integrator
 from ..membrane.spec import MembraneSpec, as_membrane
@@ -84,19 +85,22 @@ def integrate(
             "viscoelastic_start must be 'relaxed' or 'unrelaxed'", parameter="viscoelastic_start"
         )
     t0c = time.perf_counter()
-    x, v, P0, phi0 = _initial_state(m, loads, initial, initial_velocity, viscoelastic)
-    dt, wmax = _step_size(m, x, P0, phi0, dt, cfl, loads.omega, steps_per_period, viscoelastic)
-    dt, t, P, phi, sample_every = _time_grid(m, loads, T, dt, sample_every, memory_limit)
-    nsteps = t.size - 1
-    t1 = time.perf_counter()
-    C, extra = _rayleigh(m, damping, x, P0, phi0)
-    xi = _internal_start(m, x, viscoelastic, viscoelastic_start)
-    stepper = Integrator(m, damping=C, viscoelastic=viscoelastic)
+    # the static set-up and checks in NumPy (a few assemblies): only the stepping compiles
+    with vectorised_kernels():
+        x, v, P0, phi0 = _initial_state(m, loads, initial, initial_velocity, viscoelastic)
+        dt, wmax = _step_size(m, x, P0, phi0, dt, cfl, loads.omega, steps_per_period, viscoelastic)
+        dt, t, P, phi, sample_every = _time_grid(m, loads, T, dt, sample_every, memory_limit)
+        nsteps = t.size - 1
+        t1 = time.perf_counter()
+        C, extra = _rayleigh(m, damping, x, P0, phi0)
+        xi = _internal_start(m, x, viscoelastic, viscoelastic_start)
+        stepper = Integrator(m, damping=C, viscoelastic=viscoelastic)
     done, rec = _steps(stepper, (x, v, dt, P, phi), sample_every, xi, chunk_steps, progress)
     if viscoelastic is not None:
         extra["internal_state"] = xi
     elapsed = time.perf_counter() - t1
-    _check_motion(m, loads, done, dt, x, phi, t, rec)
+    with vectorised_kernels():
+        _check_motion(m, loads, done, dt, x, phi, t, rec)
     stats = {
         "steps": nsteps,
         "elapsed_s": elapsed,

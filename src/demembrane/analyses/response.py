@@ -316,10 +316,12 @@ def _auto_settle_of(traj, pressure, voltage, duration, excitation, damping, visc
     and the Rayleigh coefficients the run used, leaving `MIN_MEASURED_PERIODS` periods."""
     w1 = None
     if damping is not None:
+        from ..materials.point import vectorised_kernels
         from .modes import natural_modes
 
-        eq = solve_equilibrium(traj.membrane, pressure, voltage)
-        w1 = float(natural_modes(eq, count=1).omega[0])
+        with vectorised_kernels():  # one static solve: nothing to compile for it
+            eq = solve_equilibrium(traj.membrane, pressure, voltage)
+            w1 = float(natural_modes(eq, count=1).omega[0])
     st = traj.stats
     return auto_settle(
         duration,

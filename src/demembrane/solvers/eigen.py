@@ -93,7 +93,8 @@ def lowest_eigenpairs_compiled(K, M, u, k):
 
     Compiled shift-invert Lanczos with a Sturm-count check (`solvers.lanczos`), O(n) per
     call; the dense solver where the check fails (a repeated eigenvalue, no convergence),
-    and within `vectorised_kernels` (no compilation) up to `DENSE_FALLBACK_SIZE` unknowns.
+    and within `vectorised_kernels` (no compilation, no SciPy) up to `DENSE_FALLBACK_SIZE`
+    unknowns, its eigenvalues the Rayleigh quotients of its vectors.
     Same arguments and errors as `lowest_eigenpairs`; k is clipped to n.
     """
     K = np.asarray(K, float)
@@ -106,9 +107,7 @@ def lowest_eigenpairs_compiled(K, M, u, k):
             "material's domain or the solution diverged)"
         )
     if not compiled_kernels() and n <= DENSE_FALLBACK_SIZE:
-        if not banded.is_positive_definite(M, u):
-            raise NumericalError("the mass matrix is not positive definite")
-        vals, vecs = _dense(K, M, u, k)
+        _, vecs = _dense_numpy(K, M, u, k)
         return rayleigh_quotients(K, M, u, vecs), vecs
     from . import lanczos
 
@@ -141,11 +140,21 @@ def rayleigh_quotients(K, M, u, vecs):
     (up to 7e-13 relative on the paper's §4 case); the quotient of its vectors, whose error
     enters squared, is as accurate as the compiled Lanczos' (≈ 1e-14).
     """
-    out = np.empty(vecs.shape[1])
-    for j in range(vecs.shape[1]):
-        v = np.ascontiguousarray(vecs[:, j])
-        out[j] = (v @ banded.matvec(K, u, v)) / (v @ banded.matvec(M, u, v))
-    return out
+    Kv = banded.to_dense(K, u) @ vecs
+    Mv = banded.to_dense(M, u) @ vecs
+    return np.einsum("ij,ij->j", vecs, Kv) / np.einsum("ij,ij->j", vecs, Mv)
+
+
+def _dense_numpy(K, M, u, k):
+    """The k lowest pairs of K x = λ M x by NumPy alone: M = L Lᵀ, the eigenpairs of
+    L⁻¹ K L⁻ᵀ, x = L⁻ᵀ y (M-orthonormal); NumericalError if M is not positive definite."""
+    try:
+        L = np.linalg.cholesky(banded.to_dense(M, u))
+    except np.linalg.LinAlgError:
+        raise NumericalError("the mass matrix is not positive definite") from None
+    A = np.linalg.solve(L, np.linalg.solve(L, banded.to_dense(K, u)).T)
+    w, Y = np.linalg.eigh(0.5 * (A + A.T))
+    return w[:k], np.linalg.solve(L.T, Y[:, :k])
 
 
 def _shift_below_spectrum(K, M, u, sigma):
