@@ -103,3 +103,14 @@ def test_banded_solvers_without_scipy():
         vals2, vecs2 = lowest_eigenpairs_compiled(K, M, u, 7)
     assert np.allclose(vals2, vals, rtol=1e-12, atol=0)
     assert np.allclose(vecs2.T @ banded.to_dense(M, u) @ vecs2, np.eye(7), atol=1e-12)
+
+
+def test_natural_modes_without_scipy():
+    """The paper's r–z modes by NumPy's dense solver (Rayleigh quotients) as by ARPACK."""
+    eq = dm.solve_equilibrium(dm.Membrane(3.0), 0.1, 0.1)
+    md = dm.natural_modes(eq, count=7)
+    with vectorised_kernels():
+        md2 = dm.natural_modes(eq, count=7)
+    assert np.allclose(md2.omega, md.omega, rtol=1e-12, atol=0)
+    assert list(md2.kind) == list(md.kind)
+    assert np.max(np.abs(md2.z_hat - md.z_hat)) < 1e-10

@@ -47,6 +47,9 @@ def lowest_eigenpairs(K, M, u, k, sigma=-1.0, tol=1e-13):
     sigma : first shift tried; it is moved down (σ → 4σ − 1) until K − σM
         is positive definite, i.e. below every eigenvalue.
 
+    Within `vectorised_kernels` (a one-off command) the dense solver by NumPy alone, its
+    eigenvalues the Rayleigh quotients of its vectors, up to `DENSE_FALLBACK_SIZE` unknowns.
+
     Returns
     -------
     (values ascending, vectors as columns)
@@ -67,6 +70,9 @@ def lowest_eigenpairs(K, M, u, k, sigma=-1.0, tol=1e-13):
             "the stiffness or mass matrix has non-finite entries (the state is outside the "
             "material's domain or the solution diverged)"
         )
+    if not compiled_kernels() and n <= DENSE_FALLBACK_SIZE:  # a one-off: NumPy alone
+        _, vecs = _dense_numpy(K, M, u, k)
+        return rayleigh_quotients(K, M, u, vecs), vecs
     if not banded.is_positive_definite(M, u):
         raise NumericalError("the mass matrix is not positive definite")
     if n <= DENSE_SIZE:
