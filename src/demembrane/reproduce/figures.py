@@ -11,6 +11,8 @@ The builders live by figure group: `statics` (Figs 2–5), `frequencies` (Figs 6
 
 from __future__ import annotations
 
+import time
+
 from ..reports import save_figure
 from .charts import chart_paper, chart_vhb4905
 from .dynamics import fig10, fig11
@@ -42,6 +44,33 @@ BUILDERS = {
         chart_vhb4905,
     )
 }
+
+
+#: The builders that spread their own points over the local pool (the Fig. 10 sweep, the
+#: tongues of the charts): `reproduce` runs them one after another, each on every core.
+POOLED = ("fig10", "chart_paper", "chart_vhb4905")
+#: The other builders, longest first (their CPU times in a full run), so that the
+#: processes `reproduce` runs them in side by side finish together; a builder not listed
+#: goes last.
+LONGEST_FIRST = ("fig09", "fig12", "fig05", "fig08", "fig04", "fig11", "fig13_damped", "fig13")
+
+
+def write_figure(task) -> tuple:
+    """Build the figure `name` of `task` = (name, out, quick) and write it into the folder
+    `out` (PNG + PDF + netCDF): (its numbers, its title, the time it took in s).  A
+    top-level function, for `parallel.map_points`; BLAS runs single-threaded (the matrices
+    are small, and processes side by side share the cores)."""
+    from threadpoolctl import threadpool_limits
+
+    from ..io import write_result
+
+    name, out, quick = task
+    with threadpool_limits(limits=1):
+        t0 = time.perf_counter()
+        res = BUILDERS[name](quick)
+        save_figure(res.figure, out, name, formats=("png", "pdf"))
+        write_result(out / f"{name}.nc", res.dataset)
+        return res.numbers, res.title, time.perf_counter() - t0
 
 
 def build_and_save(names, out_dir=".", quick=False, dpi=110) -> dict:

@@ -15,11 +15,10 @@ from ..reports import (
     Paragraph,
     Progress,
     Table,
-    save_figure,
     write_report,
 )
 from .comparisons import comparisons, fit_check
-from .figures import BUILDERS
+from .figures import BUILDERS, LONGEST_FIRST, POOLED, write_figure
 from .frequencies import section7_frequencies
 from .whole_spectrum import spectrum_blocks
 
@@ -68,20 +67,27 @@ def reproduce(out_dir="reproduce", quick: bool = False, progress: bool = True, o
 
 def _figures(out: Path, names, quick: bool, bar: Progress):
     """Build and write every named figure (PNG + PDF + netCDF): their numbers, titles and
-    times (s)."""
-    from ..io import write_result
+    times (s).  The builders that use the local pool themselves (`figures.POOLED`) run one
+    after another; the others side by side on the local pool, longest first.  Every
+    figure is the same as when built alone."""
+    from ..parallel import map_points
 
-    numbers, titles, timing = {}, {}, {}
+    done = {}
+
+    def finish(name, result):
+        done[name] = result
+        bar.step(name)
+
+    alone = [n for n in names if n not in POOLED]
+    alone.sort(key=lambda n: LONGEST_FIRST.index(n) if n in LONGEST_FIRST else len(names))
+    tasks = [(n, out, quick) for n in alone]
+    map_points(write_figure, tasks, progress=False, on_result=lambda k, r: finish(alone[k], r))
     for name in names:
-        bar.step(name, done=False)
-        t0 = time.perf_counter()
-        res = BUILDERS[name](quick)
-        save_figure(res.figure, out, name, formats=("png", "pdf"))
-        write_result(out / f"{name}.nc", res.dataset)
-        numbers[name], titles[name] = res.numbers, res.title
-        timing[name] = time.perf_counter() - t0
-        bar.step()
-    return numbers, titles, timing
+        if name in POOLED:
+            finish(name, write_figure((name, out, quick)))
+    numbers = {n: done[n][0] for n in names}
+    titles = {n: done[n][1] for n in names}
+    return numbers, titles, {n: done[n][2] for n in names}
 
 
 def _reproduce(out: Path, quick: bool, progress: bool, only, names) -> dict:
