@@ -76,6 +76,7 @@ def test_response_paper_section6(tmp_path):
         assert peaks[f"amplitude_near_omega{n}"] == pytest.approx(w[n - 1], abs=0.25)
 
 
+@pytest.mark.slow
 def test_experiments_section7(tmp_path):
     res = load("experiments_section7").main(tmp_path, quick=True)
     pngs(tmp_path, ["fig12", "fig13", "fig14"])
@@ -91,6 +92,7 @@ def test_experiments_section7(tmp_path):
     assert np.all(np.diff(f1) < 0)  # heavier electrodes lower every frequency
 
 
+@pytest.mark.slow
 def test_periodic_orbits_and_tongues(tmp_path):
     res = load("periodic_orbits_and_tongues").main(tmp_path)
     pngs(tmp_path, ["orbit_2w1", "frequency_response"])
@@ -101,6 +103,7 @@ def test_periodic_orbits_and_tongues(tmp_path):
     np.testing.assert_allclose(res["tongue_at_0.01"], res["reduction_at_0.01"], atol=1e-4)
 
 
+@pytest.mark.slow
 def test_api_tour():
     # the notebook-style tour of the public API uses `import demembrane as dm` only
     import ast

@@ -25,6 +25,7 @@ def reproduced(tmp_path_factory):
     return out, r.stdout
 
 
+@pytest.mark.slow
 def test_every_figure_and_dataset_exists(reproduced):
     out, _ = reproduced
     for f in FIGS:
@@ -35,6 +36,7 @@ def test_every_figure_and_dataset_exists(reproduced):
     assert (out / "report.html").read_text().count("<img") == len(FIGS)
 
 
+@pytest.mark.slow
 def test_report_matches_the_paper(reproduced):
     out, stdout = reproduced
     md = (out / "report.md").read_text()
@@ -53,6 +55,7 @@ def test_report_matches_the_paper(reproduced):
         assert f"![{f}]({f}.png)" in md
 
 
+@pytest.mark.slow
 def test_analyze_writes_a_report(tmp_path):
     r = CliRunner().invoke(
         main,

@@ -3,6 +3,7 @@ stability, the flags and the error of every point; `path --out` keeps the limit 
 record outputs keep nested tables; folder outputs (`analyze`, `reproduce`) are replaced
 as a whole, so an interrupted run leaves the previous folder as it was."""
 
+import functools
 import json
 
 import numpy as np
@@ -35,31 +36,24 @@ def read(path):
 # -- tune ------------------------------------------------------------------------------------
 
 
+#: The tune points: P = 5 lies beyond the critical pressure (0.67 at λ0 = 3): a per-point
+#: error; λ0 = 1, φ = 0.3 loses tension near the rim: a flag.
+TUNE = ["tune", "--prestretch", "1,3", "--pressure", "0.05,5", "--voltage", "0.3", *MESH]
+
+
+@pytest.fixture(scope="module")
+def tune_json():
+    """The `--json` output of TUNE by frequency count: one run per count, shared by the
+    three output formats."""
+    return functools.cache(lambda count: run(*TUNE, "--count", count, "--json"))
+
+
 @pytest.mark.parametrize("ext", [".nc", ".csv", ".json"])
 @pytest.mark.parametrize("count", [1, 3])
-def test_tune_out_keeps_every_frequency_flag_and_error(tmp_path, ext, count):
+def test_tune_out_keeps_every_frequency_flag_and_error(tmp_path, tune_json, ext, count):
     out = tmp_path / f"tune{ext}"
-    # P = 5 lies beyond the critical pressure (0.67 at λ0 = 3): a per-point error;
-    # λ0 = 1, φ = 0.3 loses tension near the rim: a flag
-    run(
-        "tune", "--prestretch", "1,3", "--pressure", "0.05,5", "--voltage", "0.3",
-        "--count", count, *MESH, "--out", out,
-    )  # fmt: skip
-    ref = json.loads(
-        run(
-            "tune",
-            "--prestretch",
-            "1,3",
-            "--pressure",
-            "0.05,5",
-            "--voltage",
-            "0.3",
-            "--count",
-            count,
-            *MESH,
-            "--json",
-        )  # fmt: skip
-    )["points"]
+    run(*TUNE, "--count", count, "--out", out)
+    ref = json.loads(tune_json(count))["points"]
     d = read(out)
     if ext == ".json":
         assert d["points"] == ref
@@ -86,7 +80,9 @@ def test_tune_out_keeps_every_frequency_flag_and_error(tmp_path, ext, count):
 
 # -- path ------------------------------------------------------------------------------------
 
-GENT = ["path", "--material", "gent:jm=97.2", "--prestretch", "1.2", *MESH]
+#: Gent's snap-through: the maximum and the minimum of the pressure come at steps 28 and 31
+#: of the default step size, so 40 steps hold both (the default 200 only go further).
+GENT = ["path", "--material", "gent:jm=97.2", "--prestretch", "1.2", "--steps", "40", *MESH]
 
 
 @pytest.fixture(scope="module")

@@ -6,10 +6,11 @@ from click.testing import CliRunner
 
 from demembrane.cli import main
 
+MESH = ["--elements", "4", "--order", "4"]  # small meshes: the figure file, not the accuracy
 COMMANDS = {
-    "critical-curve": ["critical-curve", "--prestretch", "2,3", "--points", "4"],
-    "tune": ["tune", "--prestretch", "2:4:3", "--pressure", "0.05", "--voltage", "0,0.1"],
-    "snap-through": ["snap-through"],
+    "critical-curve": ["critical-curve", "--prestretch", "2,3", "--points", "4", *MESH],
+    "tune": ["tune", "--prestretch", "2:4:3", "--pressure", "0.05", "--voltage", "0,0.1", *MESH],
+    "snap-through": ["snap-through", *MESH],
 }
 
 

@@ -40,16 +40,9 @@ def test_every_unit_an_analysis_declares_is_in_the_table():
     assert declared - NORMALISED_UNITS.keys() - SI_UNITS == set()
 
 
-@pytest.fixture(scope="module")
-def results():
-    from tests.unit.test_results import _results
-
-    return _results()
-
-
-def test_every_real_result_converts_to_si_and_back(results):
+def test_every_real_result_converts_to_si_and_back(analysis_results):
     s = load_case("vhb4910").scales
-    for name, res in results.items():
+    for name, res in analysis_results.items():
         ds = res.to_xarray()
         back = present.to_normalised(present.to_si(ds, s), s)
         si = present.to_si(ds, s)

@@ -35,6 +35,7 @@ CASES = [
 
 
 @pytest.mark.parametrize("p,meshes,quantities", CASES)
+@pytest.mark.slow
 def test_observed_orders(p, meshes, quantities, paper_reference):
     eq_ref, md_ref = paper_reference
     errs = {"omega": [], "apex": [], "volume": []}

@@ -19,6 +19,7 @@ SECTION3 = [(lam, phi) for lam in (1.5, 3.0, 5.0) for phi in (0.0, 0.1)]
 
 
 @pytest.mark.parametrize("lam,phi", SECTION3)
+@pytest.mark.slow
 def test_the_fold_comes_first_on_the_section3_path(lam, phi):
     m = dm.Membrane(lam)
     c = dm.critical_pressure(m, phi, harmonics="0:10")

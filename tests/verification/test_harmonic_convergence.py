@@ -57,6 +57,7 @@ H_CASES = [(2, [8, 16, 32, 64]), (3, [4, 8, 16, 32]), (4, [6, 8, 12, 16])]
 
 
 @pytest.mark.parametrize("p,meshes", H_CASES, ids=lambda c: str(c))
+@pytest.mark.slow
 def test_h_refinement_order_is_2p(p, meshes, reference):
     errs = worst_errors([(ne, p) for ne in meshes], reference)
     h = 1 / np.array(meshes)
@@ -70,6 +71,7 @@ def test_h_refinement_order_is_2p(p, meshes, reference):
 P_ORDERS = [2, 3, 4, 5, 6]
 
 
+@pytest.mark.slow
 def test_p_refinement_is_exponential(reference):
     errs = worst_errors([(4, p) for p in P_ORDERS], reference)
     orders = np.array(P_ORDERS, float)

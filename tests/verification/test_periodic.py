@@ -210,6 +210,7 @@ def _exact(k, eps):
 
 
 @pytest.mark.parametrize("k", [1, 2, 3])
+@pytest.mark.slow
 def test_mathieu_tongues_match_the_analytic_expansions(k):
     # q̈ + (1 + a cos Ωt) q = 0 traced in (Ω, a): δ = 1/Ω², ε = a/Ω² (min_width=0: trace
     # even the thin k = 3 tongue)
@@ -259,6 +260,7 @@ def test_subharmonic_region_contains_twice_the_first_frequency(mem, principal):
     assert respond(mem, P, DC, AC, outside, 300.0).response != "subharmonic"
 
 
+@pytest.mark.slow
 def test_damped_tongue_has_the_threshold_of_its_reduction(mem):
     # with damping ζ the principal tongue lifts off the axis: q̈ + 2ζωq̇ + ω²(1 + h cos)q
     # is unstable only for h > 4ζ (to first order), i.e. φac > 4ζ/|h per unit φac|

@@ -21,6 +21,7 @@ def crit3():
     return m, critical_pressure(m, 0.1)
 
 
+@pytest.mark.slow
 def test_large_prestretch_limit():
     """P_c → 2/λ0, reached near a hemisphere (apex height → ring radius λ0)."""
     gaps = []
