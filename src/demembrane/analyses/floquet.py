@@ -61,8 +61,9 @@ class MembraneFloquetTest:
     more than half of the modal energy ω_j²|q_j|² + |q̇_j|² of the eigenvectors of exactly
     two multipliers (of all of them, or of the `NEAREST` to ∓1 found by Arnoldi on a mesh
     finer than `ARNOLDI_LIMIT` unknowns).  Where another mode's multipliers collide with
-    the pair (a Krein collision: a combination resonance crossing the tongue) the eigenvectors mix, the pair
-    is not defined, and neither is the boundary g = 0.  `evaluations` counts the calls.
+    the pair (a Krein collision: a combination resonance crossing the tongue) the
+    eigenvectors mix, the pair is not defined, and neither is the boundary g = 0.
+    `evaluations` counts the calls.
     """
 
     def __init__(

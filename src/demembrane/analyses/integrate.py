@@ -16,7 +16,7 @@ import numpy as np
 from scipy.linalg import eigh
 
 from ..errors import InputError, NumericalError, check_finite
-from ..materials.point import vectorised_kernels
+from ..materials.point import compiled_kernels, vectorised_kernels
 from ..membrane import Membrane
 from ..membrane.integrator import Integrator
 from ..membrane.spec import MembraneSpec, as_membrane
@@ -73,11 +73,11 @@ def integrate(
     Every recorded state must lie in the material's domain (`Membrane.check_admissible`).
 
     `progress(steps done, steps)` (or the one of `reporting_steps`) reports the run as it
-    goes, split into calls of `chunk_steps` steps, bit-identical to one (`_steps`).
+    goes, split into calls of `chunk_steps` steps, bit-identical to one (`_steps`; NumPy
+    in a one-off command).
     """
     m = as_membrane(membrane, "dynamics")
-    T = check_finite("duration", duration)
-    if T <= 0:
+    if (T := check_finite("duration", duration)) <= 0:
         raise InputError(f"duration must be > 0, got {T:g}", parameter="duration")
     cfl, memory_limit = check_step_options(cfl, steps_per_period, memory_limit, sample_every)
     if viscoelastic_start not in ("relaxed", "unrelaxed"):
@@ -85,6 +85,7 @@ def integrate(
             "viscoelastic_start must be 'relaxed' or 'unrelaxed'", parameter="viscoelastic_start"
         )
     t0c = time.perf_counter()
+    one_off = not compiled_kernels()
     # the static set-up and checks in NumPy (a few assemblies): only the stepping compiles
     with vectorised_kernels():
         x, v, P0, phi0 = _initial_state(m, loads, initial, initial_velocity, viscoelastic)
@@ -95,7 +96,8 @@ def integrate(
         C, extra = _rayleigh(m, damping, x, P0, phi0)
         xi = _internal_start(m, x, viscoelastic, viscoelastic_start)
         stepper = Integrator(m, damping=C, viscoelastic=viscoelastic)
-    done, rec = _steps(stepper, (x, v, dt, P, phi), sample_every, xi, chunk_steps, progress)
+    with vectorised_kernels() if one_off else contextlib.nullcontext():
+        done, rec = _steps(stepper, (x, v, dt, P, phi), sample_every, xi, chunk_steps, progress)
     if viscoelastic is not None:
         extra["internal_state"] = xi
     elapsed = time.perf_counter() - t1

@@ -7,7 +7,7 @@ import click
 from .. import present
 from ..errors import InputError
 from ..output import Table
-from .app import main
+from .app import main, one_off
 from .inputs import given_on_command_line, inputs
 from .messages import case_names, option_names
 from .options import (
@@ -115,6 +115,7 @@ class _StepsBar:
     "Write the apex height against time and its spectrum (normalised) to .png, .pdf or .svg."
 )
 @quiet_option
+@one_off
 def respond(
     inputs, cfl, steps_per_period, memory_limit, settle, as_json, out_path, plot_path, quiet
 ):

@@ -48,7 +48,7 @@ TrajectoryWork = namedtuple("TrajectoryWork", ["r", "z", "Fr", "Fz", "f", "tmp",
 #: they need: K (band) and K dense, Ŵ at the Gauss points, the residual and nodal fields of
 #: the tangent evaluation, M⁻¹ and C (dense), and the transposed kick matrices B1ᵀ, B2ᵀ of
 #: v' = B1 v½ − B2 f'; `banded` to use K, C and M in band form instead (`membrane.tangents`;
-#: the dense matrices are then empty).  `on` False (empty arrays) for a trajectory.
+#: the dense matrices are then empty).  A trajectory passes None instead.
 Tangents = namedtuple(
     "Tangents",
     [

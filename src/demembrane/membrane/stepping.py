@@ -117,7 +117,7 @@ def force_tangent(law, mesh, P, phi, x, t):
         t.f,
         t.K,
         mesh.u,
-        True,
+        t.on,  # a runtime True, not a literal: `assemble` compiles once for both uses
     )
     return True
 
@@ -130,7 +130,9 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
     `DampedKick` (`damped` False for none); maxwell: `MaxwellState` (no branches for empty
     `mus`; its ξ arrays end as the final internal state); loads: `LoadSamples`; record:
     `Recording` (z(0) and r'(0) at every step, x and v every `sample_every` steps);
-    tangents: `Tangents` (`on` for a period map: the rows of dX, dV are carried along).
+    tangents: `Tangents` for a period map (the rows of dX, dV are carried along), or None
+    for a trajectory (numba then prunes every tangent branch: a trajectory compiles none
+    of the tangent kernels).
     The acceleration at the start is −M⁻¹(f + C v).  (x, v) end as the final state.
     Returns the number of steps done (fewer if a state became inadmissible: x is then
     that state).
@@ -158,15 +160,14 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
         np.empty(n),
     )
     P, phi = loads.P, loads.phi
-    tang = tangents.on
     if not force_branches(law, mesh, br, P[0], phi[0], 0.0, x, work):
         return 0
-    if tang and not force_tangent(law, mesh, P[0], phi[0], x, tangents):
+    if tangents is not None and not force_tangent(law, mesh, P[0], phi[0], x, tangents):
         return 0
     f, tmp, rhs, vnew, r = work.f, work.tmp, work.rhs, work.vnew, work.r
     a = np.empty(n)
     start_acceleration(mass, damping, f, v, a, rhs, tmp)
-    if tang:
+    if tangents is not None:
         tangent_start(tangents, mesh.u, mass, damping)
     apex, stretch, sample_every, samples, vsamples = record
     dN0, p, u = mesh.dN0, mesh.p, mesh.u
@@ -186,11 +187,11 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
         for i in range(n):
             v[i] += 0.5 * dt * a[i]
             x[i] += dt * v[i]
-        if tang:
+        if tangents is not None:
             tangent_drift(tangents, dt)
         if not force_branches(law, mesh, br, P[k + 1], phi[k + 1], dt, x, work):
             return k
-        if tang and not force_tangent(law, mesh, P[k + 1], phi[k + 1], x, tangents):
+        if tangents is not None and not force_tangent(law, mesh, P[k + 1], phi[k + 1], x, tangents):
             return k
         if damped:
             # (M + ½dt C) v_{n+1} = M v½ − ½dt f_{n+1}
@@ -208,7 +209,7 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
             for i in range(n):
                 a[i] = -a[i]
                 v[i] += 0.5 * dt * a[i]
-        if tang:
+        if tangents is not None:
             tangent_kick(tangents, u, dt, mass, damping)
     xi_from_w(br, maxwell.xi1, maxwell.xi2)
     return nsteps

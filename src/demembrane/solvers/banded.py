@@ -77,4 +77,6 @@ def matvec(band, u, x):
 
     x = np.ascontiguousarray(x, dtype=float)
     n = x.size
+    if n < 2 * u + 1:  # SciPy's dgbmv wrapper refuses a matrix narrower than its band
+        return to_dense(np.asarray(band, dtype=float), u) @ x
     return blas.dgbmv(n, n, u, u, 1.0, np.asarray(band, dtype=float), x)

@@ -9,12 +9,12 @@ No physics here.
 from __future__ import annotations
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse.linalg import splu
 
 
-def band_to_sparse(band: np.ndarray, u: int) -> sparse.csc_matrix:
+def band_to_sparse(band: np.ndarray, u: int):
     """Sparse copy of a band matrix stored as ``band[u + i - j, j]``."""
+    from scipy import sparse  # lazy: a command that solves no path never imports SciPy
+
     n = band.shape[1]
     offsets = u - np.arange(2 * u + 1)
     return sparse.dia_matrix((band, offsets), shape=(n, n)).tocsc()
@@ -26,6 +26,9 @@ def solve_bordered(band, u, col, row, corner, rhs, rhs_last):
     `col`, `row` may be 2-D (n × m) for an m-fold border; then `corner` is
     m × m and `rhs_last` has m entries.  Returns (y, s).
     """
+    from scipy import sparse
+    from scipy.sparse.linalg import splu
+
     K = band_to_sparse(band, u)
     col = np.atleast_2d(np.asarray(col, float).T).T
     row = np.atleast_2d(np.asarray(row, float).T).T
