@@ -73,8 +73,7 @@ def integrate(
     Every recorded state must lie in the material's domain (`Membrane.check_admissible`).
 
     `progress(steps done, steps)` (or the one of `reporting_steps`) reports the run as it
-    goes, split into calls of `chunk_steps` steps, bit-identical to one (`_steps`; NumPy
-    in a one-off command).
+    goes in calls of `chunk_steps` steps, bit-identical to one (`_steps`; `Integrator.vectorised`).
     """
     m = as_membrane(membrane, "dynamics")
     if (T := check_finite("duration", duration)) <= 0:
