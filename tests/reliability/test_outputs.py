@@ -228,7 +228,10 @@ def stub_reproduce(monkeypatch):
 
         return build
 
-    monkeypatch.setattr(report, "BUILDERS", {"a": builder("a"), "b": builder("b")})
+    stubs = {"a": builder("a"), "b": builder("b")}
+    monkeypatch.setattr(report, "BUILDERS", stubs)
+    # the figures are written on the local pool (forked workers inherit the stubs)
+    monkeypatch.setattr("demembrane.reproduce.figures.BUILDERS", stubs)
     monkeypatch.setattr(report, "section7_frequencies", lambda: {"mass_effect": {}})
     monkeypatch.setattr(report, "fit_check", lambda quick: None)
     return state

@@ -149,4 +149,6 @@ def test_formula_stepping_is_compiled_once_per_formula(tmp_path, monkeypatch):
     src = copy.read_text()
     assert f"from {mat.kernel.module.__name__} import hat_points, stress" in src
     assert integrator.POINT_IMPORT not in src
-    assert integrator.stepping_module(dm.gent(3.0).kernel) is integrator.stepping
+    from demembrane.membrane import stepping
+
+    assert integrator.stepping_module(dm.gent(3.0).kernel) is stepping
