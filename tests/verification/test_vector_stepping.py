@@ -16,8 +16,9 @@ from demembrane.membrane.dissipation import Damping
 
 
 @pytest.mark.parametrize("damping", [None, Damping(0.05)], ids=["undamped", "damped"])
-def test_numpy_steps_equal_the_compiled_ones(damping):
+def test_numpy_steps_equal_the_compiled_ones(damping, monkeypatch):
     m = dynamic_membrane(3.0)
+    monkeypatch.setattr(integrator, "stepping_cached", lambda: False)  # as on a first run
     loads = LoadHistory.sinusoidal(0.1, 0.1, 0.02, 2.28)
     compiled = integrate(m, loads, 20.0, damping=damping)
     with vectorised_kernels():
@@ -33,8 +34,13 @@ def test_numpy_steps_equal_the_compiled_ones(damping):
     assert np.abs(numpy_run.samples[-1] - compiled.samples[-1]).max() <= 1e-10
 
 
-def test_long_or_viscoelastic_runs_stay_compiled():
+def test_long_or_cached_runs_stay_compiled(monkeypatch):
     m = dynamic_membrane(3.0)
+    integrate(m, LoadHistory.sinusoidal(0.1, 0.1, 0.02, 2.28), 1.0)  # fills numba's cache
+    assert integrator.stepping_cached()
+    with vectorised_kernels():
+        assert not integrator.Integrator(m).vectorised(100)  # a cached stepper loads faster
+    monkeypatch.setattr(integrator, "stepping_cached", lambda: False)
     with vectorised_kernels():
         assert not integrator.Integrator(m).vectorised(integrator.VECTOR_STEP_LIMIT + 1)
     assert not integrator.Integrator(m).vectorised(10)  # outside a one-off command

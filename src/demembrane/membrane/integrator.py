@@ -84,6 +84,17 @@ def stepping_module(kernel: PointKernel) -> ModuleType:
     return mod
 
 
+def stepping_cached() -> bool:
+    """Whether numba's disk cache holds a compiled built-in `stepping.verlet` (its index
+    file, in ``NUMBA_CACHE_DIR`` if set, else beside the module), found without importing
+    numba: a warm one-off run then loads it (~0.5 s) rather than stepping in NumPy."""
+    import os
+
+    root = os.environ.get("NUMBA_CACHE_DIR")
+    where = Path(root) if root else Path(__file__).parent / "__pycache__"
+    return where.is_dir() and any(where.rglob("stepping.verlet-*.nbi"))
+
+
 def mesh_arrays(membrane) -> MeshArrays:
     """The `MeshArrays` of `membrane` (see `kernel_args`)."""
     mesh = membrane.mesh
@@ -147,8 +158,10 @@ class Integrator:
 
     def vectorised(self, steps: int) -> bool:
         """Whether a trajectory of `steps` steps runs in NumPy (`vector_stepping`): in a
-        one-off command, elastic, at most `VECTOR_STEP_LIMIT` steps."""
-        return not compiled_kernels() and self.viscoelastic is None and steps <= VECTOR_STEP_LIMIT
+        one-off command, elastic, at most `VECTOR_STEP_LIMIT` steps, and with no compiled
+        stepper in numba's disk cache yet (loading a cached one is faster)."""
+        short = self.viscoelastic is None and steps <= VECTOR_STEP_LIMIT
+        return not compiled_kernels() and short and not stepping_cached()
 
     def trajectory(
         self, x, v, dt, P, phi, *, sample_every: int, xi=None, chunk=None, progress=None
