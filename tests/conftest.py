@@ -1,6 +1,10 @@
 import os
 
-import numpy as np
+# one BLAS thread per test process (before NumPy loads it): the suite runs one xdist worker
+# per core, and threaded OpenBLAS in each oversubscribes them (the CLI does the same)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
 import pytest
 from hypothesis import settings
 
