@@ -96,7 +96,7 @@ def test_tongue_test_by_arnoldi_equals_the_dense_one(monkeypatch):
     m = dynamic_membrane(3.0)
     dense = MembraneFloquetTest(m, P, DC, mode=1, k=1, omega_min=4.0)
     g_dense = dense(4.4, 0.02)
-    monkeypatch.setattr(floquet, "ARNOLDI_LIMIT", 0)
+    monkeypatch.setattr(floquet, "ARNOLDI_LIMIT", 0)  # off by default (see floquet)
     monkeypatch.setattr("demembrane.analyses.shooting.KRYLOV_LIMIT", 0)
     arn = MembraneFloquetTest(m, P, DC, mode=1, k=1, omega_min=4.0)
     g_arn = arn(4.4, 0.02)
@@ -132,3 +132,14 @@ def test_tongue_boundary_on_a_finer_mesh_agrees_to_the_mesh_error():
     # the boundary agrees to the mesh error: a millionth of the half-width (measured 3e-8
     # of it), far below what a chart resolves
     assert abs(b79 - b39) <= 1e-6 * half
+
+
+def test_newton_krylov_falls_back_where_gmres_needs_too_many_products():
+    """A review's case on 79 unknowns (Φdc 0.1, φac 0.05, Ω 2): the forcing detunes the
+    linear-map preconditioner and GMRES stalled, so Newton–Krylov failed where the dense
+    Newton converges; the correction now falls back to the whole monodromy."""
+    pm = PeriodMap(dynamic_membrane(3.0, elements=10, order=4), P, DC, omega_min=2.0)
+    y_dense = shoot(pm, 2.0, 0.05, method="dense")[0]
+    y_krylov, J, _, res = shoot(pm, 2.0, 0.05, method="krylov")
+    assert res <= 1e-10 and isinstance(J, krylov.Monodromy)
+    assert np.abs(y_krylov - y_dense).max() <= 1e-8 * (1 + np.abs(y_dense).max())

@@ -30,11 +30,13 @@ from .krylov import Monodromy, dense_monodromy
 from .period_map import PeriodMap
 from .shooting import shoot_or_ramp
 
-#: Above this many unknowns the multipliers come from shift-invert Arnoldi about ∓1 (the
-#: `NEAREST` nearest, `krylov.Monodromy.near`) instead of the whole monodromy: Arnoldi
-#: takes a few hundred Jacobian-vector products, the whole monodromy 2n tangent vectors
-#: whose products grow as n² per step (benchmarks/periodic_speed.py).
-ARNOLDI_LIMIT = 300
+#: Above this many unknowns the multipliers would come from shift-invert Arnoldi about ∓1
+#: (the `NEAREST` nearest, `krylov.Monodromy.near`) instead of the whole monodromy; None
+#: (the default): never.  A review found Arnoldi unfit for the tongue test: on a boundary,
+#: where a multiplier is at ∓1, its inner solves stall; away from it the `NEAREST` often
+#: miss mode n's pair among the many high modes near ∓1 (a wrong g); and it took 250–7000
+#: products against the 2n of the whole monodromy.  Kept switchable for study.
+ARNOLDI_LIMIT: int | None = None
 #: How many multipliers nearest ∓1 Arnoldi finds (the pair and its neighbours, for
 #: `clear`).
 NEAREST = 6
@@ -59,8 +61,8 @@ class MembraneFloquetTest:
 
     After each evaluation `clear` says whether the pair is unambiguous: mode n carries
     more than half of the modal energy ω_j²|q_j|² + |q̇_j|² of the eigenvectors of exactly
-    two multipliers (of all of them, or of the `NEAREST` to ∓1 found by Arnoldi on a mesh
-    finer than `ARNOLDI_LIMIT` unknowns).  Where another mode's multipliers collide with
+    two multipliers (of all of them; of the `NEAREST` to ∓1 if Arnoldi is switched on,
+    `ARNOLDI_LIMIT`).  Where another mode's multipliers collide with
     the pair (a Krein collision: a combination resonance crossing the tongue) the
     eigenvectors mix, the pair is not defined, and neither is the boundary g = 0.
     `evaluations` counts the calls.
@@ -102,7 +104,7 @@ class MembraneFloquetTest:
             raise NumericalError("outside the chart")
         self.evaluations += 1
         _, mon = self.orbit(omega, a)
-        if self.pm.n > ARNOLDI_LIMIT and isinstance(mon, Monodromy):
+        if ARNOLDI_LIMIT is not None and self.pm.n > ARNOLDI_LIMIT and isinstance(mon, Monodromy):
             mu, vec = mon.near(self.target, NEAREST)
         else:
             mu, vec = np.linalg.eig(dense_monodromy(mon))

@@ -112,7 +112,7 @@ class Monodromy:
         self.products += self.shape[0]
         return self.pm(self.y, self.omega, self.ac)[1]
 
-    def solve(self, b, sigma: float = 1.0, rtol: float = 1e-12, maxiter: int | None = None):
+    def solve(self, b, sigma=1.0, rtol=1e-12, maxiter: int | None = None, strict=True):
         """x with (∂Φ/∂y − σI) x = b by preconditioned GMRES (`gmres_solve`)."""
         return gmres_solve(
             lambda v: self.matvec(v) - sigma * v,
@@ -120,21 +120,60 @@ class Monodromy:
             b,
             rtol,
             maxiter or self.shape[0],
+            strict,
         )
 
     def near(self, sigma: float, k: int = 4, tol: float = 1e-12):
         """The k Floquet multipliers nearest σ and their eigenvectors (columns), by
-        shift-invert Arnoldi on (∂Φ/∂y − σI)⁻¹ (`scipy.sparse.linalg.eigs`)."""
-        from scipy.sparse.linalg import LinearOperator, eigs
+        shift-invert Arnoldi on (∂Φ/∂y − σI)⁻¹ (`scipy.sparse.linalg.eigs`).
+
+        Where a multiplier lies very near σ the inner GMRES solves stall above `tol`; their
+        iterates are taken, and every eigenpair found is then checked by its true residual
+        ‖∂Φ/∂y·v − μv‖ ≤ `EIGEN_CHECK`·‖v‖.  NumericalError if ARPACK does not converge or
+        a pair fails the check.
+        """
+        from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, LinearOperator, eigs
 
         N = self.shape[0]
         k = min(k, N - 2)
         A = LinearOperator(self.shape, matvec=self.matvec, dtype=float)
-        inv = LinearOperator(self.shape, matvec=lambda b: self.solve(b, sigma, tol), dtype=float)
+        inv = LinearOperator(
+            self.shape, matvec=lambda b: self.solve(b, sigma, tol, strict=False), dtype=float
+        )
         start = self.linear.solve(np.ones(N), sigma)
-        mu, vec = eigs(A, k=k, sigma=sigma, OPinv=inv, v0=start, tol=tol, ncv=min(N, 2 * k + 2))
+        try:
+            mu, vec = eigs(A, k=k, sigma=sigma, OPinv=inv, v0=start, tol=tol, ncv=min(N, 2 * k + 2))
+        except (ArpackNoConvergence, ArpackError) as exc:
+            raise NumericalError(f"Arnoldi found no multipliers near {sigma:g}: {exc}") from None
+        for m, v in zip(mu, vec.T):
+            w = self.matvec(v.real) + 1j * self.matvec(v.imag)
+            if not np.linalg.norm(w - m * v) <= EIGEN_CHECK * np.linalg.norm(v):
+                raise NumericalError(
+                    f"Arnoldi's multiplier {m:.6g} near {sigma:g} failed its check"
+                )
         order = np.argsort(np.abs(mu - sigma))
         return mu[order], vec[:, order]
+
+
+#: The largest relative residual ‖∂Φ/∂y·v − μv‖/‖v‖ of an eigenpair `Monodromy.near` returns.
+EIGEN_CHECK = 1e-7
+
+
+def product_budget(n: int) -> int:
+    """The GMRES products a Newton–Krylov correction may take on n unknowns before the
+    whole monodromy (2n tangent vectors in one pass, whose products are dense or banded)
+    is the cheaper way: measured, one pass with the whole monodromy costs about n/2
+    single products on 79 unknowns (benchmarks/periodic_speed.py)."""
+    return max(20, n // 2)
+
+
+def _correction(J: Monodromy, G, eta: float):
+    """δy with (∂Φ/∂y − I) δy = −G: GMRES to η within `product_budget`, else the whole
+    monodromy's dense solve."""
+    try:
+        return J.solve(-G, 1.0, rtol=eta, maxiter=product_budget(J.pm.n))
+    except NumericalError:
+        return np.linalg.solve(J.dense() - np.eye(G.size), -G)
 
 
 def dense_monodromy(mon) -> np.ndarray:
@@ -142,11 +181,11 @@ def dense_monodromy(mon) -> np.ndarray:
     return mon.dense() if isinstance(mon, Monodromy) else np.asarray(mon)
 
 
-def gmres_solve(apply, precondition, b, rtol, maxiter):
+def gmres_solve(apply, precondition, b, rtol, maxiter, strict=True):
     """x with apply(x) = b by right-preconditioned GMRES (`scipy.sparse.linalg.gmres` on
     A P⁻¹, x = P⁻¹ u, restarted every `RESTART` products) to ‖b − A x‖ ≤ rtol·‖b‖, or
     within `ACCEPT` of it where rounding in the products stalls it.  Raises NumericalError
-    if it gets to neither in `maxiter` products."""
+    if it gets to neither in `maxiter` products (with `strict`; else returns the iterate)."""
     from scipy.sparse.linalg import LinearOperator, gmres
 
     N = b.size
@@ -154,7 +193,7 @@ def gmres_solve(apply, precondition, b, rtol, maxiter):
     restart = min(RESTART, maxiter)
     u, info = gmres(AP, b, rtol=rtol, atol=0.0, restart=restart, maxiter=-(-maxiter // restart))
     x = precondition(u)
-    if info != 0:
+    if info != 0 and strict:
         r = np.linalg.norm(b - apply(x)) / max(np.linalg.norm(b), 1e-300)
         if not r <= ACCEPT * rtol:
             raise NumericalError(
@@ -168,14 +207,19 @@ def newton_krylov(pm: PeriodMap, omega: float, ac: float, guess=None, tol=1e-10,
 
     The same iteration as `shooting.shoot` (a damped step where the full one grows the
     residual); each linear solve is inexact, to a relative residual η = min(10⁻², ‖G‖),
-    so that Newton stays quadratic.  Returns (y, `Monodromy` at y, iterations, residual,
-    products) — products the number of tangent vectors carried.
+    so that Newton stays quadratic.  GMRES gets `product_budget` products; where it needs
+    more (a strong forcing or a large amplitude detunes the linear-map preconditioner),
+    the step is solved with the whole monodromy instead, which costs about as much.
+    Returns (y, `Monodromy` at y, iterations, residual, products) — products the number
+    of tangent vectors carried.
     """
     y = pm.static_state() if guess is None else np.array(guess, float)
     products = 0
     yT = pm(y, omega, ac, tangent=False)[0]
     res = np.inf
     for it in range(maxiter + 1):
+        if yT is None:  # every damped try left the domain: go on from the shortest step
+            yT = pm(y, omega, ac, tangent=False)[0]
         G = yT - y
         res = float(np.linalg.norm(G)) / (1.0 + float(np.linalg.norm(y)))
         if not np.isfinite(res):
@@ -183,24 +227,22 @@ def newton_krylov(pm: PeriodMap, omega: float, ac: float, guess=None, tol=1e-10,
         J = Monodromy(pm, y, omega, ac)
         if res <= tol:
             return y, J, it, res, products
-        eta = float(np.clip(res, 1e-12, 1e-2))
-        dy = J.solve(-G, 1.0, rtol=eta)
+        dy = _correction(J, G, float(np.clip(res, 1e-12, 1e-2)))
         products += J.products
-        s, y1, y1T = 1.0, y + dy, None
+        s, yT = 1.0, None
         for _ in range(6):
-            y1 = y + s * dy
             try:
-                y1T = pm(y1, omega, ac, tangent=False)[0]
+                y1T = pm(y + s * dy, omega, ac, tangent=False)[0]
             except NumericalError:
                 s *= 0.5
                 continue
-            r1 = np.linalg.norm(y1T - y1) / (1.0 + np.linalg.norm(y1))
+            r1 = np.linalg.norm(y1T - y - s * dy) / (1.0 + np.linalg.norm(y + s * dy))
+            yT = y1T
             if r1 < res or s < 0.1:
                 break
             s *= 0.5
-        if y1T is None:
-            break
-        y, yT = y1, y1T
+            yT = None
+        y = y + s * dy
     raise NumericalError(
         f"shooting did not converge at Ω={omega:g}, φac={ac:g} (residual {res:.2e} after "
         f"{maxiter} Newton–Krylov steps); start from a nearer orbit or continue from a "
