@@ -109,13 +109,13 @@ def test_ctrl_c_stops_within_2_s_keeping_the_journal_then_resume_completes(tmp_p
         p.wait(timeout=30)
     finally:
         elapsed = time.monotonic() - t0
-    # the issue's limit, from the signal to the exit, on an idle machine (measured 1–2 s
-    # run alone); the suite runs one xdist worker per core beside this sweep's own two
-    # workers, so this test gets a 1/workers share of the machine, less under other load
-    # (measured in the suite on 2 cores: 5.3 s at load 3.3, 9 s at load ~6)
-    share = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    # the issue's limit, from the signal to the exit: 2 s (measured 1–2 s when the test
+    # runs alone, as `.ci/run` also runs it), scaled by the load average beyond the cores.
+    # Beside another xdist worker of the suite it took 5.3–5.5 s at load 2.7–3.3 on 2
+    # cores: there only a hang is refused (10 s), the 2 s is `.ci/run`'s separate step.
     load = max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
-    assert elapsed <= 2.0 * share * load, (elapsed, share, load)
+    alone = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")) == 1
+    assert elapsed <= (2.0 * load if alone else 10.0), (elapsed, load)
     err = p.stderr.read()
     assert p.returncode == 130 and ("interrupted" in err or "aborted" in err), err
     assert "Traceback" not in err
