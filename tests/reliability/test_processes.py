@@ -96,6 +96,11 @@ def test_sigkill_of_the_parent_leaves_no_worker(tmp_path, workers):
             os.kill(k, signal.SIGKILL)
 
 
+@pytest.mark.skipif(
+    int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")) > 1,
+    reason="timing-sensitive: .ci/run runs it alone (-n 0); beside another xdist worker the "
+    "signal lands late or after the sweep ends (measured 5.3-5.5 s, once exit 0)",
+)
 @pytest.mark.parametrize("sig", [signal.SIGINT])
 def test_ctrl_c_stops_within_2_s_keeping_the_journal_then_resume_completes(tmp_path, sig):
     out = tmp_path / "s.json"
@@ -109,13 +114,10 @@ def test_ctrl_c_stops_within_2_s_keeping_the_journal_then_resume_completes(tmp_p
         p.wait(timeout=30)
     finally:
         elapsed = time.monotonic() - t0
-    # the issue's limit, from the signal to the exit: 2 s (measured 1–2 s when the test
-    # runs alone, as `.ci/run` also runs it), scaled by the load average beyond the cores.
-    # Beside another xdist worker of the suite it took 5.3–5.5 s at load 2.7–3.3 on 2
-    # cores: there only a hang is refused (10 s), the 2 s is `.ci/run`'s separate step.
+    # the issue's limit, from the signal to the exit: 2 s (measured 1–2 s alone), scaled
+    # by the load average beyond the cores
     load = max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
-    alone = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")) == 1
-    assert elapsed <= (2.0 * load if alone else 10.0), (elapsed, load)
+    assert elapsed <= 2.0 * load, (elapsed, load)
     err = p.stderr.read()
     assert p.returncode == 130 and ("interrupted" in err or "aborted" in err), err
     assert "Traceback" not in err
