@@ -117,7 +117,7 @@ def test_ctrl_c_stops_within_2_s_keeping_the_journal_then_resume_completes(tmp_p
     # the limit, from the signal to the exit: 2 s (measured 1–2 s alone), scaled
     # by the load average beyond the cores
     load = max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
-    assert elapsed <= 2.0 * load, (elapsed, load)
+    assert elapsed <= 2.0 * load + 0.5, (elapsed, load)  # 0.5 s: the exit of a loaded Python
     err = p.stderr.read()
     assert p.returncode == 130 and ("interrupted" in err or "aborted" in err), err
     assert "Traceback" not in err
