@@ -57,6 +57,8 @@ class Case:
     damping: Damping | None = None
     viscoelastic: CaseViscoelastic | None = None
     source: dict = field(default_factory=dict, repr=False, compare=False)
+    #: the spreads of its values (`cases.uncertainty.Spread`), for `uncertainty`; () if none
+    uncertainty: tuple = field(default=(), compare=False)
 
     @property
     def ring_radius(self) -> float:
@@ -111,6 +113,13 @@ class Case:
         )
         spec = MembraneSpec(self.prestretch, material, self.electrode_mass_ratio, mesh)
         return Setup(spec, loads, self.damping, visco, self.breakdown_normalised())
+
+    def with_spread_values(self, values: dict) -> Case:
+        """This case at one sample of its spreads: {"section.key": value in the key's schema
+        unit} (`cases.uncertainty.apply_values`; an out-of-range value is an `InputError`)."""
+        from .uncertainty import apply_values
+
+        return apply_values(self, values)
 
     def with_values(self, **kw) -> Case:
         """This case with some fields replaced (SI), e.g. ``case.with_values(pressure=60.0)``."""

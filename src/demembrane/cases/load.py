@@ -16,6 +16,7 @@ from ..scaling import EPSILON_0, Scales
 from .case import Case, CaseViscoelastic
 from .quantities import quantity
 from .schema import MODEL_PARAMS, MODELS, SCHEMA, all_keys, did_you_mean
+from .uncertainty import parse_spreads, split_spreads
 
 
 def preset_names() -> list[str]:
@@ -83,7 +84,10 @@ def load_case(spec: str, sets=None) -> Case:
 
 def case_from_entries(name: str, data: dict) -> Case:
     """A case from its entries, ``{section: {key: value}}`` as a case file holds them
-    (numbers in the schema's units, or quantity strings), checked as a file is."""
+    (numbers in the schema's units, or quantity strings), checked as a file is.  A value's
+    spread (``"25.1 kPa ± 4%"``, an [uncertainty] table) goes to `Case.uncertainty`
+    (`cases.uncertainty`); without one the case is what it always was."""
+    data, spreads = split_spreads(data)
     data = {
         s: dict(data.get(s) or {}) if isinstance(data.get(s) or {}, dict) else data.get(s)
         for s in set(data) | set(SCHEMA)
@@ -97,7 +101,8 @@ def case_from_entries(name: str, data: dict) -> Case:
                 vals.update(_value(section, key, body[key], dim, unit))
             elif required:
                 raise InputError(f"missing entry {section}.{key} in case {name!r}")
-    return _build(name, vals, data)
+    case = _build(name, vals, data)
+    return case.with_values(uncertainty=parse_spreads(spreads, vals)) if spreads else case
 
 
 def _check_keys(data: dict) -> None:

@@ -1,0 +1,231 @@
+"""One sample of `uncertainty`: a case's frequencies, critical loads and apex height in SI.
+
+The forward solve is the nominal case's, made cheap by starting from the nominal's states
+(measured on vhb4905, static mesh, 2 cores: equilibrium 1.3 ms, 7 modes 2.8 ms, but a full
+critical search 410 ms in pressure and 270 ms in voltage — the continuation from the flat
+state with every harmonic watched):
+
+* each critical load that the nominal case reaches at a fold (ω1 → 0 of the r–z problem,
+  no bifurcation before it) is refined from the nominal's fold by the minimally augmented
+  system (`solvers.fold.refine_fold`: 1–4 Newton steps, 2–10 ms), then checked to be
+  the *first* instability of the sample: the tangent is positive semi-definite there
+  (K + 10⁻⁸·M positive definite: no direction already unstable, so the branch up to it
+  is the stable one), the fold is a maximum of the load along the path
+  (μ'' = −vᵀD²F[v,v] / vᵀF_μ < 0), its apex lies within 25% of the nominal fold's, and
+  every harmonic family watched by the full search is still stable at it (lowest ω² > 0).
+  Where a check fails, or the nominal's first instability is no fold, the sample runs the
+  full search (`critical_pressure` / `critical_voltage`);
+* the equilibrium at the operating load starts from the nominal's state
+  (`solve_equilibrium(initial=...)`), once the load is known to lie below the critical ones.
+
+A sample beyond a critical load, without equilibrium or with an inadmissible value is a
+failure with its reason (`status`), never a number.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import DemembraneError, InputError, NoEquilibriumError
+from ..membrane import as_membrane
+from ..solvers.banded import is_positive_definite
+from ..solvers.fold import refine_fold
+from .bifurcation import lowest_omega_squared, watched_families
+from .critical import critical_pressure, critical_voltage
+from .harmonic_stability import DEFAULT_HARMONICS, harmonic_numbers
+from .modes import natural_modes
+from .problem import load_problem
+from .solve import solve_equilibrium
+
+#: The relative shift σ of the semi-definiteness check K + σM ≻ 0 at a refined fold: the
+#: fold's own eigenvalue is ~1e-10 (refined to 1e-10 in the load), the others O(1).
+PSD_SHIFT = 1e-8
+#: How far (relative) a sample's fold apex may lie from the nominal's for the warm start.
+APEX_WINDOW = 0.25
+
+
+@dataclass(frozen=True)
+class Fold:
+    """A fold to start from: state x, load μ, null vector v, apex (A); kind of the nominal."""
+
+    x: np.ndarray
+    mu: float
+    null: np.ndarray
+    apex: float
+
+
+@dataclass(frozen=True)
+class Reference:
+    """What every sample starts from: the nominal's equilibrium state and folds (None:
+    the nominal's first instability is no fold, so samples run the full search)."""
+
+    x: np.ndarray
+    pressure_fold: Fold | None
+    voltage_fold: Fold | None
+    modes: int
+    harmonics: tuple = field(default_factory=tuple)
+
+
+def quantity_names(modes: int) -> list[str]:
+    """The quantities of a sample, in order: f1 … f_modes, the critical loads, margins, apex."""
+    return [f"f{k + 1}" for k in range(modes)] + [
+        "critical_pressure",
+        "critical_voltage",
+        "pressure_margin",
+        "voltage_margin",
+        "apex",
+    ]
+
+
+def reference(case, modes: int) -> Reference:
+    """The nominal case's `Reference` (full critical searches, with every harmonic)."""
+    setup = case.to_setup("static")
+    m = as_membrane(setup.membrane)
+    ns = harmonic_numbers(f"0:{DEFAULT_HARMONICS}")  # what the full search watches
+    P, phi = setup.loads.pressure, setup.loads.voltage
+    folds = []
+    for control, fixed in (("pressure", phi), ("voltage", P)):
+        crit = (critical_pressure if control == "pressure" else critical_voltage)(m, fixed)
+        folds.append(_nominal_fold(m, control, fixed, crit))
+    eq = solve_equilibrium(m, P, phi)
+    return Reference(np.array(eq.x), *folds, modes, ns)
+
+
+def _nominal_fold(m, control, fixed, crit) -> Fold | None:
+    """The nominal's fold with its null vector, or None where the first instability is
+    no fold (a bifurcation, or the flat membrane's loss of tension at P = 0)."""
+    if crit.kind != "fold":
+        return None
+    mu = crit.pressure if control == "pressure" else crit.voltage
+    problem = load_problem(m, control, fixed)
+    K = problem.fun(crit.x, mu)[1]
+    b = np.linalg.eigh(_dense(K, m.bandwidth))[1][:, 0]  # the null vector at the fold
+    res = refine_fold(*problem, m.bandwidth, crit.x, mu, b)
+    if not res.converged:
+        return None
+    return Fold(np.array(res.x), float(res.mu), np.array(res.null_vector), float(res.x[0]))
+
+
+def _dense(band, u):
+    from ..solvers.banded import to_dense
+
+    return to_dense(band, u)
+
+
+def solve_sample(item) -> dict:
+    """{"status": "ok" | reason, "values": [...] (SI, `quantity_names` order) or None}
+    of one sample; `item` is (case, {"section.key": value} of the sample, `Reference`)."""
+    case, values, ref = item
+    try:
+        return {"status": "ok", "values": _solve(case.with_spread_values(values), ref)}
+    except NoEquilibriumError as exc:
+        return {"status": f"no equilibrium: {_line(exc)}", "values": None}
+    except InputError as exc:
+        return {"status": f"inadmissible: {_line(exc)}", "values": None}
+    except DemembraneError as exc:
+        return {"status": f"numerical failure: {_line(exc)}", "values": None}
+
+
+def _line(exc) -> str:
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+
+
+class _Beyond(NoEquilibriumError):
+    pass
+
+
+def _solve(case, ref: Reference) -> list[float]:
+    setup = case.to_setup("static")
+    m = _membrane(setup.membrane)
+    s = case.scales
+    P, phi = setup.loads.pressure, setup.loads.voltage
+    key = repr(setup.membrane)
+    Pc = _critical(m, key, "pressure", phi, ref.pressure_fold, ref.harmonics)
+    if not P < Pc:
+        raise _Beyond(
+            f"pressure {s.from_pressure(P):.6g} Pa ≥ the critical {s.from_pressure(Pc):.6g} Pa"
+        )
+    phic = _critical(m, key, "voltage", P, ref.voltage_fold, ref.harmonics)
+    if not phi < phic:
+        raise _Beyond(
+            f"voltage {s.from_voltage(phi):.6g} V ≥ the critical {s.from_voltage(phic):.6g} V"
+        )
+    eq = solve_equilibrium(m, P, phi, initial=ref.x)
+    omega = natural_modes(eq, count=ref.modes).omega
+    pc, vc = float(s.from_pressure(Pc)), float(s.from_voltage(phic))
+    return [
+        *(float(f) for f in s.to_hz(omega)),
+        pc,
+        vc,
+        pc - case.pressure,
+        vc - case.voltage - case.ac_voltage,
+        float(eq.apex_height * s.length),
+    ]
+
+
+_MEMBRANES: dict = {}
+
+
+def _membrane(spec):
+    """The `Membrane` of `spec`, built once per worker (20 ms; most spreads keep it)."""
+    key = repr(spec)
+    if key not in _MEMBRANES:
+        if len(_MEMBRANES) > 64:
+            _MEMBRANES.clear()
+        _MEMBRANES[key] = as_membrane(spec)
+    return _MEMBRANES[key]
+
+
+_CRITICAL: dict = {}
+
+
+def _critical(m, spec_key: str, control, fixed, fold: Fold | None, harmonics) -> float:
+    """The critical load (normalised): refined from `fold` where it checks, else searched.
+    Kept per worker by its exact normalised problem (membrane, control, fixed load): the
+    same problem has the same answer (at φ = 0, e.g., the critical pressure P_c is one
+    number for any spread of μ, ρ, H, A or εr)."""
+    key = (spec_key, control, float(fixed))
+    if key not in _CRITICAL:
+        if len(_CRITICAL) > 4096:
+            _CRITICAL.clear()
+        _CRITICAL[key] = _search_critical(m, control, fixed, fold, harmonics)
+    return _CRITICAL[key]
+
+
+def _search_critical(m, control, fixed, fold: Fold | None, harmonics) -> float:
+    if fold is not None:
+        mu = _warm_fold(m, control, fixed, fold, harmonics)
+        if mu is not None:
+            return mu
+    if control == "voltage" and fixed == 0.0:
+        return critical_voltage(m, 0.0).voltage
+    if control == "pressure":
+        return critical_pressure(m, fixed).pressure
+    return critical_voltage(m, fixed).voltage
+
+
+def _warm_fold(m, control, fixed, fold: Fold, harmonics) -> float | None:
+    """The fold refined from the nominal's, or None where it fails a check (module doc)."""
+    problem = load_problem(m, control, fixed)
+    r = refine_fold(*problem, m.bandwidth, fold.x, fold.mu, fold.null)
+    if not (r.converged and r.mu > 0):
+        return None
+    if abs(r.x[0] - fold.apex) > APEX_WINDOW * abs(fold.apex):
+        return None
+    K = problem.fun(r.x, r.mu)[1]
+    if not is_positive_definite(K + PSD_SHIFT * m.mass(), m.bandwidth):
+        return None
+    v = r.null_vector
+    F = problem.resid(r.x, r.mu)
+    eps = 1e-4 * max(1.0, np.linalg.norm(r.x, np.inf)) / max(1.0, np.linalg.norm(v, np.inf))
+    d2 = (problem.resid(r.x + eps * v, r.mu) - 2 * F + problem.resid(r.x - eps * v, r.mu)) / eps**2
+    fmu = float(v @ problem.dfun(r.x, r.mu))
+    if not (fmu != 0 and -float(v @ d2) / fmu < 0):
+        return None
+    P, phi = (r.mu, fixed) if control == "pressure" else (fixed, r.mu)
+    for n, family in watched_families(harmonics):
+        if not lowest_omega_squared(m, r.x, P, phi, n, family) > 0:
+            return None
+    return float(r.mu)
