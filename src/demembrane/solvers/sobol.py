@@ -12,8 +12,9 @@ The outputs are centred on their mean over A and B first (E[f_ABi − f_A] = 0, 
 estimates keep their expectations, and an output with a large mean, e.g. f1 = 58.8 ± 1.5 Hz,
 no longer swamps the first-order products).  The confidence intervals come from a
 bootstrap over the N rows (the same rows of A, B and AB_i resampled together).  The
-bootstrap treats the points as independent, so for a scrambled Sobol sample, whose error falls faster than N^(−1/2), it overstates the error:
-the intervals are conservative.  Every estimator here is a function of arrays only.
+bootstrap treats the points as independent, so for a scrambled Sobol sample, whose error
+falls faster than N^(−1/2), it overstates the error: the intervals are conservative.
+Every estimator here is a function of arrays only.
 """
 
 from __future__ import annotations
