@@ -320,7 +320,14 @@ def stability_chart(
         _TongueJob(spec, pressure, voltage, damping, n, k, tip, (lo, hi), ac_max)
         for n, k, tip in tips
     ]
-    tongues = map_points(_tongue_job, jobs, workers=workers, progress=progress, desc="tongues")
+    # the principal tongues (k = 1) first: they are traced, the narrower ones mostly drawn
+    # from their tops, and the longest jobs first keep both workers busy to the end
+    # (measured on the paper's case: 7.6, 6.1 and 3.5 s against ≤ 1 s for each k = 3 one)
+    order = sorted(range(len(jobs)), key=lambda i: (jobs[i].k, i))
+    found = map_points(
+        _tongue_job, [jobs[i] for i in order], workers=workers, progress=progress, desc="tongues"
+    )
+    tongues = [t for _, t in sorted(zip(order, found), key=lambda p: p[0])]
     reductions = {
         n: single_mode_reduction(m, pressure, voltage, mode=n, damping=damping)
         for n, k, _ in tips

@@ -17,6 +17,13 @@ from collections.abc import Callable
 
 import numpy as np
 
+#: Brent's bracket has shrunk `JUMP_SHRINK` times yet g at both its ends has shrunk less
+#: than `JUMP` times (from the larger of its first two): g jumps there.  A smooth g shrinks
+#: with the bracket, ≈ its slope × width, so 1e4 times against 1e2 leaves a factor 100 of
+#: room for its curvature.
+JUMP_SHRINK = 1e4
+JUMP = 100.0
+
 
 def gradient(g, p, scale, h=1e-4, g0=None):
     """Forward-difference gradient of g in scaled coordinates at p."""
@@ -46,7 +53,8 @@ def trace_curve(
     """Points of the curve g = 0 from `start` (on it), heading along `direction` (u, v).
 
     `stop(u, v)` returns a reason string to end the trace after that point, or "".
-    Steps are in scaled units (|Δu/scale_u, Δv/scale_v|).  `on_point()` is called once per
+    Steps are in scaled units (|Δu/scale_u, Δv/scale_v|); a step whose correction fails is
+    halved, and the trace stalls below `min_step`.  `on_point()` is called once per
     returned point, right after the evaluation of g that accepted it (at the start, and at
     the corrector's last iterate: within 1e-7 scaled units of the point), so that it can
     read what g recorded there.  Returns (points (k, 2), reason).
@@ -101,7 +109,9 @@ def _correct(g, q_pred, nrm, dg, scale, failures):
     """(s, dg): the offset s along the normal `nrm` from the scaled prediction `q_pred` to
     g = 0, by secant Newton (at most 8 steps, converged when a step is below 1e-7), and the
     secant-refined normal derivative dg; s is None where it did not converge or g raised
-    one of `failures`."""
+    one of `failures`.  (No test of the secants' slopes for a jump of g: close to the root
+    they are rounding noise, and going round the bottom of a lifted tongue their sign
+    turns.)"""
     s = 0.0
     try:
         val = g(*(q_pred * scale))
@@ -115,7 +125,7 @@ def _correct(g, q_pred, nrm, dg, scale, failures):
                 dg = (new - val) / ds
             val = new
     except failures:
-        pass
+        return None, dg
     return None, dg
 
 
@@ -163,9 +173,22 @@ def root_near(
 
 def brent_between(f, end_a, end_b, xtol: float) -> float:
     """The root of f between the ends (u, f(u)) `end_a` and `end_b`, where f changes sign,
-    by Brent's method to `xtol` (the ends are not evaluated again)."""
+    by Brent's method to `xtol` (the ends are not evaluated again).  Raises ArithmeticError
+    where f jumps across zero instead (`JUMP_SHRINK`): there is no root to converge on."""
     from scipy.optimize import brentq  # lazy: scipy's submodule is slow to import
 
     known = dict((end_a, end_b))  # brentq starts by evaluating the ends
     lo, hi = sorted(known)
-    return float(brentq(lambda u: known[u] if u in known else f(u), lo, hi, xtol=xtol))
+    width, size = hi - lo, max(abs(end_a[1]), abs(end_b[1]))
+    ends = {True: None, False: None}  # the latest point on each side of zero
+
+    def value(u):
+        fu = known[u] if u in known else f(u)
+        ends[fu > 0] = (u, fu)
+        a, b = ends[True], ends[False]
+        if a is not None and b is not None and abs(a[0] - b[0]) * JUMP_SHRINK < width:
+            if min(abs(a[1]), abs(b[1])) * JUMP > size:
+                raise ArithmeticError(f"no root: f jumps across zero near {u:.12g}")
+        return fu
+
+    return float(brentq(value, lo, hi, xtol=xtol))

@@ -37,6 +37,14 @@ from .tongue_stall import bridge
 SEARCH_WIDTH = 0.1
 #: Tongues narrower than this fraction of their tip at the top are drawn, not traced.
 MIN_WIDTH = 2e-3
+#: A trace stalls after this many points in a row where g is not clear (they are flagged
+#: anyway): past them the boundary is solved at fixed levels (`solvers.tongue_stall`),
+#: which costs fewer evaluations of g than a trace creeping through the unclear stretch in
+#: ever smaller steps (measured on the paper's principal tongue of mode 1: 371 evaluations
+#: before, see the note of issue 17).
+UNCLEAR_RUN = 2
+#: `trace_curve`'s reason for a trace that could not go on.
+STALLED = "the trace stalled"
 
 
 @dataclass(frozen=True)
@@ -160,14 +168,21 @@ class _Tracer:
         return ""
 
     def trace(self, om, lv, heading) -> Side:
-        """The boundary traced from (u, v) = (om, lv) heading down (−1) or up (+1) in v."""
+        """The boundary traced from (u, v) = (om, lv) heading down (−1) or up (+1) in v;
+        stalled after `UNCLEAR_RUN` points in a row where g is not clear."""
         flags = []
+
+        def stop(u, v):
+            if len(flags) >= UNCLEAR_RUN and all(flags[-UNCLEAR_RUN:]):
+                return STALLED
+            return self.stop(u, v)
+
         pts, why = trace_curve(
             self.g,
             (om, lv),
             (0.0, float(heading)),
             self.scale,
-            self.stop,
+            stop,
             max_points=self.max_points,
             failures=self.failures,
             on_point=lambda: flags.append(not self.clear()),
@@ -179,7 +194,7 @@ class _Tracer:
         """Trace from (om, lv) on `side`'s boundary; past a stall, solve at fixed levels and
         go on from the first clear solution."""
         pts, flags, why = self.trace(om, lv, heading)
-        if why != "the trace stalled":
+        if why != STALLED:
             return Side(pts, flags, why)
         # the direction at the stall: a trace that went round the bottom of a lifted
         # tongue heads up the other side
