@@ -101,6 +101,11 @@ _LAZY = {
     "Scales": "scaling",
     "to_si": "present",
     "analyze": "case_analysis",
+    "design": "analyses.design",
+    "DesignResult": "analyses.design_result",
+    # uncertainty (issue 18): spreads of a case's values
+    "uncertainty": "analyses.uncertainty",
+    "Uncertainty": "analyses.uncertainty_result",
 }
 
 __all__ = [

@@ -27,7 +27,9 @@ from hypothesis import strategies as st
 
 from demembrane.cli import main
 
-SKIP_COMMANDS = {"reproduce", "analyze", "demo", "stability-chart"}
+# uncertainty: a CASE argument (as analyze) and a sampling run of tens of seconds; its bad
+# inputs are tests/reliability/test_uncertainty_inputs.py
+SKIP_COMMANDS = {"reproduce", "analyze", "demo", "stability-chart", "uncertainty"}
 SKIP_OPTIONS = {"--workers", "--scheduler", "--resume", "--quiet", "--help", "-h"}
 TIME_LIMIT_S = 60  # per command line: far above any bounded run here (≤ a few s), so a hang
 

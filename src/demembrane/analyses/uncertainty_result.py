@@ -191,6 +191,29 @@ class Uncertainty:
         }
         return ds
 
+    def summary_xarray(self):
+        """A Dataset over quantity only (the --out .csv table): unit, nominal, statistics,
+        first-order estimate, and S, S_T with their intervals per spread parameter."""
+        import xarray as xr
+
+        qs = list(self.quantities)
+        rows = self.rows()
+        data = {"unit": ("quantity", [self.units[q] for q in qs])}
+        for k in ("nominal", "mean", "sd", "sem", "q05", "q50", "q95", "linear_mean", "linear_sd"):
+            data[k] = ("quantity", np.array([r[k] for r in rows], float))
+        for r in self.sobol_rows():
+            p = r["parameter"].split(".")[-1]
+            for k in ("first", "first_low", "first_high", "total", "total_low", "total_high"):
+                data.setdefault(f"sobol_{k}_{p}", ("quantity", np.full(len(qs), np.nan)))
+                data[f"sobol_{k}_{p}"][1][qs.index(r["quantity"])] = r[k]
+        ds = xr.Dataset(data, coords={"quantity": qs})
+        ds.attrs |= {
+            "case": self.case,
+            "failed": self.failed,
+            "samples": int(self.stats.get("solves", 0)),
+        }
+        return ds
+
     def plot(self, ax=None):
         """Violins of each quantity relative to its nominal value, with the 5/50/95 %
         quantiles and the first-order ±2σ band; returns the axes."""

@@ -1,0 +1,125 @@
+"""Command for the spread of a case's results under the spreads of its values: uncertainty."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+from .app import main
+from .options import json_flag, plot_option, quiet_option, workers_option
+from .outputs import check_out, check_plot, write_figure, write_out
+
+
+@main.command()
+@click.argument("case_spec", metavar="CASE")
+@click.option(
+    "--set", "sets", multiple=True, metavar="KEY=VALUE", help="Override one entry of the case."
+)
+@click.option(
+    "--samples",
+    type=int,
+    default=1024,
+    show_default=True,
+    help="Forward solves: N(d + 2) for N rows of Saltelli's design and d spreads.",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="Sobol scrambling seed.")
+@click.option("--modes", type=int, default=None, help="Axisymmetric modes reported (default 3).")
+@click.option(
+    "--frequency-limit",
+    "limit",
+    default=None,
+    metavar="FREQUENCY",
+    help='Report every mode whose nominal frequency lies below it, e.g. "200 Hz".',
+)
+@click.option(
+    "--out",
+    "out_path",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write the result: .json (statistics, indices), .csv (one row per quantity) "
+    "or .nc (every sample too).",
+)
+@plot_option("Write violins of the spreads and the Sobol indices (.png, .pdf or .svg).")
+@workers_option
+@quiet_option
+@json_flag
+def uncertainty(
+    case_spec, sets, samples, seed, modes, limit, out_path, plot_path, workers, quiet, as_json
+):
+    """Quantiles, Sobol indices and the first-order estimate under the case's spreads.
+
+    CASE is a case file or preset whose values carry spreads, e.g.
+    `shear_modulus = "25.1 kPa ± 4%"` (normal, σ = 4%) or an [uncertainty] table
+    (docs/uncertainty.md).  Reports, in SI, the 5/50/95% quantiles, mean and standard
+    deviation of the frequencies, the critical pressure and voltage, their margins
+    (critical pressure − p; critical voltage − (Φdc + Φac)) and the apex height, beside
+    the first-order estimate from the sensitivities; the first-order and total Sobol
+    indices with 95% bootstrap intervals; and how many samples failed, and why.
+    """
+    from ..analyses.uncertainty import uncertainty as run
+    from ..cases import load_case
+    from ..cases.quantities import quantity
+
+    check_out(out_path)
+    check_plot(plot_path)
+    case = load_case(case_spec, sets)
+    f_limit = None if limit is None else quantity("--frequency-limit", limit, "1 / [time]", "Hz")
+    res = run(
+        case,
+        samples,
+        modes=modes,
+        frequency_limit=f_limit,
+        seed=seed,
+        workers=workers,
+        progress=not quiet,
+    )
+    write_figure(plot_path, lambda: res.plot(), dpi=120)
+    if out_path:
+        _write(res, out_path)
+    if as_json:
+        click.echo(json.dumps(res.to_dict(), indent=2, allow_nan=False))
+        return
+    for line in text_lines(res):
+        click.echo(line)
+
+
+def _write(res, path: str) -> None:
+    ext = str(path).lower().rsplit(".", 1)[-1]
+    if ext == "json":
+        write_out(path, record=res.to_dict())
+    elif ext == "nc":
+        write_out(path, dataset=res.to_xarray())
+    else:
+        write_out(path, dataset=res.summary_xarray())
+
+
+def text_lines(res) -> list[str]:
+    """The text report: spreads, one line per quantity, the Sobol indices, failures."""
+    st = res.stats
+    out = [f"case {res.case}: {st['solves']} solves ({st['rows']} rows of Saltelli's design)"]
+    out += [f"  spread {s.describe()}" for s in res.spreads]
+    out.append(
+        f"{'quantity':<18} {'unit':<4} {'nominal':>10} {'q05':>10} {'median':>10} {'q95':>10}"
+        f" {'mean':>10} {'sd':>9} {'1st-order mean':>14} {'sd':>9}"
+    )
+    for r in res.rows():
+        out.append(
+            f"{r['quantity']:<18} {r['unit']:<4} {r['nominal']:>10.5g} {r['q05']:>10.5g} "
+            f"{r['q50']:>10.5g} {r['q95']:>10.5g} {r['mean']:>10.5g} {r['sd']:>9.3g} "
+            f"{r['linear_mean']:>14.5g} {r['linear_sd']:>9.3g}"
+        )
+    level = 100 * st["level"]
+    out.append(f"Sobol indices (first order S, total S_T; {level:.0f}% bootstrap intervals):")
+    for r in res.sobol_rows():
+        out.append(
+            f"  {r['quantity']:<18} {r['parameter']:<32} S = {r['first']:6.3f} "
+            f"[{r['first_low']:6.3f}, {r['first_high']:6.3f}]  S_T = {r['total']:6.3f} "
+            f"[{r['total_low']:6.3f}, {r['total_high']:6.3f}]"
+        )
+    out.append(f"failed samples: {res.failed} of {st['solves']}")
+    out += [f"  {why}: {n}" for why, n in res.failures.items()]
+    out += [f"  e.g. {e}" for e in res.failure_examples[:3]]
+    out += [f"note: {n}" for n in res.notes]
+    out.append(f"elapsed {st['elapsed_s']:.1f} s on {st['workers']} workers")
+    return out

@@ -1,0 +1,198 @@
+"""Spreads in case files (issue 18, item 2): bad spreads give one line naming the key and
+exit status 2; a case without spreads loads exactly as before; bad options of
+`uncertainty` are refused before any solve."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from demembrane.cases import load_case
+from demembrane.errors import InputError
+
+from ._cli import one_line_error, run
+
+BASE = """
+[material]
+relative_permittivity = 4.55
+shear_modulus = "{mu}"
+
+[membrane]
+prestretch = 3
+undeformed_radius = "14.8 mm"
+thickness = "0.5 mm"
+electrode_mass_ratio = 4
+density = "960 kg/m^3"
+
+[loads]
+pressure = "80 Pa"
+"""
+
+
+def case_file(tmp_path, mu="25.1 kPa", extra=""):
+    path = tmp_path / "c.toml"
+    path.write_text(BASE.format(mu=mu) + extra)
+    return str(path)
+
+
+BAD = [
+    # (shear_modulus, extra text, words the one line must hold)
+    (
+        "25.1 kPa",
+        '[uncertainty.shear_modulus]\nspread = "4%"\n',
+        ("uncertainty.shear_modulus", "distribution"),
+    ),
+    ("25.1 kPa ± -4%", "", ("material.shear_modulus", "> 0")),
+    (
+        "25.1 kPa",
+        '[uncertainty.shear_modulus]\ndistribution = "normal"\nspread = "-1 kPa"\n',
+        ("uncertainty.shear_modulus.spread", "> 0"),
+    ),
+    (
+        "25.1 kPa",
+        '[uncertainty.shear_modulus]\ndistribution = "gaussian"\nspread = "4%"\n',
+        ("uncertainty.shear_modulus.distribution", "normal, uniform, lognormal"),
+    ),
+    (
+        "25.1 kPa",
+        '[uncertainty.relative_permittivity]\ndistribution = "uniform"\nlow = 5\nhigh = 4\n',
+        ("uncertainty.relative_permittivity", "high must exceed low"),
+    ),
+    ("25.1 kPa ±", "", ("material.shear_modulus", "spread after ± is missing")),
+    ("25.1 kPa ± 4 m", "", ("material.shear_modulus", "wrong dimension")),
+    (
+        "25.1 kPa",
+        '[operation]\nband_low = "20 Hz ± 1 Hz"\nband_high = "200 Hz"\n',
+        ("operation.band_low", "cannot carry a spread"),
+    ),
+    (
+        "25.1 kPa",
+        '[uncertainty.frequency]\ndistribution = "normal"\nspread = "1%"\n',
+        ("loads.frequency", "cannot carry a spread"),
+    ),
+    (
+        "25.1 kPa",
+        '[uncertainty.modulus]\ndistribution = "normal"\nspread = "1%"\n',
+        ("uncertainty.modulus", "unknown key", "shear_modulus"),
+    ),
+    (
+        "25.1 kPa",
+        '[uncertainty.shear_modulus]\ndistribution = "normal"\nsigma = "1%"\n',
+        ("uncertainty.shear_modulus.sigma", "not a field"),
+    ),
+    (
+        "25.1 kPa ± 1%",
+        '[uncertainty.shear_modulus]\ndistribution = "normal"\nspread = "1%"\n',
+        ("material.shear_modulus", "twice"),
+    ),
+    (
+        "25.1 kPa",
+        '[uncertainty.shear_modulus]\ndistribution = "normal"\nlow = "1 kPa"\n',
+        ("uncertainty.shear_modulus.low", "uniform"),
+    ),
+    (
+        "25.1 kPa",
+        '[uncertainty.shear_modulus]\ndistribution = "normal"\nspread = "1 + 1"\n',
+        ("uncertainty.shear_modulus.spread",),
+    ),
+]
+
+
+@pytest.mark.parametrize("mu, extra, words", BAD)
+def test_bad_spread_is_one_line_naming_the_key(tmp_path, mu, extra, words):
+    path = case_file(tmp_path, mu, extra)
+    with pytest.raises(InputError) as err:
+        load_case(path)
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
+    # the command line: one line on stderr, exit 2, before any solve
+    rc, _, stderr = run("uncertainty", path, "--samples", "32")
+    one_line_error(rc, stderr, 2, words[0])
+
+
+def test_case_without_spreads_loads_as_before(tmp_path):
+    plain = load_case(case_file(tmp_path))
+    assert plain.uncertainty == ()
+    assert plain.shear_modulus == 25.1e3 and plain.source["material"]["shear_modulus"] == "25.1 kPa"
+    rc, _, stderr = run("uncertainty", case_file(tmp_path), "--samples", "32")
+    one_line_error(rc, stderr, 2, "carries no spreads")
+
+
+def test_spread_leaves_the_nominal_case_unchanged(tmp_path):
+    """The nominal values of a case with spreads are those of the case without them."""
+    plain = load_case(case_file(tmp_path))
+    spread = load_case(case_file(tmp_path, "25.1 kPa ± 4%"))
+    assert spread == plain  # Case equality leaves `uncertainty` out
+    assert spread.to_setup() == plain.to_setup()
+    (s,) = spread.uncertainty
+    assert (s.key, s.distribution, s.nominal) == ("material.shear_modulus", "normal", 25.1e3)
+    assert s.scale == pytest.approx(0.04 * 25.1e3, rel=1e-15)  # 4% of the value: σ
+
+
+def test_spread_forms(tmp_path):
+    """±, +/-, an absolute spread, the table's three distributions and low/high."""
+    extra = (
+        '[uncertainty.density]\ndistribution = "uniform"\nlow = "900 kg/m^3"\n'
+        'high = "1000 kg/m^3"\n'
+        '[uncertainty."membrane.thickness"]\ndistribution = "lognormal"\nspread = "2%"\n'
+        '[uncertainty.relative_permittivity]\ndistribution = "uniform"\nsd = 0.1\n'
+    )
+    c = load_case(case_file(tmp_path, "25.1 kPa +/- 1 kPa", extra))
+    by = {s.key: s for s in c.uncertainty}
+    assert by["material.shear_modulus"].scale == 1000.0
+    assert (by["membrane.density"].low, by["membrane.density"].high) == (900.0, 1000.0)
+    assert by["membrane.thickness"].scale == pytest.approx(0.02, rel=1e-12)  # σ_ln = s/x0
+    assert (
+        by["material.relative_permittivity"].low,
+        by["material.relative_permittivity"].high,
+    ) == pytest.approx((4.45, 4.65))
+    # --set carries a spread as a file does
+    c = load_case("vhb4910", ["shear_modulus=26 kPa ± 2%"])
+    assert c.uncertainty[0].scale == pytest.approx(520.0)
+
+
+def test_preset_spreads_are_documented():
+    c = load_case("vhb4905")
+    by = {s.key: s for s in c.uncertainty}
+    assert set(by) == {"material.shear_modulus", "membrane.density"}
+    assert by["material.shear_modulus"].sd == pytest.approx(0.04 * 25.1e3)
+    assert (by["membrane.density"].low, by["membrane.density"].high) == pytest.approx((912, 1008))
+
+
+@pytest.mark.parametrize(
+    "args, word",
+    [
+        (["--samples", "10"], "--samples"),  # fewer than 8(d + 2) = 32
+        (["--samples", "99999999"], "--samples"),
+        (["--seed", "-1"], "--seed"),
+        (["--modes", "0"], "--modes"),
+        (["--frequency-limit", "-5 Hz"], "--frequency-limit"),
+        (["--frequency-limit", "5 m"], "--frequency-limit"),
+        (["--out", "/tmp/x.txt"], "--out"),
+    ],
+)
+def test_bad_options_are_one_line(args, word):
+    rc, _, stderr = run("uncertainty", "vhb4905", *args)
+    one_line_error(rc, stderr, 2, word)
+
+
+def test_failed_samples_are_counted_not_dropped():
+    """A pressure spread across the critical pressure (564.6 Pa at these values): the
+    samples beyond it fail with their reason, carry NaN, and are counted."""
+    from demembrane import uncertainty
+
+    case = load_case("vhb4905", ["pressure=540 Pa ± 5%"])  # with the preset's μ and ρ
+    res = uncertainty(case, 60, modes=1, progress=False, workers=1, linearised=False)
+    ok = res.status == "ok"
+    assert res.failed == (~ok).sum() > 0 and ok.sum() > 0
+    assert res.failed + ok.sum() == res.stats["solves"] == 60  # 12 rows × (d + 2), d = 3
+    assert set(res.failures) == {"no equilibrium"}
+    assert all("critical" in e for e in res.failure_examples)
+    assert np.isnan(res.values[~ok]).all() and np.isfinite(res.values[ok]).all()
+    # each failed point's pressure lies at or beyond its own critical pressure p_c ∝ μH/A
+    # (φ = 0): p ≥ p_c,nominal · μ/μ0
+    crit = res.nominal["critical_pressure"]
+    p = res.inputs[..., list(res.parameters).index("loads.pressure")]
+    mu = res.inputs[..., list(res.parameters).index("material.shear_modulus")] / 25.1e3
+    assert (p[~ok] >= crit * mu[~ok]).all() and (p[ok] < crit * mu[ok]).all()
+    assert res.statistics("f1")["n"] == ok[:2].sum()

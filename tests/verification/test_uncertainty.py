@@ -1,0 +1,146 @@
+"""Uncertainty (issue 18, item 2): the sampled statistics agree with the first-order
+estimate for a small spread, and the Saltelli estimator recovers known Sobol indices."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from demembrane.cases import load_case
+from demembrane.solvers.sobol import saltelli_design, sobol_indices
+
+
+def ishigami(u, a=7.0, b=0.1):
+    x = -np.pi + 2 * np.pi * u  # uniform on [−π, π]³
+    return np.sin(x[..., 0]) + a * np.sin(x[..., 1]) ** 2 + b * x[..., 2] ** 4 * np.sin(x[..., 0])
+
+
+def ishigami_indices(a=7.0, b=0.1):
+    """The exact first-order and total indices (Ishigami & Homma 1990; Sobol' 1999)."""
+    v1 = 0.5 * (1 + b * np.pi**4 / 5) ** 2
+    v2 = a**2 / 8
+    v13 = b**2 * np.pi**8 * (1 / 18 - 1 / 50)
+    v = v1 + v2 + v13
+    return np.array([v1, v2, 0.0]) / v, np.array([v1 + v13, v2, v13]) / v
+
+
+def covered(est, ci, exact):
+    return bool(np.all((ci[:, 0] <= exact) & (exact <= ci[:, 1]))), est
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_ishigami_indices_within_the_interval(seed):
+    """a = 7, b = 0.1, N = 2048 rows: every exact index lies inside the estimator's own 95%
+    bootstrap interval.  The bootstrap treats the points as independent, which overstates
+    the error of a scrambled Sobol sample (solvers/sobol.py), so each interval covers its
+    index with probability above 95%; three seeds guard against a lucky one."""
+    first, total = ishigami_indices()
+    r = sobol_indices(ishigami(saltelli_design(2048, 3, seed)), seed=seed)
+    assert covered(r.first, r.first_ci, first)[0], (r.first, r.first_ci, first)
+    assert covered(r.total, r.total_ci, total)[0], (r.total, r.total_ci, total)
+    # and the intervals are informative, not merely wide: the iid bootstrap at N = 2048
+    # gives widths of 0.04–0.12 (measured); an interval of width ≥ 0.2 would say little
+    assert np.max(np.diff(r.first_ci, axis=1)) < 0.2 and np.max(np.diff(r.total_ci, axis=1)) < 0.2
+
+
+def test_linear_model_indices_within_the_interval():
+    """f = Σ c_i x_i with x_i uniform on [0, 1]: S_i = S_Ti = c_i² / Σ c_j² (no interactions)."""
+    c = np.array([1.0, 2.0, 0.5, 0.0])
+    exact = c**2 / np.sum(c**2)
+    r = sobol_indices(saltelli_design(1024, 4, 3) @ c)
+    assert covered(r.first, r.first_ci, exact)[0], (r.first, r.first_ci, exact)
+    assert covered(r.total, r.total_ci, exact)[0], (r.total, r.total_ci, exact)
+    # an input that does nothing has S_T = 0 exactly (f_A = f_AB4 point by point)
+    assert r.total[3] == 0.0
+
+
+def test_failed_rows_are_left_out_of_the_indices():
+    u = saltelli_design(256, 2, 0)
+    f = u @ np.array([1.0, 1.0])
+    f[2, 7] = np.nan  # one failed evaluation removes its row from every block
+    r = sobol_indices(f)
+    assert r.n == 255
+
+
+@pytest.fixture(scope="module")
+def small_spread():
+    """vhb4905 with 1% spreads: μ normal (σ = 1%), ρ uniform (±1%, σ = 1/√3 %)."""
+    from demembrane import uncertainty
+
+    case = load_case("vhb4905", ["shear_modulus=25.1 kPa ± 1%"])
+    case = case.with_values(
+        uncertainty=tuple(
+            s
+            if s.key != "membrane.density"
+            else type(s)(
+                s.key, "uniform", s.nominal, s.unit, low=0.99 * s.nominal, high=1.01 * s.nominal
+            )
+            for s in case.uncertainty
+        )
+    )
+    return uncertainty(case, 512, modes=2, progress=False)
+
+
+def test_f1_mean_and_sd_agree_with_the_first_order_estimate(small_spread):
+    """The sampled mean and sd of f1 against q(x0) and σ² = Σ(∂q/∂x σ)².
+
+    Tolerances: 3 standard errors of the sample, computed as for 2N = 256 independent
+    draws (the sample of A and B; a scrambled Sobol sample errs less, so this is
+    conservative): sem = s/√n for the mean, s/√(2(n − 1)) for the sd.  The first-order
+    estimate's own error is second order, (1/8)(σ/μ)² ≈ 1e-5 relative for f ∝ √(μ/ρ), far
+    below these."""
+    res = small_spread
+    st = res.statistics("f1")
+    mean, sd = res.linear["f1"]
+    n = st["n"]
+    assert n == 2 * res.stats["rows"] and res.failed == 0
+    assert abs(st["mean"] - mean) < 3 * st["sd"] / np.sqrt(n), (st, mean)
+    assert abs(st["sd"] - sd) < 3 * st["sd"] / np.sqrt(2 * (n - 1)), (st, sd)
+    # f ∝ √(μ/ρ) at fixed normalised loads; here P = pA/(μH) varies with μ too, so the
+    # first-order sd is not simply ½·1%: check it lies near, not equal (a smoke bound)
+    assert 0.3e-2 < sd / mean < 0.8e-2
+
+
+def test_sobol_indices_of_f1_match_the_linearised_shares(small_spread):
+    """For a small spread f1 is linear in (μ, ρ), so S_i = S_Ti = (∂f/∂x_i σ_i)²/σ_f²; the
+    exact shares come from the sensitivities and must lie inside the 95% intervals."""
+    from demembrane.analyses.sensitivity import sensitivities
+
+    res = small_spread
+    case = load_case("vhb4905")
+    sens = sensitivities(case, quantities=("f1",))
+    sd = {s.key: s.sd for s in res.spreads}
+    share = np.array(
+        [
+            (sens.si["f1"]["shear_modulus"] * sd["material.shear_modulus"]) ** 2,
+            (sens.si["f1"]["density"] * sd["membrane.density"]) ** 2,
+        ]
+    )
+    share /= share.sum()
+    order = [list(res.parameters).index(k) for k in ("material.shear_modulus", "membrane.density")]
+    s = res.sobol["f1"]
+    assert covered(s.first[order], s.first_ci[order], share)[0], (s.first, s.first_ci, share)
+    assert covered(s.total[order], s.total_ci[order], share)[0], (s.total, s.total_ci, share)
+
+
+def test_density_does_not_move_the_critical_loads(small_spread):
+    """ρ enters only the frequency scale: its total index on every static quantity is 0."""
+    res = small_spread
+    i = list(res.parameters).index("membrane.density")
+    for q in ("critical_pressure", "critical_voltage", "apex"):
+        assert abs(res.sobol[q].total[i]) < 1e-12, q
+
+
+def test_result_outputs(small_spread, tmp_path):
+    res = small_spread
+    ds = res.to_xarray()
+    assert ds.sizes["point"] == res.stats["solves"] and "sobol_total" in ds
+    assert "<table>" in res._repr_html_()
+    import json
+
+    json.dumps(res.to_dict(), allow_nan=False)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    axes = res.plot()
+    axes[0].figure.savefig(tmp_path / "u.png")
