@@ -254,11 +254,29 @@ def _linearised(case, spreads, chosen) -> tuple[dict, list]:
     ]
     needs = {"pressure_margin": "critical_pressure", "voltage_margin": "critical_voltage"}
     sens_q = list(dict.fromkeys(base + [needs[q] for q in chosen if q in needs]))
+    names = (
+        "prestretch",
+        "pressure",
+        "voltage",
+        "shear_modulus",
+        "permittivity",
+        "density",
+        "thickness",
+        "radius",
+        "electrode_mass",
+        "model_parameter",
+    )
+    J = _jacobian(case, spreads, names)
+    params = [p for p in names[:-1] if any(p in j for j in J)]
     try:
-        res = sensitivities(case, quantities=tuple(sens_q))
+        if any("model_parameter" in j for j in J):  # a material constant: by its own name
+            res = sensitivities(case, quantities=tuple(sens_q))
+            const = [p for p in res.parameters if p not in names]
+            J = [{(const[0] if k == "model_parameter" else k): v for k, v in j.items()} for j in J]
+        else:
+            res = sensitivities(case, quantities=tuple(sens_q), parameters=tuple(params))
     except Exception as exc:  # a sensitivity the model cannot give: say so, sample anyway
         return {}, [f"no first-order estimate: {str(exc).splitlines()[0]}"]
-    J = _jacobian(case, spreads, res.parameters)
     sd = np.array([s.sd for s in spreads])
     out = {}
     for q in chosen:
@@ -298,7 +316,8 @@ def _parameters(case, names) -> dict:
         "radius": case.radius,
         "electrode_mass": case.electrode_mass_ratio,
     }
-    return {p: fields.get(p, case.model_parameter) for p in names}
+    fields["model_parameter"] = case.model_parameter
+    return {p: fields[p] for p in names}
 
 
 def _jacobian(case, spreads, names) -> list[dict]:
@@ -308,6 +327,9 @@ def _jacobian(case, spreads, names) -> list[dict]:
     for s in spreads:
         h = 1e-6 * max(abs(s.nominal), s.sd)
         hi = _parameters(case.with_spread_values({s.key: s.nominal + h}), names)
-        lo = _parameters(case.with_spread_values({s.key: s.nominal - h}), names)
-        out.append({p: (hi[p] - lo[p]) / (2 * h) for p in names if hi[p] != lo[p]})
+        try:
+            lo, step = _parameters(case.with_spread_values({s.key: s.nominal - h}), names), 2 * h
+        except InputError:  # a value at its bound (a load of 0, λ0 = 1): one-sided
+            lo, step = _parameters(case.with_spread_values({}), names), h
+        out.append({p: (hi[p] - lo[p]) / step for p in names if hi[p] != lo[p]})
     return out
