@@ -75,6 +75,8 @@ _LAZY = {
     "SnapThrough": "analyses",
     "tune": "analyses",
     "Tuning": "analyses",
+    "sensitivities": "analyses.sensitivity",
+    "Sensitivities": "analyses.sensitivity_result",
     "fit_pv": "analyses",
     "FitResult": "analyses",
     "PVData": "analyses",

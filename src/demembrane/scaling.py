@@ -196,3 +196,70 @@ class Scales:
 def electrode_mass_ratio(mass_per_area: float, density: float, thickness: float) -> float:
     """mₑ = (electrode mass per undeformed area) / (ρH), dimensionless."""
     return mass_per_area / (density * thickness)
+
+
+# -- sensitivities: the chain rule from the normalised model to physical parameters --------
+#: The physical parameters that enter only through the scales (`Scales` attribute names).
+PHYSICAL_PARAMETERS = ("shear_modulus", "permittivity", "density", "thickness", "radius")
+
+#: d ln(normalised load) / d ln(physical parameter) at fixed physical loads p (Pa), Φ (V):
+#: P = pA/(μH) and φ = Φ/(H√(μ/ε)) (docs/model.md).
+LOAD_EXPONENTS: dict[str, dict[str, float]] = {
+    "pressure": {"pressure": 1.0, "radius": 1.0, "shear_modulus": -1.0, "thickness": -1.0},
+    "voltage": {"voltage": 1.0, "thickness": -1.0, "shear_modulus": -0.5, "permittivity": 0.5},
+}
+
+#: d ln(SI unit) / d ln(physical parameter) of each normalised unit a sensitivity reports.
+UNIT_EXPONENTS: dict[str, dict[str, float]] = {
+    "1": {},
+    "A": {"radius": 1.0},
+    "mu*H/A": {"shear_modulus": 1.0, "thickness": 1.0, "radius": -1.0},
+    "H*sqrt(mu/epsilon)": {"thickness": 1.0, "shear_modulus": 0.5, "permittivity": -0.5},
+    "sqrt(mu/rho)/A": {"shear_modulus": 0.5, "density": -0.5, "radius": -1.0},
+}
+
+#: The SI unit of each physical parameter and of the two physical loads.
+PARAMETER_UNITS = {
+    "shear_modulus": "Pa",
+    "permittivity": "F/m",
+    "density": "kg/m^3",
+    "thickness": "m",
+    "radius": "m",
+    "pressure": "Pa",
+    "voltage": "V",
+}
+
+
+def physical_value(scales: Scales, name: str, loads: dict) -> float:
+    """The SI value of physical parameter `name`: a scale, or the load p (Pa) or Φ (V) of
+    the normalised `loads` {"pressure": P, "voltage": φ}."""
+    if name == "pressure":
+        return float(loads["pressure"] * scales.pressure)
+    if name == "voltage":
+        return float(loads["voltage"] * scales.voltage)
+    return float(getattr(scales, name))
+
+
+def chain_rule(value: float, unit: str, dload: dict, loads: dict, scales: Scales, to=None):
+    """d q/d X for the physical parameters X (`PHYSICAL_PARAMETERS`, "pressure" in Pa and
+    "voltage" in V) of a quantity q = q̂ · S, with S the SI factor of its normalised `unit`
+    (in the display unit `to`, e.g. "Hz").
+
+    q̂ = `value` depends on X through S (`UNIT_EXPONENTS`) and through the normalised
+    loads P, φ at fixed p, Φ (`LOAD_EXPONENTS`): with ∂q̂/∂P, ∂q̂/∂φ = `dload["pressure"]`,
+    `dload["voltage"]` at `loads` = {"pressure": P, "voltage": φ},
+
+        dq/dX = S [q̂ e_S,X + Σ_L (∂q̂/∂L) L e_L,X] / X.
+
+    A normalised run has `scales` Scales(1, 1, 1, 1, 1): every derivative then per unit of
+    the scale.  Returns {X: dq/dX}."""
+    S = float(scales.to_si(1.0, unit, to))
+    out = {}
+    for X in PHYSICAL_PARAMETERS:
+        d = value * UNIT_EXPONENTS[unit].get(X, 0.0)
+        for load, exps in LOAD_EXPONENTS.items():
+            d += dload[load] * loads[load] * exps.get(X, 0.0)
+        out[X] = S * d / physical_value(scales, X, loads)
+    for load in LOAD_EXPONENTS:  # the loads themselves: ∂q̂/∂L over the SI per unit of L
+        out[load] = S * dload[load] / getattr(scales, load)
+    return out

@@ -145,6 +145,12 @@ FIELDS: dict[str, Field] = {
     "relative_permittivity": Field("1", "fitted relative permittivity εr"),
     "relative_permittivity_low": Field("1", "fitted εr, lower end of the 95% interval"),
     "relative_permittivity_high": Field("1", "fitted εr, upper end of the 95% interval"),
+    # sensitivities (one row per quantity q and parameter p; the units of q, p and d q/d p
+    # differ by row, so each row names them in quantity_unit, parameter_unit, derivative_unit)
+    "elasticity": Field("1", "elasticity d ln q / d ln p"),
+    "derivative": Field("per row: derivative_unit", "derivative d q / d p"),
+    "quantity_value": Field("per row: quantity_unit", "value of the quantity q"),
+    "parameter_value": Field("per row: parameter_unit", "value of the parameter p"),
     # counts
     "iterations": Field("1", "iterations"),
     "point": Field("1", "point number"),
@@ -183,6 +189,10 @@ WORDS = frozenset(
         "bending_source",
         "uncertain",
         "direction",
+        "quantity",
+        "quantity_unit",
+        "parameter_unit",
+        "derivative_unit",
     }
 )
 

@@ -33,6 +33,7 @@ TABLES = (
     "jumps",
     "parameters",
     "data",
+    "sensitivities",
 )
 
 PATH = Path(__file__).with_name("schema.json")
