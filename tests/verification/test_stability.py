@@ -99,13 +99,29 @@ def test_voltage_path_and_critical_voltage():
     assert critical_pressure(m, c.voltage).pressure == pytest.approx(0.1, rel=1e-7)
 
 
-@pytest.mark.parametrize("lam", [1.5, 3.0, 5.0])
+@pytest.mark.parametrize("lam", [1.5, 2.5, 3.0, 5.0])
 def test_pure_voltage_critical_is_loss_of_tension(lam):
     c = critical_voltage(dm.Membrane(lam), 0.0)
     assert c.control == "voltage" and c.pressure == 0.0
     # 1 − λ0⁻⁶ − φ²λ0² = 0 (docs/model.md, exact solutions), exact for the flat state up to
     # the eigen-solver
     assert c.voltage == pytest.approx(np.sqrt(1 - lam**-6) / lam, rel=1e-9)
+
+
+@pytest.mark.parametrize("lam", [1.5, 2.5, 3.0, 4.0, 5.0])
+def test_flat_critical_voltage_is_exact_in_a_few_solves(lam, monkeypatch):
+    from demembrane.analyses import flat
+
+    solves = []
+    one = flat.flat_omega1_sq
+    monkeypatch.setattr(flat, "flat_omega1_sq", lambda m, phi: solves.append(phi) or one(m, phi))
+    phi = flat.flat_critical_voltage(dm.Membrane(lam))
+    # ω1² of the flat state is linear in φ² (ideal dielectric): the secants are exact up
+    # to the eigenvalues' rounding, O(1e-15) (it was 8e-10 at λ0 = 2.5 with secants
+    # through two points a hair apart)
+    assert phi == pytest.approx(np.sqrt(1 - lam**-6) / lam, rel=1e-13)
+    # ω1²(0), the first secant, then one settled step: 5 solves (it took 33 before)
+    assert len(solves) <= 6
 
 
 def test_critical_pressure_accuracy_at_default_mesh(crit3):
