@@ -1,0 +1,155 @@
+"""Inverse design (issue 18, item 3): the design meets its targets with every margin, an
+unreachable target names its binding bound, and the optimum is the best of a grid."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import demembrane as dm
+from demembrane import DemembraneError
+from demembrane.analyses.critical import critical_pressure, critical_voltage
+from demembrane.analyses.design import InfeasibleDesign, _Problem, design
+from demembrane.analyses.design_spec import Margins, free_variable, target
+from tests.reliability._cli import one_line_error, run
+
+
+def _f1_hz(case) -> float:
+    """f1 of `case` (Hz), computed here from the forward solve alone."""
+    setup = case.to_setup()
+    eq = dm.solve_equilibrium(setup.membrane.build(), setup.loads.pressure, setup.loads.voltage)
+    return float(case.scales.to_hz(dm.natural_modes(eq, count=1).omega[0]))
+
+
+def test_vhb4905_f1_70hz_through_the_cli(tmp_path):
+    out = tmp_path / "design"
+    rc, stdout, err = run(
+        "design",
+        "vhb4905",
+        "--target",
+        "f1 = 70 Hz",
+        "--free",
+        "prestretch=2:4",
+        "--free",
+        "pressure=20Pa:150Pa",
+        "--starts",
+        "8",
+        "--json",
+        "--out",
+        str(out),
+    )
+    assert rc == 0, err
+    res = json.loads(stdout)
+    x = res["design"]
+    assert 2 <= x["prestretch"] <= 4 and 20 <= x["pressure"] <= 150
+    # the issue's 1e-6 relative; SLSQP's equality and the Gauss-Newton step give ~1e-12
+    assert res["targets"]["f1"]["achieved"] == pytest.approx(70.0, rel=1e-6)
+    # the designed membrane, solved here from its values alone (the ring is held: A = a/λ0)
+    case = dm.load_case("vhb4905")
+    designed = case.with_values(
+        prestretch=x["prestretch"],
+        pressure=x["pressure"],
+        radius=case.ring_radius / x["prestretch"],
+    )
+    assert _f1_hz(designed) == pytest.approx(70.0, rel=1e-6)  # the same forward model
+    for name, c in res["constraints"].items():
+        assert c["margin"] >= c["required"] - 1e-9, name  # every constraint met (round-off)
+    # the margins reported are those of the critical loads computed here (AC peak included)
+    setup = designed.to_setup()
+    m = setup.membrane.build()
+    pc = critical_pressure(m, setup.loads.voltage + setup.loads.ac).pressure
+    phic = critical_voltage(m, setup.loads.pressure).voltage
+    # the critical loads are refined to ~1e-10 in P (critical.py); 1e-8 leaves room
+    assert res["constraints"]["critical pressure"]["margin"] == pytest.approx(
+        1 - setup.loads.pressure / pc, abs=1e-8
+    )
+    assert res["constraints"]["critical voltage"]["margin"] == pytest.approx(
+        1 - (setup.loads.voltage + setup.loads.ac) / phic, abs=1e-8
+    )
+    for name in ("report.md", "report.html", "design.png", "design.nc", "equilibrium.png"):
+        assert (out / name).is_file(), name
+    assert "critical voltage" in (out / "report.md").read_text()
+
+
+def test_unreachable_target_names_the_binding_bound():
+    rc, _, err = run(
+        "design",
+        "vhb4905",
+        "--target",
+        "f1 = 500 Hz",
+        "--free",
+        "prestretch=2:4",
+        "--free",
+        "pressure=20Pa:150Pa",
+        "--starts",
+        "4",
+    )
+    one_line_error(rc, err, 2, "f1 = 500 Hz", "beyond what the bounds allow", "prestretch ≤ 4")
+    # the value the message gives at the bound is the forward model's there
+    reach = float(err.split("f1 ≤ ")[1].split(" Hz")[0])
+    case = dm.load_case("vhb4905")
+    corner = case.with_values(prestretch=4.0, pressure=20.0, radius=case.ring_radius / 4)
+    assert reach == pytest.approx(_f1_hz(corner), rel=1e-3)  # the message prints 4 digits
+
+
+def test_margins_out_of_reach_name_the_binding_constraint():
+    case = dm.load_case("vhb4905")
+    free = [free_variable("prestretch", 2, 4), free_variable("pressure", 20, 150)]
+    with pytest.raises(InfeasibleDesign, match="critical voltage margin binds"):
+        design(case, [target("f1", 70.0)], free, margins=Margins(critical=0.9), starts=4)
+
+
+#: A flat membrane under DC and AC voltage with an operating band: cheap designs (no
+#: pressure continuation), a trade-off between the critical voltage and the band.
+def _flat_band_problem():
+    case = dm.load_case("vhb4905").with_values(
+        pressure=0.0, voltage=1000.0, ac_voltage=300.0, band=(100.0, 150.0)
+    )
+    free = [free_variable("prestretch", 1.5, 4), free_variable("voltage", 500, 6000)]
+    return case, free
+
+
+def test_optimum_is_the_best_of_a_grid():
+    case, free = _flat_band_problem()
+    res = design(case, (), free, starts=8, tongue_modes=1)
+    pb = _Problem(case, free, (), Margins(), (1,))
+    n = 9
+    axis = np.linspace(0, 1, n)
+    grid = np.array([[_worst(pb, a, b) for b in axis] for a in axis])
+    best = np.unravel_index(np.argmax(grid), grid.shape)
+    u = (res.values - pb.low) / pb.width
+    # no grid point is better than the optimum (1e-9: the margins' round-off)
+    assert grid.max() <= res.worst + 1e-9
+    # the optimum lies within one grid step of the grid's best point ...
+    assert np.all(np.abs(u - axis[list(best)]) <= 1 / (n - 1) + 1e-12), (u, best)
+    # ... and better than it by no more than the worst slack changes over one grid step
+    ok = np.isfinite(grid)
+    step = max(np.nanmax(np.abs(np.diff(np.where(ok, grid, np.nan), axis=k))) for k in (0, 1))
+    assert res.worst - grid.max() <= step
+    assert res.worst >= 0  # feasible
+
+
+def _worst(pb, a, b) -> float:
+    """The worst slack at the grid point (a, b); −∞ where no equilibrium exists there
+    (the DC voltage beyond the critical voltage): no design at all."""
+    try:
+        return float(pb.margins(np.array([a, b]))[0].min())
+    except DemembraneError:
+        return -np.inf
+
+
+def test_gradients_agree_with_differences_of_the_forward_model():
+    case, free = _flat_band_problem()
+    pb = _Problem(case, free, (), Margins(), (1,))
+    u = np.array([0.3, 0.4])
+    sides = [None] * len(pb.cons)
+    g, J = pb.margins(u, sides, grad=True)
+    h = 1e-5
+    for i in range(2):
+        e = np.zeros(2)
+        e[i] = h
+        fd = (pb.margins(u + e, sides)[0] - pb.margins(u - e, sides)[0]) / (2 * h)
+        # central difference: truncation ~h² ≈ 1e-10, solver round-off ~1e-12/h ≈ 1e-7
+        np.testing.assert_allclose(J[:, i], fd, rtol=1e-5, atol=1e-6)
