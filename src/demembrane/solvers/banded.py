@@ -9,6 +9,8 @@ instead, so that such a command never imports SciPy (a third of its start-up).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..materials.point import compiled_kernels
@@ -63,11 +65,18 @@ class BandLU:
 def to_dense(band: np.ndarray, u: int) -> np.ndarray:
     """Dense copy of a band matrix (for tests and small problems)."""
     n = band.shape[1]
+    i, j = _band_indices(n, u)
     A = np.zeros((n, n))
-    for d in range(-u, u + 1):
-        i = np.arange(max(0, -d), min(n, n - d))
-        A[i, i + d] = band[u - d, i + d]
+    A[i, j] = band[u + i - j, j]
     return A
+
+
+@functools.lru_cache(maxsize=16)
+def _band_indices(n: int, u: int) -> tuple:
+    """(i, j) of every entry of an n × n matrix within u of the diagonal (read-only)."""
+    i, j = np.nonzero(np.abs(np.subtract.outer(np.arange(n), np.arange(n))) <= u)
+    i.flags.writeable = j.flags.writeable = False
+    return i, j
 
 
 def matvec(band, u, x):
