@@ -95,8 +95,8 @@ def uncertainty(
     _check_options(seed, level)
     count = _mode_count(case, modes, frequency_limit)
     names = quantity_names(count)
-    chosen = _chosen(quantities, names)
     ref = reference(case, count)
+    chosen = _chosen(quantities, names, ref)
     u = saltelli_design(n_rows, d, seed)
     x = np.stack([s.ppf(u[..., i]) for i, s in enumerate(spreads)], axis=-1)  # (d+2, N, d)
     points = [dict(zip((s.key for s in spreads), map(float, row))) for row in x.reshape(-1, d)]
@@ -104,7 +104,8 @@ def uncertainty(
     values, status = _collect(out, names, chosen, d + 2, n_rows)
     sobol = {q: sobol_indices(values[..., j], level=level, seed=seed) for j, q in enumerate(chosen)}
     nominal = dict(zip(names, solve_sample((case, {}, ref))["values"]))
-    linear, notes = _linearised(case, spreads, chosen) if linearised else ({}, ())
+    linear, notes = _linearised(case, spreads, chosen) if linearised else ({}, [])
+    notes = [f"no critical {c}: {why}" for c, why in ref.absent.items()] + list(notes)
     return Uncertainty(
         case=case.name,
         spreads=spreads,
@@ -208,7 +209,16 @@ def _mode_count(case, modes, frequency_limit) -> int:
     return int(modes)
 
 
-def _chosen(quantities, names) -> list[str]:
+def _chosen(quantities, names, ref) -> list[str]:
+    """The quantities asked for; those the nominal case lacks (no critical load) are left
+    out by default and refused when asked for."""
+    for control, why in ref.absent.items():
+        if quantities is not None and f"critical_{control}" in list(quantities):
+            raise InputError(
+                f"quantity critical_{control}: the nominal case has none ({why})",
+                parameter="quantities",
+            )
+    names = [q for q in names if q not in ref.missing()]
     if quantities is None:
         return list(names)
     given = [quantities] if isinstance(quantities, str) else list(quantities)

@@ -34,6 +34,7 @@ from ..solvers.banded import is_positive_definite
 from ..solvers.fold import refine_fold
 from .bifurcation import lowest_omega_squared, watched_families
 from .critical import critical_pressure, critical_voltage
+from .fold_search import NoLimitPointError
 from .harmonic_stability import DEFAULT_HARMONICS, harmonic_numbers
 from .modes import natural_modes
 from .problem import load_problem
@@ -66,6 +67,13 @@ class Reference:
     voltage_fold: Fold | None
     modes: int
     harmonics: tuple = field(default_factory=tuple)
+    #: control ("pressure", "voltage") -> why the nominal case has no such critical load
+    #: (e.g. a stiffening material holds every pressure): samples skip that load
+    absent: dict = field(default_factory=dict)
+
+    def missing(self) -> set:
+        """The quantities the nominal case lacks (the critical load and its margin)."""
+        return {q for c in self.absent for q in (f"critical_{c}", f"{c}_margin")}
 
 
 def quantity_names(modes: int) -> list[str]:
@@ -85,12 +93,17 @@ def reference(case, modes: int) -> Reference:
     m = as_membrane(setup.membrane)
     ns = harmonic_numbers(f"0:{DEFAULT_HARMONICS}")  # what the full search watches
     P, phi = setup.loads.pressure, setup.loads.voltage
-    folds = []
+    folds, absent = [], {}
     for control, fixed in (("pressure", phi), ("voltage", P)):
-        crit = (critical_pressure if control == "pressure" else critical_voltage)(m, fixed)
+        try:
+            crit = (critical_pressure if control == "pressure" else critical_voltage)(m, fixed)
+        except NoLimitPointError as exc:
+            absent[control] = str(exc).splitlines()[0]
+            folds.append(None)
+            continue
         folds.append(_nominal_fold(m, control, fixed, crit))
     eq = solve_equilibrium(m, P, phi)
-    return Reference(np.array(eq.x), *folds, modes, ns)
+    return Reference(np.array(eq.x), *folds, modes, ns, absent)
 
 
 def _nominal_fold(m, control, fixed, crit) -> Fold | None:
@@ -122,6 +135,8 @@ def solve_sample(item) -> dict:
         return {"status": "ok", "values": _solve(case.with_spread_values(values), ref)}
     except NoEquilibriumError as exc:
         return {"status": f"no equilibrium: {_line(exc)}", "values": None}
+    except NoLimitPointError as exc:  # the nominal has the load, this sample has none
+        return {"status": f"no critical load: {_line(exc)}", "values": None}
     except InputError as exc:
         return {"status": f"inadmissible: {_line(exc)}", "values": None}
     except DemembraneError as exc:
@@ -141,17 +156,20 @@ def _solve(case, ref: Reference) -> list[float]:
     m = _membrane(setup.membrane)
     s = case.scales
     P, phi = setup.loads.pressure, setup.loads.voltage
-    key = repr(setup.membrane)
-    Pc = _critical(m, key, "pressure", phi, ref.pressure_fold, ref.harmonics)
-    if not P < Pc:
-        raise _Beyond(
-            f"pressure {s.from_pressure(P):.6g} Pa ≥ the critical {s.from_pressure(Pc):.6g} Pa"
-        )
-    phic = _critical(m, key, "voltage", P, ref.voltage_fold, ref.harmonics)
-    if not phi < phic:
-        raise _Beyond(
-            f"voltage {s.from_voltage(phi):.6g} V ≥ the critical {s.from_voltage(phic):.6g} V"
-        )
+    key = setup.membrane
+    Pc = phic = np.nan  # NaN only where the nominal has no such load (`Reference.absent`)
+    if "pressure" not in ref.absent:
+        Pc = _critical(m, key, "pressure", phi, ref.pressure_fold, ref.harmonics)
+        if not P < Pc:
+            raise _Beyond(
+                f"pressure {s.from_pressure(P):.6g} Pa ≥ the critical {s.from_pressure(Pc):.6g} Pa"
+            )
+    if "voltage" not in ref.absent:
+        phic = _critical(m, key, "voltage", P, ref.voltage_fold, ref.harmonics)
+        if not phi < phic:
+            raise _Beyond(
+                f"voltage {s.from_voltage(phi):.6g} V ≥ the critical {s.from_voltage(phic):.6g} V"
+            )
     eq = solve_equilibrium(m, P, phi, initial=ref.x)
     omega = natural_modes(eq, count=ref.modes).omega
     pc, vc = float(s.from_pressure(Pc)), float(s.from_voltage(phic))
@@ -169,19 +187,20 @@ _MEMBRANES: dict = {}
 
 
 def _membrane(spec):
-    """The `Membrane` of `spec`, built once per worker (20 ms; most spreads keep it)."""
-    key = repr(spec)
-    if key not in _MEMBRANES:
+    """The `Membrane` of `spec`, built once per worker (20 ms; most spreads keep it).  Keyed
+    by the spec itself (its equality compares λ0, mₑ, the mesh and the material exactly,
+    a formula's text and every constant), never by its printed form, which rounds."""
+    if spec not in _MEMBRANES:
         if len(_MEMBRANES) > 64:
             _MEMBRANES.clear()
-        _MEMBRANES[key] = as_membrane(spec)
-    return _MEMBRANES[key]
+        _MEMBRANES[spec] = as_membrane(spec)
+    return _MEMBRANES[spec]
 
 
 _CRITICAL: dict = {}
 
 
-def _critical(m, spec_key: str, control, fixed, fold: Fold | None, harmonics) -> float:
+def _critical(m, spec_key, control, fixed, fold: Fold | None, harmonics) -> float:
     """The critical load (normalised): refined from `fold` where it checks, else searched.
     Kept per worker by its exact normalised problem (membrane, control, fixed load): the
     same problem has the same answer (at φ = 0, e.g., the critical pressure P_c is one

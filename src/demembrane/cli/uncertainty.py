@@ -7,31 +7,37 @@ import json
 import click
 
 from .app import main
-from .options import json_flag, plot_option, quiet_option, workers_option
+from .options import compose, json_flag, plot_option, quiet_option, workers_option
 from .outputs import check_out, check_plot, write_figure, write_out
+
+_SAMPLING = compose(
+    click.option(
+        "--set", "sets", multiple=True, metavar="KEY=VALUE", help="Override one entry of the case."
+    ),
+    click.option(
+        "--samples",
+        type=int,
+        default=1024,
+        show_default=True,
+        help="Forward solves: N(d + 2) for N rows of Saltelli's design and d spreads.",
+    ),
+    click.option("--seed", type=int, default=0, show_default=True, help="Sobol scrambling seed."),
+    click.option(
+        "--modes", type=int, default=None, help="Axisymmetric modes reported (default 3)."
+    ),
+    click.option(
+        "--frequency-limit",
+        "limit",
+        default=None,
+        metavar="FREQUENCY",
+        help='Report every mode whose nominal frequency lies below it, e.g. "200 Hz".',
+    ),
+)
 
 
 @main.command()
 @click.argument("case_spec", metavar="CASE")
-@click.option(
-    "--set", "sets", multiple=True, metavar="KEY=VALUE", help="Override one entry of the case."
-)
-@click.option(
-    "--samples",
-    type=int,
-    default=1024,
-    show_default=True,
-    help="Forward solves: N(d + 2) for N rows of Saltelli's design and d spreads.",
-)
-@click.option("--seed", type=int, default=0, show_default=True, help="Sobol scrambling seed.")
-@click.option("--modes", type=int, default=None, help="Axisymmetric modes reported (default 3).")
-@click.option(
-    "--frequency-limit",
-    "limit",
-    default=None,
-    metavar="FREQUENCY",
-    help='Report every mode whose nominal frequency lies below it, e.g. "200 Hz".',
-)
+@_SAMPLING
 @click.option(
     "--out",
     "out_path",
@@ -42,10 +48,27 @@ from .outputs import check_out, check_plot, write_figure, write_out
 )
 @plot_option("Write violins of the spreads and the Sobol indices (.png, .pdf or .svg).")
 @workers_option
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDRESS",
+    help="Dask scheduler address (tcp://host:port): run the samples on that cluster.",
+)
 @quiet_option
 @json_flag
 def uncertainty(
-    case_spec, sets, samples, seed, modes, limit, out_path, plot_path, workers, quiet, as_json
+    case_spec,
+    sets,
+    samples,
+    seed,
+    modes,
+    limit,
+    out_path,
+    plot_path,
+    workers,
+    scheduler,
+    quiet,
+    as_json,
 ):
     """Quantiles, Sobol indices and the first-order estimate under the case's spreads.
 
@@ -72,6 +95,7 @@ def uncertainty(
         frequency_limit=f_limit,
         seed=seed,
         workers=workers,
+        scheduler=scheduler,
         progress=not quiet,
     )
     write_figure(plot_path, lambda: res.plot(), dpi=120)
