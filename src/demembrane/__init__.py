@@ -96,6 +96,9 @@ _LAZY = {
     "Backbone": "analyses.backbone",
     "stability_chart": "analyses.stability_chart",
     "StabilityChart": "analyses.stability_chart",
+    # loudspeaker output (issue 19): volume velocity, sound pressure, distortion
+    "acoustic_response": "analyses.acoustic_response",
+    "AcousticResponse": "analyses.acoustic_result",
     # cases in physical units (§7), presentation, reports
     "load_case": "cases",
     "Case": "cases",

@@ -27,10 +27,13 @@ NORMALISED_UNITS: dict[str, tuple[str, str | None]] = {
     "sqrt(mu/rho)/A": ("rad/s", "omega"),
     "A*sqrt(rho/mu)": ("s", "time"),
     "2*pi*mu*H*A^2": ("J", "energy"),
+    "A^2*sqrt(mu/rho)": ("m^3/s", "volume_velocity"),
 }
 
 #: SI units a result may already declare (measured data): left as they are.
-SI_UNITS = frozenset({"1", "m", "m^3", "Pa", "V", "V/m", "rad/s", "s", "Hz", "J", "rad"})
+SI_UNITS = frozenset(
+    {"1", "m", "m^3", "Pa", "V", "V/m", "rad/s", "s", "Hz", "J", "rad", "m^3/s", "dB"}
+)
 
 #: Display units of the text outputs: the SI unit each is made from, and the one operation
 #: (``"*"`` or ``"/"`` by the number) that turns the SI value into it.
@@ -135,6 +138,21 @@ class Scales:
         """Pa per unit of stress: μ."""
         return self.shear_modulus
 
+    @property
+    def volume_velocity(self) -> float:
+        """m³/s per unit of volume velocity: A³/(A√(ρ/μ)) = A²√(μ/ρ)."""
+        return self.radius**3 / self.time
+
+    @property
+    def speed(self) -> float:
+        """m/s per unit of speed: √(μ/ρ)."""
+        return float(np.sqrt(self.shear_modulus / self.density))
+
+    def air(self, air_density: float, sound_speed: float) -> tuple[float, float]:
+        """The air's density ρ₀ (kg/m³) and sound speed c (m/s) normalised: (ρ₀/ρ, c/√(μ/ρ));
+        an acoustic pressure then comes out in units of μ (`acoustic`)."""
+        return air_density / self.density, sound_speed / self.speed
+
     # -- conversions by unit ------------------------------------------------
     def factor(self, unit: str) -> float:
         """SI value per unit of the normalised (or SI, factor 1) `unit`."""
@@ -191,6 +209,16 @@ class Scales:
 
     def from_time(self, t):
         return np.asarray(t) * self.time
+
+
+#: The reference pressure of a sound pressure level, Pa (20 µPa, ISO 1683).
+SPL_REFERENCE = 20e-6
+
+
+def sound_pressure_level(amplitude_pa):
+    """SPL = 20 log10(p_rms / 20 µPa) in dB of a harmonic of peak amplitude `amplitude_pa`
+    (Pa), p_rms = amplitude/√2."""
+    return 20 * np.log10(np.asarray(amplitude_pa, float) / np.sqrt(2) / SPL_REFERENCE)
 
 
 def electrode_mass_ratio(mass_per_area: float, density: float, thickness: float) -> float:

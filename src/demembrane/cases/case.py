@@ -59,6 +59,11 @@ class Case:
     source: dict = field(default_factory=dict, repr=False, compare=False)
     #: the spreads of its values (`cases.uncertainty.Spread`), for `uncertainty`; () if none
     uncertainty: tuple = field(default=(), compare=False)
+    #: the air of the acoustic output (`acoustic_response`): density ρ₀ (kg/m³), sound
+    #: speed c (m/s); and the listening distance d (m) of the [operation] section, or None
+    air_density: float = 1.2
+    sound_speed: float = 343.0
+    listening_distance: float | None = None
 
     @property
     def ring_radius(self) -> float:

@@ -198,7 +198,21 @@ def _build(name: str, v: dict, source: dict) -> Case:
         _damping(v),
         _viscoelastic(v, model),
         source,
+        **_acoustic(v),
     )
+
+
+def _acoustic(v: dict) -> dict:
+    """The air (defaults 1.2 kg/m³, 343 m/s) and the listening distance, each > 0."""
+    out = {}
+    for key, name in (
+        ("air_density", "acoustic.air_density"),
+        ("sound_speed", "acoustic.sound_speed"),
+        ("listening_distance", "operation.listening_distance"),
+    ):
+        if key in v:
+            out[key] = _positive(name, v[key])
+    return out
 
 
 def _membrane(v: dict) -> tuple[float, float, float, float, float]:

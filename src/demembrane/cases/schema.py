@@ -29,6 +29,11 @@ SCHEMA = {
     "operation": {
         "band_low": ("1 / [time]", "Hz", False),
         "band_high": ("1 / [time]", "Hz", False),
+        "listening_distance": ("[length]", "m", False),
+    },
+    "acoustic": {
+        "air_density": ("[mass] / [length] ** 3", "kg/m^3", False),
+        "sound_speed": ("[length] / [time]", "m/s", False),
     },
     "damping": {
         "ratio": ("", "", False),

@@ -1,0 +1,104 @@
+"""Figures of the acoustic output (`AcousticResponse`): SPL, THD and harmonic levels."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import axes_or_new
+
+
+def _axis(res):
+    """(the AC frequencies to plot, the axis label, frequency of normalised Ω)."""
+    if res.scales is not None:
+        return res.frequency_hz, "signal frequency (Hz)", lambda w: res.scales.to_hz(w)
+    return res.omega, "signal frequency Ω (√(μ/ρ)/A)", lambda w: w
+
+
+def _levels(res):
+    """(label, levels points × K): SPL in dB re 20 µPa with scales, else 20 log10 |p_k|
+    (dB re 1 μ)."""
+    spl = res.spl()
+    if spl is not None:
+        return "SPL (dB re 20 µPa)", spl
+    with np.errstate(divide="ignore"):
+        return "level (dB re 1 μ)", 20 * np.log10(np.abs(res.pressure) / np.sqrt(2))
+
+
+def _marks(ax, res, f, to_f, marks):
+    """The operating band (shaded), the resonances Ω_e = ω_n (dotted), the principal tongues
+    Ω_e ≈ 2ω_n (dash-dot), the points inside a tongue (red spans) and the unconverged ones."""
+    if res.band is not None:
+        ax.axvspan(*res.band, color="0.9", zorder=0, label="operating band")
+    per = 2.0 if res.settings.voltage == 0.0 else 1.0  # Ω = ω_e / per
+    lo, hi = np.nanmin(f), np.nanmax(f)
+    for w in res.natural[:4]:
+        for mult, style in ((1.0, ":"), (2.0, "-.")):
+            x = float(to_f(mult * w / per))
+            if lo <= x <= hi:
+                ax.axvline(x, color="C7", ls=style, lw=0.8)
+    tongue = res.in_tongue
+    for x in f[tongue]:
+        ax.axvline(x, color="tab:red", alpha=0.25, lw=2)
+    for x, label in marks:
+        ax.axvline(x, color="k", ls="--", lw=0.7)
+        ax.annotate(label, (x, 1.0), xycoords=("data", "axes fraction"), fontsize=7,
+                    rotation=90, va="top", ha="right")  # fmt: skip
+    ax.set_xscale("log")
+    ax.grid(True, which="both", alpha=0.3)
+
+
+def plot_acoustic(res, axes=None, marks=()):
+    """Three panels: the fundamental's level (SPL) against the signal frequency on a log
+    axis; the THD in %; the levels of the harmonics k = 2…K (colour by k).  Dotted: the
+    resonances (Ω_e = ω_n); dash-dot: the principal tongues (Ω_e = 2ω_n); red: points
+    inside a tongue; ×: points with no steady state.  Returns the axes."""
+    axes = axes_or_new(axes, 3, figsize=(13, 3.8))
+    f, xlabel, to_f = _axis(res)
+    label, L = _levels(res)
+    ok = res.converged
+    ax = axes[0]
+    ax.plot(f[ok], L[ok, 0], "C0-", lw=1.5, label="fundamental")
+    sub = np.array([abs(p.subharmonic_pressure) for p in res.points])
+    if np.any(np.isfinite(sub)):
+        _, Ls = _levels_of(res, sub)
+        ax.plot(f, Ls, "C3o", ms=3, label="subharmonic Ω_e/2")
+    if (~ok).any():
+        ax.plot(f[~ok], np.full((~ok).sum(), np.nanmin(L[ok, 0]) if ok.any() else 0), "kx",
+                label="no steady state")  # fmt: skip
+    ax.set_ylabel(label)
+    ax.set_title(f"on axis at d, {res.settings.model.replace('_', ' ')}")
+    ax = axes[1]
+    ax.plot(f[ok], 100 * res.thd[ok], "C1-", lw=1.5)
+    ax.set_yscale("log")
+    ax.set_ylabel("THD (%)")
+    ax.set_title("total harmonic distortion")
+    ax = axes[2]
+    K = L.shape[1]
+    cmap = _cmap()
+    for k in range(1, K):
+        ax.plot(f[ok], L[ok, k], color=cmap(k / max(K - 1, 1)), lw=1, label=f"k={k + 1}")
+    ax.set_ylabel(label)
+    ax.set_title("harmonics k = 2…K")
+    ax.legend(fontsize=6, ncol=3, loc="lower left")
+    for a in axes:
+        _marks(a, res, f, to_f, marks)
+        a.set_xlabel(xlabel)
+    axes[0].legend(fontsize=7, loc="lower right")
+    return axes
+
+
+def _levels_of(res, amplitude):
+    spl = res.spl()
+    if spl is not None:
+        from ..scaling import sound_pressure_level
+
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return "", sound_pressure_level(amplitude * res.scales.stress)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return "", 20 * np.log10(amplitude / np.sqrt(2))
+
+
+def _cmap():
+    import matplotlib
+
+    return matplotlib.colormaps["viridis"]
