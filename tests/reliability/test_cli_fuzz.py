@@ -29,7 +29,9 @@ from demembrane.cli import main
 
 # uncertainty: a CASE argument (as analyze) and a sampling run of tens of seconds; its bad
 # inputs are tests/reliability/test_uncertainty_inputs.py
-SKIP_COMMANDS = {"reproduce", "analyze", "demo", "stability-chart", "uncertainty"}
+# acoustic: a CASE argument too, and a pool of workers per run; its bad inputs are
+# tests/reliability/test_acoustic_inputs.py
+SKIP_COMMANDS = {"reproduce", "analyze", "demo", "stability-chart", "uncertainty", "acoustic"}
 SKIP_OPTIONS = {"--workers", "--scheduler", "--resume", "--quiet", "--help", "-h"}
 TIME_LIMIT_S = 60  # per command line: far above any bounded run here (≤ a few s), so a hang
 
