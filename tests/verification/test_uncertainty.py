@@ -144,3 +144,59 @@ def test_result_outputs(small_spread, tmp_path):
     matplotlib.use("Agg")
     axes = res.plot()
     axes[0].figure.savefig(tmp_path / "u.png")
+
+
+@pytest.mark.parametrize(
+    "sets, changes",
+    [
+        ([], {"material.shear_modulus": 1.08, "membrane.density": 0.95}),
+        (["voltage=1 kV"], {"material.shear_modulus": 0.93, "loads.voltage": 1.2}),
+        (["pressure=200 Pa"], {"membrane.prestretch": 0.9, "membrane.thickness": 1.05}),
+        (["model=gent", "jm=30"], {"material.jm": 1.1, "loads.pressure": 1.5}),
+    ],
+)
+def test_warm_started_critical_loads_equal_the_full_search(sets, changes):
+    """A sample's critical loads, refined from the nominal's fold and checked
+    (analyses/uncertainty_forward.py), equal those of the full search from the flat state
+    with every harmonic watched.  Tolerance 1e-8 relative: both refine the same fold of the
+    minimally augmented system to 1e-10 in the load."""
+    import demembrane as dm
+    from demembrane.analyses import uncertainty_forward as uf
+    from demembrane.membrane import as_membrane
+
+    case = load_case("vhb4905", sets)
+    ref = uf.reference(case, 1)
+    nominal = {
+        "material.shear_modulus": case.shear_modulus,
+        "membrane.density": case.density,
+        "loads.voltage": case.voltage,
+        "loads.pressure": case.pressure,
+        "membrane.prestretch": case.prestretch,
+        "membrane.thickness": case.thickness,
+        "material.jm": case.model_parameter,
+    }
+    values = {k: nominal[k] * f for k, f in changes.items()}
+    sample = case.with_spread_values(values)
+    uf._CRITICAL.clear()  # nothing reused from another test's problem
+    got = dict(zip(uf.quantity_names(1), uf.solve_sample((case, values, ref))["values"]))
+    setup = sample.to_setup("static")
+    m = as_membrane(setup.membrane)
+    s = sample.scales
+    # the warm start itself passed its checks (else the sample ran the full search)
+    P, phi = setup.loads.pressure, setup.loads.voltage
+    for control, fixed, fold in (
+        ("pressure", phi, ref.pressure_fold),
+        ("voltage", P, ref.voltage_fold),
+    ):
+        if fold is not None:  # None: the nominal's first instability is no fold (Gent)
+            assert uf._warm_fold(m, control, fixed, fold, ref.harmonics) is not None, control
+    if "jm" not in str(sets):  # neo-Hookean: both critical loads are folds, warm-started
+        assert ref.pressure_fold is not None and ref.voltage_fold is not None
+    if "pressure" in ref.absent:
+        assert np.isnan(got["critical_pressure"])
+    else:
+        pc = s.from_pressure(dm.critical_pressure(m, setup.loads.voltage).pressure)
+        assert got["critical_pressure"] == pytest.approx(pc, rel=1e-8)
+    vc = s.from_voltage(dm.critical_voltage(m, setup.loads.pressure).voltage)
+    assert got["critical_voltage"] == pytest.approx(vc, rel=1e-8)
+    assert got["voltage_margin"] == pytest.approx(vc - sample.voltage - sample.ac_voltage, rel=1e-8)
