@@ -11,7 +11,7 @@ import pytest
 import demembrane as dm
 from demembrane import DemembraneError
 from demembrane.analyses.critical import critical_pressure, critical_voltage
-from demembrane.analyses.design import InfeasibleDesign, _Problem, design
+from demembrane.analyses.design import InfeasibleDesign, _onto_targets, _Problem, _sobol, design
 from demembrane.analyses.design_spec import Margins, free_variable, target
 from tests.reliability._cli import one_line_error, run
 
@@ -153,3 +153,26 @@ def test_gradients_agree_with_differences_of_the_forward_model():
         fd = (pb.margins(u + e, sides)[0] - pb.margins(u - e, sides)[0]) / (2 * h)
         # central difference: truncation ~h² ≈ 1e-10, solver round-off ~1e-12/h ≈ 1e-7
         np.testing.assert_allclose(J[:, i], fd, rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("name, value", [("f(2,1)", 120.0), ("f2/f1", 1.62)])
+def test_harmonic_and_ratio_targets_are_met(name, value):
+    case = dm.load_case("vhb4905")
+    free = [free_variable("prestretch", 2, 4), free_variable("pressure", 20, 150)]
+    pb = _Problem(case, free, [target(name, value)], Margins(), ())
+    points = _onto_targets(pb, _sobol(2, 4, 0))
+    assert len(points) >= 1
+    for u in points:
+        designed = pb.model.case_at(pb.x(u))
+        setup = designed.to_setup()
+        m = setup.membrane.build()
+        eq = dm.solve_equilibrium(m, setup.loads.pressure, setup.loads.voltage)
+        if name == "f(2,1)":  # out-of-plane mode 1 of harmonic 2, as `sensitivities` names it
+            sp = dm.mode_spectrum(eq, harmonics=[2], count=9)
+            got = float(designed.scales.to_hz(sp.omega[sp.select(2, 1)]))
+        else:
+            w = dm.natural_modes(eq, count=2).omega
+            got = float(w[1] / w[0])
+        # the targets are met to TARGET_TOL = 1e-9 (relative); 1e-8 leaves room for the
+        # independent forward solve here (the same model, converged to ~1e-12)
+        assert got == pytest.approx(value, rel=1e-8)

@@ -155,6 +155,7 @@ def design(
     _check(free, targets, starts, tongue_modes)
     tongue = tuple(range(1, tongue_modes + 1)) if case.ac_voltage > 0 else ()
     pb = _Problem(case, free, targets, margins or Margins(), tongue if case.band else ())
+    _probe(pb)
     points = _sobol(len(free), starts, seed)
     if targets:
         points = _onto_targets(pb, points)
@@ -203,6 +204,18 @@ def _check(free, targets, starts, tongue_modes):
             raise InputError(f"{key} must be an integer ≥ {least}, got {v!r}", parameter=key)
 
 
+def _probe(pb: _Problem) -> None:
+    """The targets' frequencies at the box's centre, so that a mode that does not exist
+    (no out-of-plane mode k of harmonic n) is refused at once, naming the target; a
+    centre beyond the critical state proves nothing and is passed over."""
+    from ..errors import NoEquilibriumError
+
+    try:
+        pb.evaluate(np.full(len(pb.free), 0.5), full=False)
+    except NoEquilibriumError:
+        pass
+
+
 def _sobol(d: int, n: int, seed: int) -> np.ndarray:
     """`n` points of a scrambled Sobol sample of [0, 1]^d (scipy.stats.qmc)."""
     import warnings
@@ -243,7 +256,8 @@ def _onto_targets(pb: _Problem, points) -> np.ndarray:
         elif best is None or r @ r < best[1] @ best[1]:
             best = (u, r)
     if reached:
-        return np.unique(np.round(reached, 6), axis=0)
+        _, first = np.unique(np.round(reached, 6), axis=0, return_index=True)
+        return np.array(reached)[np.sort(first)]  # one of each (u to 1e-6), unrounded
     if best is None:
         raise InfeasibleDesign("no design within the bounds could be solved: narrow the bounds")
     raise InfeasibleDesign(*_target_message(pb, *best))

@@ -5,7 +5,8 @@ values (`Case.with_values`).  Its raw quantities, all in SI:
 
 * (the prestretch changes on the case's ring, a = λ0 A held: A = a/λ0)
 * the natural frequencies the targets name, f = ω/2π in Hz (eq 23; `natural_modes`,
-  `mode_spectrum` for a harmonic n ≥ 1), and f1 where the case has an operating band;
+  `mode_spectrum`'s out-of-plane mode k of harmonic n for "f(n,k)"), and f1 where the
+  case has an operating band;
 * the critical pressure p_c at the peak voltage Φdc + Φac (Pa) and the critical voltage
   Φ_c at the design's pressure (V) (`critical_pressure`, `critical_voltage`, Fig. 4);
 * at the quasi-static peak state (P, Φdc + Φac): the largest true field E = λ1λ2Φ/H
@@ -84,16 +85,25 @@ class DesignModel:
         """The frequencies (Hz) of `names` (default `self.freqs`) about the state `eq`."""
         names = self.freqs if names is None else names
         out = {}
-        rz = [f.k for f in names if f.n == 0]
+        rz = [f.k for f in names if not f.pair]
         if rz:
             w = natural_modes(eq, count=max(rz)).omega
-            out |= {f.name: float(scales.to_hz(w[f.k - 1])) for f in names if f.n == 0}
-        for n in sorted({f.n for f in names if f.n > 0}):
-            ks = [f.k for f in names if f.n == n]
-            sp = mode_spectrum(eq, harmonics=(n,), count=max(ks))
-            w = np.sort(sp.omega[sp.harmonic == n])
+            out |= {f.name: float(scales.to_hz(w[f.k - 1])) for f in names if not f.pair}
+        for n in sorted({f.n for f in names if f.pair}):
+            ks = [f.k for f in names if f.pair and f.n == n]
+            # as `sensitivities` looks for them: out-of-plane mode k among the 3k + 6 lowest
+            count = min(eq.membrane.mesh.n_nodes - 2, 3 * max(ks) + 6)
+            sp = mode_spectrum(eq, harmonics=[n], count=count)
             for k in ks:
-                out[f"f({n},{k})"] = float(scales.to_hz(w[k - 1]))
+                try:
+                    i = sp.select(n, k)
+                except InputError:
+                    raise InputError(
+                        f"target 'f({n},{k})': harmonic n = {n} has no out-of-plane mode "
+                        f"k = {k} among its lowest {count} modes",
+                        parameter="target",
+                    ) from None
+                out[f"f({n},{k})"] = float(scales.to_hz(sp.omega[i]))
         return out
 
     # -- values ---------------------------------------------------------------
@@ -170,11 +180,8 @@ class DesignModel:
 
     def _exact(self, x, raw: Raw) -> dict:
         """The frequencies' and critical loads' gradients from `sensitivities`."""
-        try:
-            from .sensitivity import sensitivities
-        except ImportError:  # TEMPORARY: until item 1's exact sensitivities land
-            names = [k for k in raw.values if k[0] == "f" or k in ("p_c", "phi_c")]
-            return self._differences(x, names, lambda y: self._exact_values(y, raw))
+        from .sensitivity import sensitivities
+
         params = tuple(f.variable.parameter for f in self.free)
         if "prestretch" in params:
             params += ("radius",)
@@ -224,11 +231,6 @@ class DesignModel:
                 if k in a and k in b:
                     out[k][i] = (b[k] - a[k]) / (hi[i] - lo[i])
         return out
-
-    def _exact_values(self, x, raw: Raw) -> dict:
-        """The frequencies and critical loads at `x` (for the temporary fallback)."""
-        full = self.raw(x, full="p_c" in raw.values or "phi_c" in raw.values)
-        return {k: v for k, v in full.values.items() if k[0] == "f" or k in ("p_c", "phi_c")}
 
     def _secondary_at(self, x) -> dict:
         case = self.case_at(x)

@@ -52,13 +52,10 @@ class DesignResult(SummaryHTML):
         """The result of the problem `pb` (`design._Problem`) at its design `u`."""
         raw, _ = pb.evaluate(u)
         at = pb.at(u)
-        try:
-            from .sensitivity import sensitivities  # noqa: F401
-
-            how = "exact sensitivities (frequencies, critical loads)"
-        except ImportError:
-            how = "central differences (the exact sensitivities are not available)"
-        how += "; central differences for the peak field, tension and tongue edges"
+        how = (
+            "exact sensitivities for the frequencies and critical loads; central "
+            "differences for the peak field, the tension and the tongue edges"
+        )
         return cls(
             case=at.case,
             variables=tuple(f.name for f in pb.free),

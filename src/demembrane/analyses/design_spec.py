@@ -5,8 +5,8 @@ Everything here is in SI numbers; the CLI reads the texts with units ("120 Hz",
 expressions and never evaluated:
 
 * a frequency: ``f<k>`` — the k-th axisymmetric (r–z) natural frequency, k ≥ 1 (eq 23) —
-  or ``f(<n>,<k>)`` — mode k ≥ 1 of harmonic n ≥ 0 (n nodal diameters, sorted by
-  frequency; ``f(0,k)`` is ``f<k>``);
+  or ``f(<n>,<k>)`` — out-of-plane mode k ≥ 1 of harmonic n ≥ 0 (n nodal diameters;
+  `mode_spectrum`), as `sensitivities` names them;
 * a target: a frequency (Hz) or a ratio of two frequencies ``f2/f1`` (dimensionless).
 
 The free design variables are fields of the case (`VARIABLES`): the prestretch λ0, the
@@ -159,22 +159,24 @@ _PAIR = re.compile(r"f\s*\(\s*(\d+)\s*,\s*(\d+)\s*\)")
 
 @dataclass(frozen=True)
 class Frequency:
-    """A natural frequency: mode `k` (≥ 1) of harmonic `n` (n = 0: the r–z modes)."""
+    """A natural frequency: the k-th r–z mode (`pair` false: "fk"), or out-of-plane mode
+    k of harmonic n (`pair` true: "f(n,k)"), k ≥ 1 — the quantities of `sensitivities`."""
 
     n: int
     k: int
+    pair: bool = False
 
     @property
     def name(self) -> str:
-        """The sensitivities' quantity name: "f3" for n = 0, "f(2,1)" otherwise."""
-        return f"f{self.k}" if self.n == 0 else f"f({self.n},{self.k})"
+        """The sensitivities' quantity name: "f3" or "f(2,1)"."""
+        return f"f({self.n},{self.k})" if self.pair else f"f{self.k}"
 
 
 def frequency(text: str) -> Frequency:
     """The `Frequency` named by `text` ("f1", "f(2,1)"); an `InputError` naming it."""
     s = str(text).strip()
     m = _SINGLE.fullmatch(s)
-    n, k = (0, int(m[1])) if m else (None, None)
+    n, k, pair = (0, int(m[1]), False) if m else (None, None, True)
     if m is None:
         m = _PAIR.fullmatch(s)
         if m is None:
@@ -190,7 +192,7 @@ def frequency(text: str) -> Frequency:
             f"harmonics n from 0 up to {MAX_HARMONIC}",
             parameter="target",
         )
-    return Frequency(n, k)
+    return Frequency(n, k, pair)
 
 
 @dataclass(frozen=True)
