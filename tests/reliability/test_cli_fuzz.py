@@ -31,7 +31,17 @@ from demembrane.cli import main
 # inputs are tests/reliability/test_uncertainty_inputs.py
 # acoustic: a CASE argument too, and a pool of workers per run; its bad inputs are
 # tests/reliability/test_acoustic_inputs.py
-SKIP_COMMANDS = {"reproduce", "analyze", "demo", "stability-chart", "uncertainty", "acoustic"}
+# design: a CASE argument, --out a report folder, and an optimisation of seconds per run;
+# its bad inputs are tests/reliability/test_design_inputs.py
+SKIP_COMMANDS = {
+    "reproduce",
+    "analyze",
+    "demo",
+    "stability-chart",
+    "uncertainty",
+    "acoustic",
+    "design",
+}
 SKIP_OPTIONS = {"--workers", "--scheduler", "--resume", "--quiet", "--help", "-h"}
 TIME_LIMIT_S = 60  # per command line: far above any bounded run here (≤ a few s), so a hang
 
