@@ -12,8 +12,7 @@ from demembrane.analyses.acoustic_response import acoustic_response
 from demembrane.analyses.period_map import PeriodMap
 from demembrane.analyses.solve import solve_equilibrium
 from demembrane.membrane import MembraneSpec
-from demembrane.membrane.dissipation import Damping
-from demembrane.solvers import banded
+from demembrane.membrane.dissipation import Damping, Viscoelastic
 from demembrane.solvers.quadrature import gauss_legendre
 
 P, DC = 0.1, 0.1  # the paper's §6 case (normalised)
@@ -118,10 +117,10 @@ def test_small_amplitude_volume_velocity_is_the_linear_modal_solution(spec, mem,
     phi_ac = 1e-5
     pt = run_point(settings(spec, phi_ac), omega)
     U_lin = linear_volume_velocity(mem, omega, phi_ac, DAMP)
-    # Verlet's phase error at 384 steps per period, (2π/384)²/24 ≈ 1e-5, and the
-    # nonlinearity, O(φac/φdc) = 1e-4 relative: within 1e-3 (the issue's tolerance)
+    # Verlet's phase error at 192 steps per period, (2π/192)²/24 ≈ 4.5e-5, raised near the
+    # modes (measured 1e-6 at Ω = 0.7, 2e-4 at 3.1), and the nonlinearity, O(φac/φdc) =
+    # 1e-4 relative: within 1e-3 (the issue's tolerance)
     assert abs(pt.volume_velocity[0] - U_lin) < 1e-3 * abs(U_lin)
-    assert banded is not None
 
 
 def fitted_slope(x, y):
@@ -183,3 +182,21 @@ def test_a_point_inside_the_principal_tongue_is_marked_with_its_subharmonic(spec
     assert pt.method == "shooting (period 2)"
     # a grown subharmonic: far above the −60 dB of "present"
     assert abs(pt.subharmonic_pressure) > 1e-2 * abs(pt.pressure[0])
+
+
+def test_settled_integration_agrees_with_shooting(spec):
+    # a Maxwell branch too weak to matter (modulus 1e-9 μ) sends the point to the settled
+    # time integration; with the same viscous damping it must find the shooting's orbit
+    acs = 0.01
+    shot = run_point(settings(spec, acs), 1.7)
+    weak = Viscoelastic(1.0, (1e-9,), (1.0,))
+    s = AcousticSettings(spec, P, DC, acs, 60.0, *AIR, "infinite_baffle", 10, DAMP, weak)
+    settled = run_point(s, 1.7)
+    assert settled.method == "time integration" and shot.method == "shooting"
+    # after 10 decay times of mode 1 the transient is e⁻¹⁰ ≈ 5e-5 of its start; the two
+    # runs' steps differ (Verlet's O(Δt²) ≈ 1e-4): 1e-3
+    for k in range(2):
+        a, b = settled.pressure[k], shot.pressure[k]
+        assert abs(a - b) < 1e-3 * abs(b)
+    assert abs(settled.thd - shot.thd) < 1e-3 * shot.thd
+    assert not settled.in_tongue  # no subharmonic above −60 dB

@@ -9,7 +9,7 @@ At each AC frequency Ω the steady state under P and Φdc + Φac sin Ωt (eq 24)
   subharmonic at Ω_e/2 is then reported);
 * by settled time integration (`integrate`) where shooting cannot carry the state — the
   Maxwell branches' internal variables (viscoelasticity): five times the shortest
-  relaxation time (and five decay times of mode 1 under damping) are discarded, and the
+  relaxation time (and ten decay times of mode 1 under damping) are discarded, and the
   window of the next 2T_e is analysed.
 
 From the states over the window: the volume velocity U(t) and the normal flux
@@ -27,11 +27,19 @@ from ..errors import DemembraneError
 from ..membrane import Damping, MembraneSpec, Viscoelastic
 from ..solvers.quadrature import fourier_coefficients, spectral_derivative
 from .acoustic import normal_flux, on_axis_pressure, surface_points, volume_velocity
-from .time_steps import STEPS_PER_PERIOD
 
 #: A subharmonic below this fraction of the fundamental's pressure is "not present": a
 #: settled run's window holds the decaying transient at about this level (−60 dB).
 SUBHARMONIC_PRESENT = 1e-3
+#: Time steps per period 2π/Ω of the drive, at least (`time_steps.STEPS_PER_PERIOD` is
+#: 384): velocity Verlet's phase error (ωΔt)²/24 is then 4.5e-5 at the fundamental and
+#: 4.5e-3 at the 10th harmonic (19 steps per its period), a level error ≤ 0.04 dB off
+#: resonance, at half the cost.
+ACOUSTIC_STEPS_PER_PERIOD = 192
+#: Decay times 1/(ζ1ω1) of mode 1 a settled run discards under viscous damping: the
+#: transient from rest is then e⁻¹⁰ ≈ 5e-5 of its start (five, `response.auto_settle`'s
+#: rule, left 3% in the harmonics, tests/verification/test_acoustic.py).
+SETTLE_DECAYS = 10.0
 #: Samples per excitation period kept by a settled run (harmonics up to 31 of Ω_e).
 SAMPLES_PER_PERIOD = 64
 
@@ -53,7 +61,7 @@ class AcousticSettings:
     harmonics: int = 10
     damping: Damping | None = None
     viscoelastic: Viscoelastic | None = None
-    steps_per_period: int = STEPS_PER_PERIOD
+    steps_per_period: int = ACOUSTIC_STEPS_PER_PERIOD
 
     @property
     def method(self) -> str:
@@ -149,7 +157,7 @@ def _shot(s: AcousticSettings, omega: float) -> AcousticPoint:
         m, s.pressure, s.voltage, damping=s.damping, omega_min=omega,
         steps_per_period=s.steps_per_period,
     )  # fmt: skip
-    y, mon, _, _ = shoot_or_ramp(pm, omega, s.ac)
+    y, mon, _, _ = shoot_or_ramp(pm, omega, s.ac, guess=linear_guess(pm, s, omega))
     mu = np.linalg.eigvals(np.asarray(mon))
     stable, loss = classify_multipliers(mu)
     tongue = loss == "period doubling"
@@ -169,6 +177,32 @@ def _shot(s: AcousticSettings, omega: float) -> AcousticPoint:
 #: The most maps of 2T_e of the run that lets the subharmonic grow inside a tongue: near
 #: the tongue's edge |μ| − 1 is small and growth from 1e-3 takes ~ln(1e3)/(|μ| − 1) periods.
 SUBHARMONIC_MAPS = 4000
+
+
+def linear_guess(pm, s: AcousticSettings, omega: float) -> np.ndarray:
+    """The state (x, v) at t = 0 of the linear response about the static state: Newton's
+    start.  The force is taken linear in Φ² (exact for the ideal dielectric), G = ∂F/∂Φ²,
+    so Φ² − Φdc² = 2ΦdcΦac sin Ωt + ½Φac²(1 − cos 2Ωt) (eq 25) drives a static shift and
+    the responses (K − ω²M + iωC)X = f at Ω and 2Ω."""
+    m, x0 = pm.membrane, pm.static.x
+    h = 1e-4
+    G = (
+        m.residual(x0, s.pressure, np.sqrt(s.voltage**2 + h))
+        - m.residual(x0, s.pressure, s.voltage)
+    ) / h
+    M, K = pm.mass, pm.stiffness
+    C = np.zeros_like(M)
+    if pm.damping is not None:
+        alpha, beta = pm.damping.coefficients(pm.natural)
+        C = alpha * M + beta * K
+    half = 0.5 * s.ac**2
+    x = x0 + np.linalg.solve(K, -G * half)
+    v = np.zeros_like(x)
+    # sin Ωt = Re(−i e^{iΩt}); −cos 2Ωt = Re(−e^{2iΩt})
+    for w, amp in ((omega, -2j * s.voltage * s.ac), (2 * omega, -half)):
+        X = np.linalg.solve(K - w * w * M + 1j * w * C, -G * amp)
+        x, v = x + X.real, v + (1j * w * X).real
+    return np.concatenate([x, v])
 
 
 def _subharmonic_orbit(s, m, pm, omega, y, mon):
@@ -224,7 +258,7 @@ def _settled(s: AcousticSettings, omega: float) -> AcousticPoint:
         from .modes import natural_modes
 
         w1 = float(natural_modes(eq, count=1).omega[0])
-        settle = max(settle, 5.0 / (s.damping.ratio * w1))
+        settle = max(settle, SETTLE_DECAYS / (s.damping.ratio * w1))
     periods = int(np.ceil(settle / Te)) + 2
     tr = integrate(
         m, LoadHistory.sinusoidal(s.pressure, s.voltage, s.ac, omega), periods * Te,

@@ -17,9 +17,8 @@ import numpy as np
 from ..errors import InputError, check_finite
 from ..parallel import map_points
 from .acoustic import check_distance, check_model
-from .acoustic_orbit import AcousticSettings, run_point
+from .acoustic_orbit import ACOUSTIC_STEPS_PER_PERIOD, AcousticSettings, run_point
 from .acoustic_result import AcousticResponse, excitation_note
-from .time_steps import STEPS_PER_PERIOD
 
 #: The most drive frequencies of one call.
 MAX_FREQUENCIES = 20000
@@ -39,7 +38,7 @@ def acoustic_response(
     scales=None,
     workers: int | None = None,
     progress: bool = False,
-    steps_per_period: int = STEPS_PER_PERIOD,
+    steps_per_period: int = ACOUSTIC_STEPS_PER_PERIOD,
 ) -> AcousticResponse:
     """Volume velocity, on-axis pressure, harmonics and THD at each drive frequency.
 
@@ -51,7 +50,8 @@ def acoustic_response(
     optional, for SPL).  The drive is Φdc + Φac sin Ωt from the set-up's loads (eq 24);
     `model` is "infinite_baffle" (Rayleigh integral, default) or "monopole" (`acoustic`);
     harmonics k = 1…`harmonics` of Ω_e (Ω, or 2Ω when Φdc = 0, eq 25).  `workers`: local
-    processes (default all cores; 1: in this process).
+    processes (default all cores; 1: in this process).  `steps_per_period`: time steps per
+    period 2π/Ω of the drive, at least (`acoustic_orbit.ACOUSTIC_STEPS_PER_PERIOD`).
     """
     t0 = time.perf_counter()
     setup, omegas, d, air, scales, band = _inputs(
