@@ -323,7 +323,7 @@ def _best_margin(pb: _Problem, points):
             method="SLSQP",
             bounds=[(0.0, 1.0)] * d + [(-2.0, 2.0)],
             constraints=cons,
-            options={"ftol": 1e-10, "maxiter": 60},
+            options={"ftol": 1e-9, "maxiter": 60},
         )
     except DemembraneError:  # a step left the solvable region: keep the best start
         return u0, t0, 0

@@ -24,12 +24,11 @@ relative: the solves converge to ~1e-12, truncation ≈ FD_STEP²).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import DemembraneError, InputError
-from .critical import critical_pressure, critical_voltage
 from .fold_search import NoLimitPointError
 from .mathieu import single_mode_reduction
 from .mode_spectrum import mode_spectrum
@@ -51,10 +50,12 @@ class Raw:
     """One design's raw quantities (SI), by name: "f1", "f(2,1)" (Hz), "p_c" (Pa),
     "phi_c" (V), "field" (V/m), "tension" (σ_min/σ0), "tongue<j>_low"/"_high" (Hz);
     `absent` lists those given a fixed stand-in (no critical state, an unreachable peak
-    state, a tongue below its threshold), whose gradient is zero."""
+    state, a tongue below its threshold), whose gradient is zero; `grads` holds the
+    gradients (in x) that came with the values (the critical loads')."""
 
     values: dict
     absent: set
+    grads: dict = field(default_factory=dict)
 
 
 class DesignModel:
@@ -117,19 +118,43 @@ class DesignModel:
         loads = setup.loads
         eq = solve_equilibrium(m, loads.pressure, loads.voltage)
         values, absent = self.frequencies(eq, case.scales), set()
-        pk = loads.voltage + loads.ac
         if not full:
             return Raw(values, absent)
-        if "pressure" in self.needs:
-            values["p_c"] = _critical(lambda: critical_pressure(m, pk).pressure, absent, "p_c")
-            values["p_c"] *= case.scales.pressure
-        if "voltage" in self.needs:
-            values["phi_c"] = _critical(
-                lambda: critical_voltage(m, loads.pressure).voltage, absent, "phi_c"
-            )
-            values["phi_c"] *= case.scales.voltage
+        grads = self._criticals(case, values, absent)
         values |= self._secondary(case, setup, m, eq, absent)
-        return Raw(values, absent)
+        return Raw(values, absent, grads)
+
+    def _criticals(self, case, values, absent) -> dict:
+        """The critical pressure at the peak voltage and the critical voltage (SI) into
+        `values`, from `sensitivities` (its critical searches, Fig. 4), which gives their
+        exact gradients at once (returned; SLSQP asks for them at nearly every point)."""
+        from .sensitivity import sensitivities
+
+        params = self._parameters()
+        out = {}
+        jobs = []
+        if "pressure" in self.needs:
+            peak = case.with_values(voltage=case.voltage + case.ac_voltage)
+            jobs.append(("p_c", "critical_pressure", peak))
+        if "voltage" in self.needs:
+            jobs.append(("phi_c", "critical_voltage", case))
+        for key, q, at in jobs:
+            res = _critical(
+                lambda at=at, q=q: sensitivities(at, quantities=(q,), parameters=params),
+                absent,
+                key,
+            )
+            if isinstance(res, float):
+                values[key] = res
+            else:
+                values[key] = float(res.values[q])
+                out[key] = self._chain(res, q, params, case)
+        return out
+
+    def _parameters(self) -> tuple:
+        """The sensitivities' parameters of the free variables (and A for λ0 on the ring)."""
+        params = tuple(f.variable.parameter for f in self.free)
+        return params + (("radius",) if "prestretch" in params else ())
 
     def _secondary(self, case, setup, m, eq, absent) -> dict:
         """The peak state's field and tension and the tongue edges (see `Raw`)."""
@@ -179,29 +204,20 @@ class DesignModel:
         return {k: np.zeros(len(self.free)) if k in raw.absent else g for k, g in grads.items()}
 
     def _exact(self, x, raw: Raw) -> dict:
-        """The frequencies' and critical loads' gradients from `sensitivities`."""
+        """The frequencies' gradients from `sensitivities`, and the critical loads' that
+        came with their values (zero for a stand-in)."""
         from .sensitivity import sensitivities
 
-        params = tuple(f.variable.parameter for f in self.free)
-        if "prestretch" in params:
-            params += ("radius",)
+        params = self._parameters()
         case = self.case_at(x)
         out = {}
         names = tuple(f.name for f in self.freqs)
-        if "phi_c" in raw.values and "phi_c" not in raw.absent:
-            names += ("critical_voltage",)
         if names:
             res = sensitivities(case, quantities=names, parameters=params)
-            for q in names:
-                key = "phi_c" if q == "critical_voltage" else q
-                out[key] = self._chain(res, q, params, case)
-        if "p_c" in raw.values and "p_c" not in raw.absent:
-            peak = case.with_values(voltage=case.voltage + case.ac_voltage)
-            res = sensitivities(peak, quantities=("critical_pressure",), parameters=params)
-            out["p_c"] = self._chain(res, "critical_pressure", params, case)
+            out |= {q: self._chain(res, q, params, case) for q in names}
         for key in ("p_c", "phi_c"):
-            if key in raw.values and key not in out:
-                out[key] = np.zeros(len(self.free))
+            if key in raw.values:
+                out[key] = raw.grads.get(key, np.zeros(len(self.free)))
         return out
 
     def _chain(self, res, q: str, params, case) -> np.ndarray:
@@ -246,15 +262,15 @@ def _si(res, q: str, p: str) -> float:
     return float(row.get(p, 0.0)) if hasattr(row, "get") else float(row[p])
 
 
-def _critical(compute, absent: set, key: str) -> float:
-    """The critical load (normalised) from `compute`, or a stand-in recorded in `absent`:
-    +inf where no critical state exists up to the material's limit (margin `NO_CRITICAL`),
-    0 where no load at all can be held (margin `UNREACHABLE`)."""
+def _critical(compute, absent: set, key: str):
+    """The result of `compute` (a critical load's sensitivities), or a stand-in (SI)
+    recorded in `absent`: +inf where no critical state exists up to the material's limit
+    (margin `NO_CRITICAL`), 0 where no load at all can be held (margin `UNREACHABLE`)."""
     try:
-        return float(compute())
+        return compute()
     except NoLimitPointError:
         absent.add(key)
-        return np.inf
+        return float("inf")
     except InputError:
         absent.add(key)
         return 0.0
