@@ -12,6 +12,7 @@ import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI does, before numpy loads
 
+import resource  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
@@ -87,15 +88,19 @@ def main():
     parts()
     exe = os.path.join(os.path.dirname(sys.executable), "demembrane")
     cmd = [exe, "-q", "uncertainty", "vhb4905", "--samples", str(args.samples), "--json"]
-    times = []
+    times, cpus = [], []
     for _ in range(args.repeat):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         times.append(time.perf_counter() - t)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
     print(
         f"demembrane uncertainty vhb4905 --samples {args.samples} on {cores} cores: best "
         f"{min(times):.1f} s of {args.repeat} ({', '.join(f'{t:.1f}' for t in times)}); "
-        "goal ≤ 30 s on 2 cores"
+        f"CPU (all processes) {min(cpus):.1f} s; goal ≤ 30 s on 2 cores; load average "
+        f"{os.getloadavg()[0]:.1f} (other work on the machine slows the wall time)"
     )
 
 

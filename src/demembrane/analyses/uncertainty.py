@@ -96,11 +96,13 @@ def uncertainty(
     count = _mode_count(case, modes, frequency_limit)
     names = quantity_names(count)
     ref = reference(case, count)
+    t_ref = time.perf_counter()
     chosen = _chosen(quantities, names, ref)
     u = saltelli_design(n_rows, d, seed)
     x = np.stack([s.ppf(u[..., i]) for i, s in enumerate(spreads)], axis=-1)  # (d+2, N, d)
     points = [dict(zip((s.key for s in spreads), map(float, row))) for row in x.reshape(-1, d)]
     out = _solve_all(case, points, ref, workers, scheduler, progress)
+    t_solve = time.perf_counter()
     values, status = _collect(out, names, chosen, d + 2, n_rows)
     sobol = {q: sobol_indices(values[..., j], level=level, seed=seed) for j, q in enumerate(chosen)}
     nominal = dict(zip(names, solve_sample((case, {}, ref))["values"]))
@@ -120,14 +122,7 @@ def uncertainty(
         failures=dict(Counter(s.split(":")[0] for s in status.ravel() if s != "ok")),
         failure_examples=tuple(dict.fromkeys(s for s in status.ravel() if s != "ok"))[:5],
         notes=tuple(notes),
-        stats={
-            "elapsed_s": time.perf_counter() - t0,
-            "rows": n_rows,
-            "solves": len(points),
-            "workers": workers or os.cpu_count() or 1,
-            "seed": int(seed),
-            "level": level,
-        },
+        stats=_stats(t0, t_ref, t_solve, n_rows, len(points), workers, seed, level),
     )
 
 
@@ -142,6 +137,20 @@ def _collect(out, names, chosen, blocks: int, n_rows: int):
     cols = [names.index(q) for q in chosen]
     values = values[:, cols].reshape(blocks, n_rows, len(chosen))
     return values, np.array(status, dtype=object).reshape(blocks, n_rows)
+
+
+def _stats(t0, t_ref, t_solve, rows, solves, workers, seed, level) -> dict:
+    """The run's figures: seconds in all, in the nominal's full searches and the samples."""
+    return {
+        "elapsed_s": time.perf_counter() - t0,
+        "nominal_s": t_ref - t0,
+        "samples_s": t_solve - t_ref,
+        "rows": rows,
+        "solves": solves,
+        "workers": workers or os.cpu_count() or 1,
+        "seed": int(seed),
+        "level": level,
+    }
 
 
 def _check_options(seed, level) -> None:

@@ -12,7 +12,8 @@ state with every harmonic watched):
   (K + 10⁻⁸·M positive definite: no direction already unstable, so the branch up to it
   is the stable one), the fold is a maximum of the load along the path
   (μ'' = −vᵀD²F[v,v] / vᵀF_μ < 0), its apex lies within 25% of the nominal fold's, and
-  every harmonic family watched by the full search is still stable at it (lowest ω² > 0).
+  every harmonic family watched by the full search is still stable at it (lowest ω² > 0,
+  i.e. its stiffness K_n positive definite: one banded Cholesky factorisation each).
   Where a check fails, or the nominal's first instability is no fold, the sample runs the
   full search (`critical_pressure` / `critical_voltage`);
 * the equilibrium at the operating load starts from the nominal's state
@@ -32,10 +33,10 @@ from ..errors import DemembraneError, InputError, NoEquilibriumError
 from ..membrane import as_membrane
 from ..solvers.banded import is_positive_definite
 from ..solvers.fold import refine_fold
-from .bifurcation import lowest_omega_squared, watched_families
+from .bifurcation import watched_families
 from .critical import critical_pressure, critical_voltage
 from .fold_search import NoLimitPointError
-from .harmonic_stability import DEFAULT_HARMONICS, harmonic_numbers
+from .harmonic_stability import DEFAULT_HARMONICS, harmonic_numbers, stiffness_positive
 from .modes import natural_modes
 from .problem import load_problem
 from .solve import solve_equilibrium
@@ -55,6 +56,16 @@ class Fold:
     mu: float
     null: np.ndarray
     apex: float
+    fixed: float = 0.0  # the other load, at which the fold was found
+    dx: np.ndarray | None = None  # d x / d fixed and d μ / d fixed (a secant): the predictor
+    dmu: float = 0.0
+
+    def start(self, fixed: float) -> tuple[np.ndarray, float]:
+        """(x, μ) predicted at the other load `fixed`, to the first order in its change."""
+        if self.dx is None:
+            return self.x, self.mu
+        d = fixed - self.fixed
+        return self.x + d * self.dx, self.mu + d * self.dmu
 
 
 @dataclass(frozen=True)
@@ -118,7 +129,14 @@ def _nominal_fold(m, control, fixed, crit) -> Fold | None:
     res = refine_fold(*problem, m.bandwidth, crit.x, mu, b)
     if not res.converged:
         return None
-    return Fold(np.array(res.x), float(res.mu), np.array(res.null_vector), float(res.x[0]))
+    h = 1e-4 * max(abs(fixed), 1e-2)  # a secant in the other load, for the predictor
+    nxt = refine_fold(*load_problem(m, control, fixed + h), m.bandwidth, res.x, res.mu, b)
+    dx, dmu = (None, 0.0)
+    if nxt.converged:
+        dx, dmu = (nxt.x - res.x) / h, float(nxt.mu - res.mu) / h
+    return Fold(
+        np.array(res.x), float(res.mu), np.array(res.null_vector), float(res.x[0]), fixed, dx, dmu
+    )
 
 
 def _dense(band, u):
@@ -228,7 +246,7 @@ def _search_critical(m, control, fixed, fold: Fold | None, harmonics) -> float:
 def _warm_fold(m, control, fixed, fold: Fold, harmonics) -> float | None:
     """The fold refined from the nominal's, or None where it fails a check (module doc)."""
     problem = load_problem(m, control, fixed)
-    r = refine_fold(*problem, m.bandwidth, fold.x, fold.mu, fold.null)
+    r = refine_fold(*problem, m.bandwidth, *fold.start(fixed), fold.null)
     if not (r.converged and r.mu > 0):
         return None
     if abs(r.x[0] - fold.apex) > APEX_WINDOW * abs(fold.apex):
@@ -244,7 +262,8 @@ def _warm_fold(m, control, fixed, fold: Fold, harmonics) -> float | None:
     if not (fmu != 0 and -float(v @ d2) / fmu < 0):
         return None
     P, phi = (r.mu, fixed) if control == "pressure" else (fixed, r.mu)
-    for n, family in watched_families(harmonics):
-        if not lowest_omega_squared(m, r.x, P, phi, n, family) > 0:
+    g = m.gauss_state(np.asarray(r.x, float), phi)
+    for n, family in watched_families(harmonics):  # lowest ω² > 0 ⇔ K_n ≻ 0 (Cholesky)
+        if not stiffness_positive(m, g, P, n, family):
             return None
     return float(r.mu)

@@ -146,6 +146,7 @@ class Uncertainty:
                 "sobol": self.sobol_rows(),
                 "sobol_level": self.stats.get("level"),
                 "notes": list(self.notes),
+                "stats": dict(self.stats),
             }
         )
 
