@@ -186,7 +186,7 @@ def test_failed_samples_are_counted_not_dropped():
     ok = res.status == "ok"
     assert res.failed == (~ok).sum() > 0 and ok.sum() > 0
     assert res.failed + ok.sum() == res.stats["solves"] == 60  # 12 rows × (d + 2), d = 3
-    assert set(res.failures) == {"no equilibrium"}
+    assert set(res.failures) == {"beyond a critical load"}
     assert all("critical" in e for e in res.failure_examples)
     assert np.isnan(res.values[~ok]).all() and np.isfinite(res.values[ok]).all()
     # each failed point's pressure lies at or beyond its own critical pressure p_c ∝ μH/A

@@ -145,12 +145,18 @@ def _dense(band, u):
     return to_dense(band, u)
 
 
+class _Beyond(NoEquilibriumError):
+    """A load at or beyond the sample's critical load (no equilibrium there)."""
+
+
 def solve_sample(item) -> dict:
     """{"status": "ok" | reason, "values": [...] (SI, `quantity_names` order) or None}
     of one sample; `item` is (case, {"section.key": value} of the sample, `Reference`)."""
     case, values, ref = item
     try:
         return {"status": "ok", "values": _solve(case.with_spread_values(values), ref)}
+    except _Beyond as exc:
+        return {"status": f"beyond a critical load: {_line(exc)}", "values": None}
     except NoEquilibriumError as exc:
         return {"status": f"no equilibrium: {_line(exc)}", "values": None}
     except NoLimitPointError as exc:  # the nominal has the load, this sample has none
@@ -163,10 +169,6 @@ def solve_sample(item) -> dict:
 
 def _line(exc) -> str:
     return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-
-
-class _Beyond(NoEquilibriumError):
-    pass
 
 
 def _solve(case, ref: Reference) -> list[float]:
