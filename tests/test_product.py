@@ -14,6 +14,7 @@ FIGS = [f"fig{n:02d}" for n in range(2, 15)] + [
     "chart_paper",
     "chart_vhb4905",
     "spectrum",
+    "acoustic_vhb4905",
 ]
 
 

@@ -24,24 +24,28 @@ def _levels(res):
         return "level (dB re 1 μ)", 20 * np.log10(np.abs(res.pressure) / np.sqrt(2))
 
 
-def _marks(ax, res, f, to_f, marks):
+def _marks(ax, res, f, to_f, marks, legend=False):
     """The operating band (shaded), the resonances Ω_e = ω_n (dotted), the principal tongues
-    Ω_e ≈ 2ω_n (dash-dot), the points inside a tongue (red spans) and the unconverged ones."""
+    Ω_e ≈ 2ω_n (dash-dot), the points inside a tongue (red) and `marks` (dashed); with
+    `legend`, each kind labelled once."""
     if res.band is not None:
-        ax.axvspan(*res.band, color="0.9", zorder=0, label="operating band")
-    per = 2.0 if res.settings.voltage == 0.0 else 1.0  # Ω = ω_e / per
+        ax.axvspan(*res.band, color="0.92", zorder=0, label="operating band" if legend else None)
+    per = 2.0 if res.settings.voltage == 0.0 else 1.0  # Ω = Ω_e / per
     lo, hi = np.nanmin(f), np.nanmax(f)
+    labels = {":": "resonance Ω_e = ω_n", "-.": "tongue Ω_e = 2ω_n"}
     for w in res.natural[:4]:
         for mult, style in ((1.0, ":"), (2.0, "-.")):
             x = float(to_f(mult * w / per))
             if lo <= x <= hi:
-                ax.axvline(x, color="C7", ls=style, lw=0.8)
+                ax.axvline(x, color="C7", ls=style, lw=0.8,
+                           label=labels.pop(style, None) if legend else None)  # fmt: skip
     tongue = res.in_tongue
-    for x in f[tongue]:
-        ax.axvline(x, color="tab:red", alpha=0.25, lw=2)
+    for i, x in enumerate(f[tongue]):
+        ax.axvline(x, color="tab:red", alpha=0.3, lw=2,
+                   label="inside a tongue" if legend and i == 0 else None)  # fmt: skip
     for x, label in marks:
         ax.axvline(x, color="k", ls="--", lw=0.7)
-        ax.annotate(label, (x, 1.0), xycoords=("data", "axes fraction"), fontsize=7,
+        ax.annotate(label, (x, 0.99), xycoords=("data", "axes fraction"), fontsize=7,
                     rotation=90, va="top", ha="right")  # fmt: skip
     ax.set_xscale("log")
     ax.grid(True, which="both", alpha=0.3)
@@ -77,13 +81,16 @@ def plot_acoustic(res, axes=None, marks=()):
     cmap = _cmap()
     for k in range(1, K):
         ax.plot(f[ok], L[ok, k], color=cmap(k / max(K - 1, 1)), lw=1, label=f"k={k + 1}")
+    if ok.any() and K > 1:
+        top = np.nanmax(L[ok, 1:])
+        ax.set_ylim(top - 120, top + 10)
     ax.set_ylabel(label)
     ax.set_title("harmonics k = 2…K")
     ax.legend(fontsize=6, ncol=3, loc="lower left")
-    for a in axes:
-        _marks(a, res, f, to_f, marks)
+    for i, a in enumerate(axes):
+        _marks(a, res, f, to_f, marks, legend=i == 0)
         a.set_xlabel(xlabel)
-    axes[0].legend(fontsize=7, loc="lower right")
+    axes[0].legend(fontsize=6, loc="lower right")
     return axes
 
 

@@ -5,8 +5,9 @@ figures.
 
 The builders live by figure group: `statics` (Figs 2–5), `frequencies` (Figs 6–9 and the
 §7 frequencies), `whole_spectrum` (every mode up to ω7 of the §4 case, beyond the paper),
-`dynamics` (Figs 10–11), `experiments` (Figs 12–14 and the viscoelastic Fig. 13) and
-`charts` (the maps of parametric resonance).
+`dynamics` (Figs 10–11), `experiments` (Figs 12–14 and the viscoelastic Fig. 13),
+`charts` (the maps of parametric resonance) and `acoustic` (the loudspeaker output of the
+§7 membrane, beyond the paper).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 import time
 
 from ..reports import save_figure
+from .acoustic import acoustic_vhb4905
 from .charts import chart_paper, chart_vhb4905
 from .dynamics import fig10, fig11
 from .experiments import fig12, fig13, fig13_damped, fig14
@@ -42,13 +44,14 @@ BUILDERS = {
         fig13_damped,
         chart_paper,
         chart_vhb4905,
+        acoustic_vhb4905,
     )
 }
 
 
 #: The builders that spread their own points over the local pool (the Fig. 10 sweep, the
 #: tongues of the charts): `reproduce` runs them one after another, each on every core.
-POOLED = ("fig10", "chart_paper", "chart_vhb4905")
+POOLED = ("fig10", "chart_paper", "chart_vhb4905", "acoustic_vhb4905")
 #: The other builders, longest first (their CPU times in a full run), so that the
 #: processes `reproduce` runs them in side by side finish together; a builder not listed
 #: goes last.
