@@ -13,6 +13,7 @@ from demembrane import DemembraneError
 from demembrane.analyses.critical import critical_pressure, critical_voltage
 from demembrane.analyses.design import InfeasibleDesign, _onto_targets, _Problem, _sobol, design
 from demembrane.analyses.design_spec import Margins, free_variable, target
+from demembrane.reports import new_figure
 from tests.reliability._cli import one_line_error, run
 
 
@@ -129,6 +130,13 @@ def test_optimum_is_the_best_of_a_grid():
     step = max(np.nanmax(np.abs(np.diff(np.where(ok, grid, np.nan), axis=k))) for k in (0, 1))
     assert res.worst - grid.max() <= step
     assert res.worst >= 0  # feasible
+    # the result's forms: a dataset, a figure on given axes, a Jupyter table
+    ds = res.to_xarray()
+    assert list(ds["constraint"].values) == list(res.constraints)
+    assert np.allclose(ds["margin"].values, res.margins)
+    _, axes = new_figure((8, 3), 1, 2)
+    assert res.plot(ax=axes) is axes
+    assert "binding" in res._repr_html_()
 
 
 def _worst(pb, a, b) -> float:

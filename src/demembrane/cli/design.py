@@ -77,7 +77,7 @@ _OPTIONS = compose(
         multiple=True,
         metavar="NAME = VALUE",
         help="A target (repeat for several): 'f1 = 120 Hz' (r–z mode k: fk), 'f(2,1) = 300 Hz' "
-        "(mode k of harmonic n: f(n,k)) or 'f2/f1 = 1.8'.",
+        "(out-of-plane mode k of harmonic n: f(n,k)) or 'f2/f1 = 1.8'.",
     ),
     click.option(
         "--free",
