@@ -108,6 +108,11 @@ def uncertainty(
     nominal = dict(zip(names, solve_sample((case, {}, ref))["values"]))
     linear, notes = _linearised(case, spreads, chosen) if linearised else ({}, [])
     notes = [f"no critical {c}: {why}" for c, why in ref.absent.items()] + list(notes)
+    if (status != "ok").any():
+        notes.append(
+            "failed points are left out: the statistics and the Sobol indices (over the rows "
+            "without a failure) describe the points that have an equilibrium"
+        )
     return Uncertainty(
         case=case.name,
         spreads=spreads,
