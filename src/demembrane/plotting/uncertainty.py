@@ -78,6 +78,6 @@ def _sobol_panel(ax, res):
             )
     ax.set_xticks(x, qs, rotation=30, ha="right")
     ax.set_ylabel("Sobol index")
-    ax.set_ylim(-0.1, 1.3)  # an estimate may pass 1 by its sampling error
+    ax.set_ylim(-0.1, 1.6)  # an estimate may pass 1 by its sampling error; room for the legend
     ax.set_title(f"Sobol indices ({100 * res.stats.get('level', 0.95):.0f} % intervals)")
     ax.legend(fontsize=7, ncol=2)
