@@ -184,3 +184,31 @@ def test_harmonic_and_ratio_targets_are_met(name, value):
         # the targets are met to TARGET_TOL = 1e-9 (relative); 1e-8 leaves room for the
         # independent forward solve here (the same model, converged to ~1e-12)
         assert got == pytest.approx(value, rel=1e-8)
+
+
+def test_gradients_in_thickness_electrode_mass_and_voltage():
+    """The chain rule from the sensitivities' SI derivatives (H, mₑ, Φdc) to the margins
+    and targets, against central differences of the forward model."""
+    case = dm.load_case("vhb4905").with_values(voltage=300.0)
+    free = [
+        free_variable("thickness", 3e-4, 1e-3),
+        free_variable("electrode_mass", 0.0, 8.0),
+        free_variable("voltage", 100.0, 1000.0),
+    ]
+    pb = _Problem(case, free, [target("f2/f1", 1.6)], Margins(), ())
+    u = np.array([0.4, 0.5, 0.3])
+    g, J = pb.margins(u, grad=True)
+    r, Jr = pb.residuals(u, grad=True)
+    h = 1e-5
+    for i in range(3):
+        e = np.zeros(3)
+        e[i] = h
+        fd = (pb.margins(u + e)[0] - pb.margins(u - e)[0]) / (2 * h)
+        fr = (pb.residuals(u + e)[0] - pb.residuals(u - e)[0]) / (2 * h)
+        # central differences: truncation ~h² ≈ 1e-10; the critical searches converge to
+        # ~1e-10 in P, so their difference quotients carry ~1e-10/h ≈ 1e-5 of noise
+        np.testing.assert_allclose(J[:, i], fd, rtol=1e-4, atol=1e-5)
+        # f2/f1 is independent of mₑ exactly (ω ∝ 1/√(1 + mₑ)): there the exact derivative
+        # is 0 and the difference quotient its noise, eigenvalue round-off ~1e-13/h ≈ 1e-8
+        np.testing.assert_allclose(Jr[:, i], fr, rtol=1e-6, atol=1e-7)
+    assert abs(Jr[0, 1]) < 1e-12  # the exact derivative in mₑ: 0 to round-off
