@@ -126,3 +126,19 @@ def test_case_air_values_are_checked():
         load_case(CASE, ["operation.listening_distance=-1 m"])
     c = load_case(CASE, ["operation.listening_distance=50 cm"])
     assert (c.air_density, c.sound_speed, c.listening_distance) == (1.2, 343.0, 0.5)
+
+
+def test_analyze_adds_the_acoustic_section_only_with_a_band_and_a_distance(tmp_path):
+    from demembrane.case_analysis.acoustic import acoustic_step
+
+    sets = ["damping.ratio=0.05", "loads.voltage=2kV", "loads.ac_voltage=0.5kV"]
+    band = ["operation.band_low=100 Hz", "operation.band_high=300 Hz"]
+    assert acoustic_step(load_case(CASE, sets + band), tmp_path) == ({}, [])
+    case = load_case(CASE, sets + band + ["operation.listening_distance=2 m"])
+    summary, blocks = acoustic_step(case, tmp_path)
+    sm = summary["acoustic"]
+    assert sm["converged"] == sm["points"] == 40 and sm["methods"] == ["shooting"]
+    assert 100 <= sm["peak_frequency"] <= 300 and 0 < sm["max_thd"] < 1
+    assert (tmp_path / "acoustic.png").stat().st_size > 10_000
+    assert (tmp_path / "acoustic.nc").exists()
+    assert any("Acoustic output" in getattr(b, "text", "") for b in blocks)

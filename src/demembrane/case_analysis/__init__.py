@@ -12,7 +12,9 @@ tongues of parametric (subharmonic) resonance of the lowest r–z modes in the
 warnings when ω1/2 or 2ω1 falls in the case's operating band, when the operating
 AC amplitude puts band frequencies inside a tongue, since superharmonic and
 subharmonic responses distort the output (paper §6), and when band signals reach
-modes that only imperfections or parametric excitation drive.
+modes that only imperfections or parametric excitation drive — and, when the case has an
+[operation] band and a listening distance, its loudspeaker output over the band
+(`case_analysis.acoustic`: SPL, THD, harmonics).
 Everything is written as figures, datasets and report.md / report.html.
 
 The steps are in `case_analysis.steps` (equilibrium, critical state, modes, response),
@@ -29,6 +31,7 @@ from pathlib import Path
 from ..io import write_result
 from ..present import si
 from ..reports import Progress, write_report
+from .acoustic import acoustic_step
 from .report import TITLE, report_blocks
 from .resonances import distortion_warnings, parametric_step
 from .spectrum import spectrum_step
@@ -95,6 +98,7 @@ def _analyze(case, out: Path, quick: bool, progress: bool, count: int) -> dict:
     bar.step("frequency response")
     tongues, tongue_warnings = parametric_step(case, setup, band.ac, band.signal_hz, out)
     bar.step("parametric resonance")
+    acoustic, acoustic_blocks = acoustic_step(case, out)  # with a band and a distance
     warnings = state_flags(eq, case) + distortion_warnings(float(f_hz[0]), case.band, case.voltage)
     warnings += spectrum_warnings
     summary = {
@@ -111,8 +115,9 @@ def _analyze(case, out: Path, quick: bool, progress: bool, count: int) -> dict:
         "response_ac_v": si(band.ac, "H*sqrt(mu/epsilon)", case.scales),
         "parametric_tongues": tongues,
         "elapsed_s": time.perf_counter() - t0,
+        **acoustic,
     }
-    write_report(out, report_blocks(summary, case.scales), TITLE)
+    write_report(out, report_blocks(summary, case.scales) + acoustic_blocks, TITLE)
     write_result(out / "summary.json", record=summary)
     bar.step("report")
     bar.close()
