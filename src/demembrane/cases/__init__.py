@@ -26,6 +26,11 @@ A case names its quantities as strings with units, e.g. ``thickness = "0.5 mm"``
     [operation]                    # optional: the band of the input signal, for `analyze`
     band_low = "20 Hz"
     band_high = "200 Hz"
+    listening_distance = "1 m"     # on the axis, for the acoustic output (`acoustic`)
+
+    [acoustic]                     # optional: the air of the acoustic output
+    air_density = "1.2 kg/m^3"     # the defaults
+    sound_speed = "343 m/s"
 
 `Case.scales` converts to and from the normalised groups (`scaling`) and `Case.to_setup`
 gives the normalised `Setup` every analysis takes.  Errors name the key.
