@@ -142,3 +142,18 @@ def test_analyze_adds_the_acoustic_section_only_with_a_band_and_a_distance(tmp_p
     assert (tmp_path / "acoustic.png").stat().st_size > 10_000
     assert (tmp_path / "acoustic.nc").exists()
     assert any("Acoustic output" in getattr(b, "text", "") for b in blocks)
+
+
+def test_the_result_has_its_summary_dataset_and_figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    res = acoustic_response(_setup(), [1.0, 1.5], 60.0, **AIR, workers=1)
+    html = res._repr_html_()
+    assert "AcousticResponse" in html and "converged" in html
+    axes = res.plot()
+    assert len(axes) == 3 and axes[0].get_xscale() == "log"
+    assert res.spl() is None  # no scales: levels without SPL
+    ds = res.to_xarray()
+    assert ds.sizes == {"point": 2, "harmonic": 10}
+    assert ds["volume_velocity_amplitude"].attrs["units"] == "A^2*sqrt(mu/rho)"

@@ -8,10 +8,13 @@ from .base import axes_or_new
 
 
 def _axis(res):
-    """(the AC frequencies to plot, the axis label, frequency of normalised Ω)."""
+    """(the AC frequencies to plot, the axis label, frequency of normalised Ω); with
+    Φdc = 0 the label says that the output is at twice the signal frequency (eq 25)."""
+    twice = "; output at 2×, eq 25" if res.settings.voltage == 0.0 else ""
     if res.scales is not None:
-        return res.frequency_hz, "signal frequency (Hz)", lambda w: res.scales.to_hz(w)
-    return res.omega, "signal frequency Ω (√(μ/ρ)/A)", lambda w: w
+        label = f"signal frequency (Hz){twice}"
+        return res.frequency_hz, label, lambda w: res.scales.to_hz(w)
+    return res.omega, f"signal frequency Ω (√(μ/ρ)/A){twice}", lambda w: w
 
 
 def _levels(res):
