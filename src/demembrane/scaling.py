@@ -286,7 +286,10 @@ def chain_rule(value: float, unit: str, dload: dict, loads: dict, scales: Scales
     for X in PHYSICAL_PARAMETERS:
         d = value * UNIT_EXPONENTS[unit].get(X, 0.0)
         for load, exps in LOAD_EXPONENTS.items():
-            d += dload[load] * loads[load] * exps.get(X, 0.0)
+            # L = 0 (no such load) stays 0 whatever X is: no term, even where ∂q̂/∂L is
+            # not defined (NaN, the one-sided critical voltage at P = 0)
+            if loads[load] != 0.0 and exps.get(X, 0.0) != 0.0:
+                d += dload[load] * loads[load] * exps[X]
         out[X] = S * d / physical_value(scales, X, loads)
     for load in LOAD_EXPONENTS:  # the loads themselves: ∂q̂/∂L over the SI per unit of L
         out[load] = S * dload[load] / getattr(scales, load)

@@ -150,6 +150,11 @@ def _paths(tmp):
             [str(data)],
             [str(utf16), str(binary), "/dev/zero", str(tmp / "missing.csv")],
         ),
+        # the CASE argument of sensitivity, uncertainty, design and acoustic
+        "case_spec": (
+            ["vhb4905", "vhb4910"],
+            ["nosuch", str(binary), "/dev/zero", f"{missing}/c.toml", str(tmp)],
+        ),
     }
 
 
@@ -299,7 +304,12 @@ def test_cli_fuzz_ends_in_a_result_or_one_line(tmp_path_factory, data):
     check(args)
 
 
-@pytest.mark.parametrize("name", COMMANDS)
+#: The commands given every numeric option NaN: those the random lines skip for their
+#: run time are refused before any work, so only the whole-report ones stay out.
+HOSTILE_COMMANDS = sorted(set(main.commands) - {"reproduce", "analyze", "demo", "stability-chart"})
+
+
+@pytest.mark.parametrize("name", HOSTILE_COMMANDS)
 def test_every_command_with_only_hostile_numbers_is_one_line(tmp_path, name):
     """Each command once with every numeric option NaN: refused with one line."""
     cmd = main.commands[name]

@@ -197,3 +197,16 @@ def test_a_normalised_setup_gives_normalised_values():
         for p in res.parameters:
             a, b = res.elasticity[q][p], si.elasticity[q][p]
             assert (np.isnan(a) and np.isnan(b)) or a == pytest.approx(b, rel=1e-12, abs=1e-15)
+
+
+def test_flat_critical_voltage_scales_exactly_at_zero_pressure():
+    # at p = 0 the critical voltage is the flat loss of tension, Φc = H√(μ/ε)·φ_flat(λ0)
+    # (docs/model.md): its elasticities are ½ in μ, −½ in ε, 1 in H, 0 in A and ρ, to
+    # rounding (the normalised P = pA/(μH) stays 0 whatever μ, H or A; its one-sided
+    # derivative must not leak into theirs as 0·NaN)
+    case = dm.load_case("vhb4905", ["loads.pressure=0 Pa"])
+    e = sensitivities(case, quantities=("critical_voltage",)).elasticity["critical_voltage"]
+    want = {"shear_modulus": 0.5, "permittivity": -0.5, "thickness": 1.0}
+    want |= {"radius": 0.0, "density": 0.0, "electrode_mass": 0.0}
+    for p, v in want.items():
+        assert e[p] == pytest.approx(v, abs=1e-12), p

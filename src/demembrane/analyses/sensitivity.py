@@ -107,10 +107,11 @@ def _names(given, accepted, what: str) -> tuple:
 
 
 def _setup(setup_or_case, mesh):
-    """(Setup, Scales or None, case name or None) of the argument."""
-    from ..cases import Case
-
-    if isinstance(setup_or_case, Case):
+    """(Setup, Scales or None, case name or None) of the argument: a case is anything with
+    `to_setup` and `scales` (`cases.Case`, a layer above this one)."""
+    if isinstance(getattr(setup_or_case, "scales", None), Scales) and hasattr(
+        setup_or_case, "to_setup"
+    ):
         return setup_or_case.to_setup(mesh), setup_or_case.scales, setup_or_case.name
     if isinstance(setup_or_case, Setup):
         return setup_or_case, None, None
