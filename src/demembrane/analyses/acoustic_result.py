@@ -24,6 +24,19 @@ def excitation_note(voltage: float, ac: float) -> str:
     )
 
 
+#: The normalised units of the record's numbers (docs/model.md); with scales each point
+#: also carries its SI values (frequency_hz, spl_db, pressure_amplitude_pa, …).
+UNITS = {
+    "omega": "sqrt(mu/rho)/A",
+    "excitation_omega": "sqrt(mu/rho)/A",
+    "pressure_amplitude": "mu",
+    "subharmonic_pressure": "mu",
+    "volume_velocity_amplitude": "A^2*sqrt(mu/rho)",
+    "distance": "A",
+    "natural_frequencies": "sqrt(mu/rho)/A",
+}
+
+
 @dataclass(frozen=True, eq=False)
 class AcousticResponse(SummaryHTML):
     """The acoustic output over the drive frequencies (normalised, docs/model.md).
@@ -120,18 +133,36 @@ class AcousticResponse(SummaryHTML):
                 "message": p.message,
             }
             if hz is not None:
-                row |= {"frequency_hz": float(hz[i]), "spl_db": spl[i].tolist()}
+                row |= self._si_row(i, p, float(hz[i]), spl[i])
             rows.append(row)
         s = self.settings
-        return {
+        out = {
             "model": s.model,
             "distance": s.distance,
             "harmonics": s.harmonics,
             "method": s.method,
             "notes": list(self.notes),
             "natural_frequencies": np.asarray(self.natural).tolist(),
+            "units": dict(UNITS),
             "points": rows,
             "stats": dict(self.stats),
+        }
+        if self.scales is not None:
+            sc = self.scales
+            out["distance_m"] = float(s.distance * sc.length)
+            out["natural_frequencies_hz"] = np.asarray(sc.to_hz(self.natural)).tolist()
+        return out
+
+    def _si_row(self, i, p, hz, spl) -> dict:
+        """The SI values of point `i`: Hz, dB, Pa and m³/s."""
+        sc = self.scales
+        return {
+            "frequency_hz": hz,
+            "spl_db": spl.tolist(),
+            "pressure_amplitude_pa": (np.abs(p.pressure) * sc.stress).tolist(),
+            "volume_velocity_amplitude_m3_per_s": (
+                np.abs(p.volume_velocity) * sc.volume_velocity
+            ).tolist(),
         }
 
     def to_xarray(self):
