@@ -31,10 +31,10 @@ from .acoustic import normal_flux, on_axis_pressure, surface_points, volume_velo
 #: A subharmonic below this fraction of the fundamental's pressure is "not present": a
 #: settled run's window holds the decaying transient at about this level (−60 dB).
 SUBHARMONIC_PRESENT = 1e-3
-#: Time steps per period 2π/Ω of the drive, at least (`time_steps.STEPS_PER_PERIOD` is
-#: 384): velocity Verlet's phase error (ωΔt)²/24 is then 4.5e-5 at the fundamental and
-#: 4.5e-3 at the 10th harmonic (19 steps per its period), a level error ≤ 0.04 dB off
-#: resonance, at half the cost.
+#: Time steps per excitation period T_e = 2π/Ω_e, at least (`time_steps.STEPS_PER_PERIOD`
+#: is 384 per drive period 2π/Ω): velocity Verlet's phase error (ωΔt)²/24 is then 4.5e-5
+#: at the fundamental and 4.5e-3 at the 10th harmonic (19 steps per its period), a level
+#: error ≤ 0.04 dB off resonance, at half the cost.
 ACOUSTIC_STEPS_PER_PERIOD = 192
 #: Decay times 1/(ζ1ω1) of mode 1 a settled run discards under viscous damping: the
 #: transient from rest is then e⁻¹⁰ ≈ 5e-5 of its start (five, `response.auto_settle`'s
@@ -153,10 +153,10 @@ def _shot(s: AcousticSettings, omega: float) -> AcousticPoint:
     from .shooting import shoot_or_ramp
 
     m = s.membrane.build()
+    spp = s.steps_per_period * (2 if s.voltage == 0.0 else 1)  # PeriodMap's are per 2π/Ω
     pm = PeriodMap(
-        m, s.pressure, s.voltage, damping=s.damping, omega_min=omega,
-        steps_per_period=s.steps_per_period,
-    )  # fmt: skip
+        m, s.pressure, s.voltage, damping=s.damping, omega_min=omega, steps_per_period=spp
+    )
     y, mon, _, _ = shoot_or_ramp(pm, omega, s.ac, guess=linear_guess(pm, s, omega))
     mu = np.linalg.eigvals(np.asarray(mon))
     stable, loss = classify_multipliers(mu)
@@ -251,7 +251,7 @@ def _settled(s: AcousticSettings, omega: float) -> AcousticPoint:
     eq = solve_equilibrium(m, s.pressure, s.voltage)
     dt_s, _ = stable_time_step(m, eq.x, s.pressure, s.voltage, 0.5)
     dt_s /= np.sqrt(max(ve.instantaneous_factor, 1.0))
-    n = max(np.ceil(Te / dt_s), np.ceil(s.steps_per_period * Te * omega / (2 * np.pi)))
+    n = max(np.ceil(Te / dt_s), s.steps_per_period)  # steps per T_e
     n = int(SAMPLES_PER_PERIOD * np.ceil(n / SAMPLES_PER_PERIOD))
     settle = 5.0 * min(ve.times)
     if s.damping is not None and s.damping.ratio > 0:

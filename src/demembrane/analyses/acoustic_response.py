@@ -51,7 +51,7 @@ def acoustic_response(
     `model` is "infinite_baffle" (Rayleigh integral, default) or "monopole" (`acoustic`);
     harmonics k = 1…`harmonics` of Ω_e (Ω, or 2Ω when Φdc = 0, eq 25).  `workers`: local
     processes (default all cores; 1: in this process).  `steps_per_period`: time steps per
-    period 2π/Ω of the drive, at least (`acoustic_orbit.ACOUSTIC_STEPS_PER_PERIOD`).
+    excitation period 2π/Ω_e, at least (`acoustic_orbit.ACOUSTIC_STEPS_PER_PERIOD`).
     """
     t0 = time.perf_counter()
     setup, omegas, d, air, scales, band = _inputs(

@@ -30,7 +30,7 @@ SETS = [
     "loads.ac_voltage=1.5kV",
     "damping.ratio=0.02",
 ]
-#: Time steps per drive period (at least): 96 puts Verlet's phase error at the second
+#: Time steps per excitation period (at least): 96 puts Verlet's phase error at the second
 #: harmonic at (2π/48)²/24 ≈ 7e-4, ample for a figure, at half the default's cost.
 STEPS_PER_PERIOD = 96
 
