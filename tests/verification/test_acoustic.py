@@ -200,3 +200,17 @@ def test_settled_integration_agrees_with_shooting(spec):
         assert abs(a - b) < 1e-3 * abs(b)
     assert abs(settled.thd - shot.thd) < 1e-3 * shot.thd
     assert not settled.in_tongue  # no subharmonic above −60 dB
+
+
+def test_the_single_mode_tongue_holds_the_point_floquet_marks(spec, mem):
+    from demembrane.analyses.acoustic_response import principal_tongues
+
+    w1 = PeriodMap(mem, P, DC).natural[0]
+    s = AcousticSettings(spec, P, DC, 0.03, 60.0, *AIR, "infinite_baffle", 10, Damping(0.01))
+    t1 = [t for t in principal_tongues(s) if t["mode"] == 1][0]
+    # the first-order Mathieu tongue straddles Ω = 2ω1, where the orbit's multiplier
+    # passes −1 (test above): the two marks of a tongue agree
+    assert t1["omega_low"] < 2 * w1 < t1["omega_high"]
+    assert run_point(s, 2 * w1).in_tongue
+    # and outside it, well clear of its edge, the harmonic orbit is stable
+    assert not run_point(s, t1["omega_low"] * 0.97).in_tongue

@@ -161,16 +161,21 @@ def _shot(s: AcousticSettings, omega: float) -> AcousticPoint:
     mu = np.linalg.eigvals(np.asarray(mon))
     stable, loss = classify_multipliers(mu)
     tongue = loss == "period doubling"
-    method, periods = "shooting", 1
+    method, periods, note = "shooting", 1, ""
+    if tongue:
+        note = (
+            "inside a tongue: the harmonic orbit (shown) is unstable and no subharmonic orbit "
+            "was found: without damping it grows without bound"
+        )
     if tongue and s.damping is not None:
-        pm2, y2 = _subharmonic_orbit(s, m, pm, omega, y, mon)
+        pm2, y2, note = _subharmonic_orbit(s, m, pm, omega, y, mon)
         if y2 is not None:
             pm, y, periods, method = pm2, y2, 2, "shooting (period 2)"
     _, _, apex, xs = pm(y, omega, s.ac, tangent=False, states=True, strict=True)
     U, p, Uh, ph = window_harmonics(m, s, xs[:-1], None, pm.period(omega), periods)
     return AcousticPoint(
         omega, _excitation(s, omega), method, True, U, p, Uh, ph, bool(tongue),
-        float(np.abs(mu).max()), bool(stable), float(apex.max() - apex.min()),
+        float(np.abs(mu).max()), bool(stable), float(apex.max() - apex.min()), note,
     )  # fmt: skip
 
 
@@ -206,12 +211,13 @@ def linear_guess(pm, s: AcousticSettings, omega: float) -> np.ndarray:
 
 
 def _subharmonic_orbit(s, m, pm, omega, y, mon):
-    """(period map of 2T_e, its fixed point) of the subharmonic orbit, or (None, None).
+    """(period map of 2T_e, its fixed point, "") of the subharmonic orbit, or (None, None,
+    why not): a subharmonic that grows until the motion leaves the material's domain (the
+    membrane would snap), or a settled state that is the harmonic orbit again.
 
     The harmonic orbit `y` is perturbed along the eigenvector of its period-doubling
     multiplier (of the monodromy `mon`), the map of 2T_e iterated until the state settles
-    (at most `SUBHARMONIC_MAPS` times), and Newton finishes the orbit; an orbit that is the
-    harmonic one again is rejected."""
+    (at most `SUBHARMONIC_MAPS` times), and Newton finishes the orbit."""
     from ..errors import NumericalError
     from .period_map import PeriodMap
     from .shooting import shoot
@@ -221,6 +227,7 @@ def _subharmonic_orbit(s, m, pm, omega, y, mon):
     v = vec[:, k].real
     pm2 = PeriodMap(m, s.pressure, s.voltage, damping=s.damping, periods=2, steps=2 * pm.steps)
     z = y + 1e-3 * (1.0 + np.linalg.norm(y)) * v / np.linalg.norm(v)
+    unstable = "inside a tongue: the harmonic orbit (shown) is unstable and "
     try:
         for _ in range(SUBHARMONIC_MAPS):
             z1 = pm2(z, omega, s.ac, tangent=False)[0]
@@ -230,11 +237,11 @@ def _subharmonic_orbit(s, m, pm, omega, y, mon):
                 break
         y2, _, _, _ = shoot(pm2, omega, s.ac, z)
     except NumericalError:
-        return None, None
+        return None, None, unstable + "the subharmonic grows until the motion is inadmissible"
     y1 = pm(y2, omega, s.ac, tangent=False)[0]
     if np.linalg.norm(y1 - y2) <= 1e-6 * (1 + np.linalg.norm(y2)):
-        return None, None  # the harmonic orbit again
-    return pm2, y2
+        return None, None, unstable + "no subharmonic orbit was found"
+    return pm2, y2, ""
 
 
 def _settled(s: AcousticSettings, omega: float) -> AcousticPoint:

@@ -70,6 +70,7 @@ def acoustic_response(
         setup.viscoelastic, steps_per_period,
     )  # fmt: skip
     natural = _natural(settings)
+    tongues = principal_tongues(settings)
     points = map_points(
         partial(run_point, settings), list(omegas), workers=workers, progress=progress,
         desc="acoustic",
@@ -84,7 +85,7 @@ def acoustic_response(
     if failed:
         notes.append(f"{len(failed)} of {len(points)} points found no steady state (marked)")
     stats = {"elapsed_s": time.perf_counter() - t0, "points": len(points)}
-    return AcousticResponse(points, settings, natural, scales, band, notes, stats)
+    return AcousticResponse(points, settings, natural, scales, band, notes, stats, tongues)
 
 
 def _inputs(obj, frequencies, distance, air_density, sound_speed, scales):
@@ -135,6 +136,33 @@ def _natural(settings: AcousticSettings) -> np.ndarray:
         return np.asarray(natural_modes(eq, count=6).omega)
     except DemembraneError:
         return np.zeros(0)
+
+
+#: The modes whose principal tongue the single-mode reduction estimates.
+TONGUE_MODES = 4
+
+
+def principal_tongues(settings: AcousticSettings) -> list[dict]:
+    """The principal tongues at the drive's φac of the lowest `TONGUE_MODES` modes, by
+    their single-mode (Mathieu) reduction with the viscous damping (`mathieu`): each as
+    {"mode", "omega_low", "omega_high"} in AC frequency Ω; a mode below its threshold
+    (h < 4ζ), or whose reduction fails, has none."""
+    from ..errors import DemembraneError
+    from .mathieu import single_mode_reduction
+
+    out = []
+    for n in range(1, TONGUE_MODES + 1):
+        try:
+            red = single_mode_reduction(
+                settings.membrane, settings.pressure, settings.voltage, mode=n,
+                damping=settings.damping,
+            )  # fmt: skip
+            span = red.principal_tongue(settings.ac)
+        except DemembraneError:
+            continue
+        if span is not None:
+            out.append({"mode": n, "omega_low": span[0], "omega_high": span[1]})
+    return out
 
 
 __all__ = ["AcousticResponse", "acoustic_response"]

@@ -44,7 +44,8 @@ class AcousticResponse(SummaryHTML):
     points : one `acoustic_orbit.AcousticPoint` per AC frequency Ω (in order); settings :
     the `AcousticSettings`; natural : the natural frequencies ω_n of the static state;
     scales : the case's `Scales` (SI and SPL in dB), or None; band : the operating band
-    (Hz) or None; notes : what the excitation is (eq 25), and any failed points.
+    (Hz) or None; notes : what the excitation is (eq 25), and any failed points; tongues :
+    the single-mode estimate of the principal tongues at the drive's φac.
     """
 
     points: list = field(repr=False)
@@ -54,6 +55,9 @@ class AcousticResponse(SummaryHTML):
     band: tuple | None = None
     notes: list = field(default_factory=list)
     stats: dict = field(default_factory=dict, repr=False)
+    #: the principal tongues of the lowest modes at the drive's φac, by the single-mode
+    #: reduction: {"mode", "omega_low", "omega_high"} (AC frequency Ω, normalised)
+    tongues: list = field(default_factory=list)
 
     @property
     def omega(self) -> np.ndarray:
@@ -144,6 +148,7 @@ class AcousticResponse(SummaryHTML):
             "notes": list(self.notes),
             "natural_frequencies": np.asarray(self.natural).tolist(),
             "units": dict(UNITS),
+            "tongues": list(self.tongues),
             "points": rows,
             "stats": dict(self.stats),
         }
@@ -151,6 +156,11 @@ class AcousticResponse(SummaryHTML):
             sc = self.scales
             out["distance_m"] = float(s.distance * sc.length)
             out["natural_frequencies_hz"] = np.asarray(sc.to_hz(self.natural)).tolist()
+            out["tongues_hz"] = [
+                {"mode": t["mode"], "low": float(sc.to_hz(t["omega_low"])),
+                 "high": float(sc.to_hz(t["omega_high"]))}
+                for t in self.tongues
+            ]  # fmt: skip
         return out
 
     def _si_row(self, i, p, hz, spl) -> dict:

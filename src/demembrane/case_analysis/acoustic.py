@@ -33,6 +33,10 @@ def summary(res) -> dict:
     hz = res.frequency_hz
     f = hz if hz is not None else res.omega
     ok = res.converged
+
+    def to(w):
+        return res.scales.to_hz(w) if res.scales is not None else w
+
     out = {
         "model": res.settings.model,
         "points": len(res.points),
@@ -40,6 +44,10 @@ def summary(res) -> dict:
         "methods": sorted(set(m for m in res.methods if m)),
         "in_tongue": [float(x) for x in f[res.in_tongue]],
         "failed": [float(x) for x in f[~ok]],
+        "unbounded": [float(x) for x, p in zip(f, res.points) if p.converged and p.message],
+        "tongues": [
+            (t["mode"], float(to(t["omega_low"])), float(to(t["omega_high"]))) for t in res.tongues
+        ],
         "notes": list(res.notes),
     }
     spl = res.spl()
@@ -69,6 +77,15 @@ def _lines(sm, unit: str, level: str) -> list[str]:
         out.append(
             f"{len(sm['in_tongue'])} points inside a parametric tongue (a subharmonic "
             f"response): {', '.join(f'{x:.4g}' for x in sm['in_tongue'][:12])} {unit}"
+        )
+    for mode, lo, hi in sm["tongues"]:
+        out.append(f"principal tongue of mode {mode} at this AC amplitude (single-mode "
+                   f"estimate): {lo:.4g}–{hi:.4g} {unit}")  # fmt: skip
+    if sm["unbounded"]:
+        out.append(
+            f"inside a tongue with no bounded subharmonic (it grows until the membrane would "
+            f"snap; the harmonic orbit shown is unstable) at "
+            f"{', '.join(f'{x:.4g}' for x in sm['unbounded'][:12])} {unit}"
         )
     if sm["failed"]:
         out.append(f"no steady state found at {len(sm['failed'])} points: "

@@ -162,6 +162,8 @@ def _echo(res):
             continue
         mark = "  (in a tongue)" if p.in_tongue else ""
         click.echo(f"{hz[i]:>10.4g} {spl[i, 0]:>9.2f} {100 * p.thd:>9.3g}  {p.method}{mark}")
+        if p.message:
+            click.echo(f"{'':>10} note: {p.message}")
     for note in res.notes:
         click.echo("note: " + note)
     click.echo(f"({len(res.points)} frequencies in {res.stats['elapsed_s']:.2f} s)")

@@ -28,14 +28,20 @@ def _levels(res):
 
 
 def _marks(ax, res, f, to_f, marks, legend=False):
-    """The operating band (shaded), the resonances Ω_e = ω_n (dotted), the principal tongues
-    Ω_e ≈ 2ω_n (dash-dot), the points inside a tongue (red) and `marks` (dashed); with
-    `legend`, each kind labelled once."""
+    """The operating band (grey), the resonances Ω_e = ω_n (dotted), the principal tongues'
+    centres Ω_e = 2ω_n (dash-dot) and their single-mode estimate at the drive's φac (light
+    red), the points found inside a tongue (red lines) and `marks` (dashed); with `legend`,
+    each kind labelled once."""
     if res.band is not None:
         ax.axvspan(*res.band, color="0.92", zorder=0, label="operating band" if legend else None)
     per = 2.0 if res.settings.voltage == 0.0 else 1.0  # Ω = Ω_e / per
     lo, hi = np.nanmin(f), np.nanmax(f)
-    labels = {":": "resonance Ω_e = ω_n", "-.": "tongue Ω_e = 2ω_n"}
+    labels = {":": "resonance Ω_e = ω_n", "-.": "Ω_e = 2ω_n (tongue centre)"}
+    for i, t in enumerate(res.tongues):
+        a, b = float(to_f(t["omega_low"])), float(to_f(t["omega_high"]))
+        if b >= lo and a <= hi:
+            text = "principal tongue (single mode)" if legend and i == 0 else None
+            ax.axvspan(a, b, color="tab:red", alpha=0.12, lw=0, label=text)
     for w in res.natural[:4]:
         for mult, style in ((1.0, ":"), (2.0, "-.")):
             x = float(to_f(mult * w / per))
@@ -51,7 +57,22 @@ def _marks(ax, res, f, to_f, marks, legend=False):
         ax.annotate(label, (x, 0.99), xycoords=("data", "axes fraction"), fontsize=7,
                     rotation=90, va="top", ha="right")  # fmt: skip
     ax.set_xscale("log")
+    _plain_ticks(ax)
     ax.grid(True, which="both", alpha=0.3)
+
+
+def _plain_ticks(ax):
+    """Frequencies as plain numbers (20, 50, 100, 200 …) on the log axis."""
+    from matplotlib.ticker import FuncFormatter
+
+    def major(x, _):
+        return f"{x:g}"
+
+    def minor(x, _):
+        return f"{x:g}" if f"{x:e}"[0] in "25" else ""
+
+    ax.xaxis.set_major_formatter(FuncFormatter(major))
+    ax.xaxis.set_minor_formatter(FuncFormatter(minor))
 
 
 def plot_acoustic(res, axes=None, marks=()):
@@ -93,7 +114,7 @@ def plot_acoustic(res, axes=None, marks=()):
     for i, a in enumerate(axes):
         _marks(a, res, f, to_f, marks, legend=i == 0)
         a.set_xlabel(xlabel)
-    axes[0].legend(fontsize=6, loc="lower right")
+    axes[0].legend(fontsize=6, loc="best")
     return axes
 
 
