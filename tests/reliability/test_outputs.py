@@ -167,6 +167,44 @@ def test_critical_curve_out_keeps_every_curve(tmp_path, ext):
     assert sorted(set(lam.tolist())) == [2.0, 3.0] and len(lam) == 8
 
 
+# -- uncertainty: the Result's tables in every format (issue 18) ------------------------------
+
+#: The preset's spreads (μ ± 4%, ρ uniform ± 5%), 2 × 16 samples: about what is written
+UQ = ["uncertainty", "vhb4905", "--samples", "32", "--modes", "1", "--workers", "1", "--json"]
+
+
+@pytest.mark.parametrize("ext", [".json", ".csv", ".nc"])
+def test_uncertainty_out_keeps_the_statistics_indices_and_samples(tmp_path, ext):
+    out = tmp_path / f"u{ext}"
+    ref = json.loads(run(*UQ, "--out", out))
+    stats, sob = ref["statistics"], ref["sobol_indices"]
+    d = read(out)
+    if ext == ".json":
+        assert d == ref
+        return
+    if ext == ".nc":
+        assert d.attrs["schema"] == "demembrane/1" and d.attrs["command"] == "uncertainty"
+        got = {k: d[k].values for k in ("q05", "q50", "q95", "mean", "sd", "sobol_total")}
+        assert d["statistics_quantity"].values.tolist() == stats["quantity"]
+        # every sample too, NaN where one failed, each quantity in its SI unit
+        assert d.sizes["sample"] == ref["solves"] and d["sample_f1"].attrs["units"] == "Hz"
+        assert np.isfinite(d["sample_f1"].values).sum() == ref["solves"] - ref["failed"]
+    else:
+        assert d["quantity"].tolist() == stats["quantity"]
+        assert d["quantity_unit"].tolist() == stats["quantity_unit"]
+        got = {
+            k: d[f"{k} [per row: quantity_unit]"].to_numpy(float)
+            for k in ("q05", "q50", "q95", "mean", "sd")
+        }
+        beside = pd.read_csv(out.with_name("u.sobol_indices.csv"))
+        assert beside["parameter"].tolist() == sob["parameter"]
+        got["sobol_total"] = beside["sobol_total"].to_numpy(float)
+    for k, v in got.items():
+        want = sob[k] if k.startswith("sobol") else stats[k]
+        # decimal text or binary doubles read back: exact to print precision
+        np.testing.assert_allclose(v, want, rtol=1e-12, err_msg=k)
+
+
 # -- folder outputs: replaced as a whole -------------------------------------------------------
 
 

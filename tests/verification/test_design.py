@@ -42,11 +42,15 @@ def test_vhb4905_f1_70hz_through_the_cli(tmp_path):
         str(out),
     )
     assert rc == 0, err
-    res = json.loads(stdout)
-    x = res["design"]
+    res = json.loads(stdout)  # the schema demembrane/1: tables of columns, SI per row
+    free = res["design_variables"]
+    x = dict(zip(free["variable"], free["variable_value"]))
+    assert free["variable_unit"] == ["1", "Pa"]
     assert 2 <= x["prestretch"] <= 4 and 20 <= x["pressure"] <= 150
+    assert res["pressure"] == pytest.approx(x["pressure"], rel=1e-14)  # one value, twice
+    achieved = dict(zip(res["targets"]["target"], res["targets"]["achieved"]))
     # the 1e-6 relative; SLSQP's equality and the Gauss-Newton step give ~1e-12
-    assert res["targets"]["f1"]["achieved"] == pytest.approx(70.0, rel=1e-6)
+    assert achieved["f1"] == pytest.approx(70.0, rel=1e-6)
     # the designed membrane, solved here from its values alone (the ring is held: A = a/λ0)
     case = dm.load_case("vhb4905")
     designed = case.with_values(
@@ -55,18 +59,18 @@ def test_vhb4905_f1_70hz_through_the_cli(tmp_path):
         radius=case.ring_radius / x["prestretch"],
     )
     assert _f1_hz(designed) == pytest.approx(70.0, rel=1e-6)  # the same forward model
-    for name, c in res["constraints"].items():
-        assert c["margin"] >= c["required"] - 1e-9, name  # every constraint met (round-off)
+    cons = res["constraints"]
+    margin = dict(zip(cons["constraint"], cons["margin"]))
+    for name, m, q in zip(cons["constraint"], cons["margin"], cons["required_margin"]):
+        assert m >= q - 1e-9, name  # every constraint met (round-off)
     # the margins reported are those of the critical loads computed here (AC peak included)
     setup = designed.to_setup()
     m = setup.membrane.build()
     pc = critical_pressure(m, setup.loads.voltage + setup.loads.ac).pressure
     phic = critical_voltage(m, setup.loads.pressure).voltage
     # the critical loads are refined to ~1e-10 in P (critical.py); 1e-8 leaves room
-    assert res["constraints"]["critical pressure"]["margin"] == pytest.approx(
-        1 - setup.loads.pressure / pc, abs=1e-8
-    )
-    assert res["constraints"]["critical voltage"]["margin"] == pytest.approx(
+    assert margin["critical pressure"] == pytest.approx(1 - setup.loads.pressure / pc, abs=1e-8)
+    assert margin["critical voltage"] == pytest.approx(
         1 - (setup.loads.voltage + setup.loads.ac) / phic, abs=1e-8
     )
     for name in ("report.md", "report.html", "design.png", "design.nc", "equilibrium.png"):

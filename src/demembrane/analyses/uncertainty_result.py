@@ -192,28 +192,38 @@ class Uncertainty:
         }
         return ds
 
-    def summary_xarray(self):
-        """A Dataset over quantity only (the --out .csv table): unit, nominal, statistics,
-        first-order estimate, and S, S_T with their intervals per spread parameter."""
+    def samples_xarray(self):
+        """Every point of Saltelli's design over the dimension ``sample`` (the .nc of the
+        command beside its tables): ``sample_block`` (A, B, AB_i), ``sample_status``,
+        ``sample_<q>`` each quantity (its SI unit; NaN where the point failed) and
+        ``input_<p>`` each spread's value (its unit: ``units`` where it is one of
+        `scaling.SI_UNITS`, else named in ``long_name``)."""
         import xarray as xr
 
-        qs = list(self.quantities)
-        rows = self.rows()
-        data = {"unit": ("quantity", [self.units[q] for q in qs])}
-        for k in ("nominal", "mean", "sd", "sem", "q05", "q50", "q95", "linear_mean", "linear_sd"):
-            data[k] = ("quantity", np.array([r[k] for r in rows], float))
-        for r in self.sobol_rows():
-            p = r["parameter"].split(".")[-1]
-            for k in ("first", "first_low", "first_high", "total", "total_low", "total_high"):
-                data.setdefault(f"sobol_{k}_{p}", ("quantity", np.full(len(qs), np.nan)))
-                data[f"sobol_{k}_{p}"][1][qs.index(r["quantity"])] = r[k]
-        ds = xr.Dataset(data, coords={"quantity": qs})
-        ds.attrs |= {
-            "case": self.case,
-            "failed": self.failed,
-            "samples": int(self.stats.get("solves", 0)),
+        from ..scaling import SI_UNITS
+
+        npt = self.values.shape[0] * self.values.shape[1]
+        block = np.repeat(
+            ["A", "B", *(f"AB_{i + 1}" for i in range(len(self.spreads)))], self.values.shape[1]
+        )
+        data = {
+            "sample_block": ("sample", block, {"long_name": "block of Saltelli's design"}),
+            "sample_status": ("sample", self.status.ravel().astype(str), {"long_name": "status"}),
         }
-        return ds
+        values = self.values.reshape(npt, len(self.quantities))
+        for j, q in enumerate(self.quantities):
+            attrs = {"units": self.units[q], "long_name": f"{q} at the sample"}
+            data[f"sample_{_name(q)}"] = ("sample", values[:, j], attrs)
+        inputs = self.inputs.reshape(npt, len(self.spreads))
+        for j, sp in enumerate(self.spreads):
+            unit = sp.unit or "1"
+            attrs = {"long_name": f"{sp.key} at the sample"}
+            if unit in SI_UNITS:
+                attrs["units"] = unit
+            else:
+                attrs["long_name"] += f" ({unit})"
+            data[f"input_{_name(sp.key.split('.')[-1])}"] = ("sample", inputs[:, j], attrs)
+        return xr.Dataset(data, coords={"sample": np.arange(npt)})
 
     def plot(self, ax=None):
         """Violins of each quantity relative to its nominal value, with the 5/50/95 %
@@ -240,3 +250,10 @@ class Uncertainty:
 
     def _repr_html_(self) -> str:
         return html_summary("Uncertainty", self._summary_fields())
+
+
+def _name(text: str) -> str:
+    """`text` as a netCDF variable name: letters, digits and _ ("f(2,1)" → "f_2_1_")."""
+    import re
+
+    return re.sub(r"[^A-Za-z0-9_]", "_", text)

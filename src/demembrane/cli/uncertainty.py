@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import json
-
 import click
 
 from .app import main
 from .options import compose, json_flag, plot_option, quiet_option, workers_option
-from .outputs import check_out, check_plot, write_figure, write_out
+from .outputs import check_out, check_plot, emit, write_figure
 
 _SAMPLING = compose(
     click.option(
@@ -43,8 +41,8 @@ _SAMPLING = compose(
     "out_path",
     type=click.Path(dir_okay=False),
     default=None,
-    help="Write the result: .json (statistics, indices), .csv (one row per quantity) "
-    "or .nc (every sample too).",
+    help="Write the result: .json (statistics, indices), .csv (one row per quantity; the "
+    "indices, spreads and failures beside it) or .nc (every sample too).",
 )
 @plot_option("Write violins of the spreads and the Sobol indices (.png, .pdf or .svg).")
 @workers_option
@@ -99,23 +97,79 @@ def uncertainty(
         progress=not quiet,
     )
     write_figure(plot_path, lambda: res.plot(), dpi=120)
-    if out_path:
-        _write(res, out_path)
+    emit(_result(case, res), as_json, out_path)
     if as_json:
-        click.echo(json.dumps(res.to_dict(), indent=2, allow_nan=False))
         return
     for line in text_lines(res):
         click.echo(line)
 
 
-def _write(res, path: str) -> None:
-    ext = str(path).lower().rsplit(".", 1)[-1]
-    if ext == "json":
-        write_out(path, record=res.to_dict())
-    elif ext == "nc":
-        write_out(path, dataset=res.to_xarray())
-    else:
-        write_out(path, dataset=res.summary_xarray())
+def _result(case, res):
+    """The `Result` (schema demembrane/1): the nominal membrane's values; the tables
+    `statistics` (a row per quantity), `sobol_indices` (a row per quantity and spread),
+    `spreads` and `failures`; every sample in the .nc only (`Uncertainty.samples_xarray`).
+    The numbers are SI already, each row naming its unit (as `sensitivity` does)."""
+    from ..output import Result, Table
+
+    result = Result("uncertainty", case.scales, case.name)
+    st = res.stats
+    result.values = {
+        "prestretch": float(case.prestretch),
+        "electrode_mass": float(case.electrode_mass_ratio),
+        "material": case.material_spec(),
+        "solves": st.get("solves"),
+        "failed": res.failed,
+        "confidence_level": st.get("level"),
+    }
+    rows = res.rows()
+    stats = {"quantity": [r["quantity"] for r in rows]}
+    stats["quantity_unit"] = [r["unit"] for r in rows]
+    for name, key in _STATISTICS.items():
+        stats[name] = [r[key] for r in rows]
+    result.tables["statistics"] = Table("row", stats)
+    sob = res.sobol_rows()
+    cols = {"quantity": [r["quantity"] for r in sob], "parameter": [r["parameter"] for r in sob]}
+    for k in ("first", "first_low", "first_high", "total", "total_low", "total_high"):
+        cols[f"sobol_{k}"] = [r[k] for r in sob]
+    cols["sobol_rows"] = [r["rows"] for r in sob]
+    result.tables["sobol_indices"] = Table("sobol_row", cols)
+    result.tables["spreads"] = Table(
+        "spread",
+        {
+            "parameter": [s.key for s in res.spreads],
+            "distribution": [s.describe() for s in res.spreads],
+            "parameter_value": [float(s.nominal) for s in res.spreads],
+            "parameter_sd": [float(s.sd) for s in res.spreads],
+            "parameter_unit": [s.unit or "1" for s in res.spreads],
+        },
+    )
+    result.tables["failures"] = Table(
+        "failure", {"reason": list(res.failures), "count": list(res.failures.values())}
+    )
+    result.notes = [
+        "statistics over the 2N points of Saltelli's A and B; Sobol indices over all "
+        f"N(d + 2), with {100 * st.get('level', 0.95):.0f}% bootstrap intervals",
+        *(f"failed, e.g.: {e}" for e in res.failure_examples[:3]),
+        *res.notes,
+    ]
+    result.stats = dict(st)
+    result.extra = res.samples_xarray
+    return result
+
+
+#: The columns of the table `statistics`: field name → key of `Uncertainty.rows`.
+_STATISTICS = {
+    "nominal": "nominal",
+    "q05": "q05",
+    "q50": "q50",
+    "q95": "q95",
+    "mean": "mean",
+    "sd": "sd",
+    "sem": "sem",
+    "samples_used": "n",
+    "first_order_mean": "linear_mean",
+    "first_order_sd": "linear_sd",
+}
 
 
 def text_lines(res) -> list[str]:

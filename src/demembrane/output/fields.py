@@ -151,6 +151,41 @@ FIELDS: dict[str, Field] = {
     "derivative": Field("per row: derivative_unit", "derivative d q / d p"),
     "quantity_value": Field("per row: quantity_unit", "value of the quantity q"),
     "parameter_value": Field("per row: parameter_unit", "value of the parameter p"),
+    # uncertainty (SI, one row per quantity q: its unit in quantity_unit; one row per spread
+    # p: its unit in parameter_unit)
+    "nominal": Field("per row: quantity_unit", "value of q at the nominal case"),
+    "q05": Field("per row: quantity_unit", "5% quantile of the sampled q"),
+    "q50": Field("per row: quantity_unit", "median (50% quantile) of the sampled q"),
+    "q95": Field("per row: quantity_unit", "95% quantile of the sampled q"),
+    "mean": Field("per row: quantity_unit", "sampled mean of q"),
+    "sd": Field("per row: quantity_unit", "sampled standard deviation of q"),
+    "sem": Field("per row: quantity_unit", "standard error of the sampled mean of q"),
+    "first_order_mean": Field("per row: quantity_unit", "mean of q, first-order estimate"),
+    "first_order_sd": Field(
+        "per row: quantity_unit", "standard deviation of q, first-order estimate"
+    ),
+    "parameter_sd": Field("per row: parameter_unit", "standard deviation of the spread p"),
+    "sobol_first": Field("1", "first-order Sobol index S of p on q"),
+    "sobol_first_low": Field("1", "first-order Sobol index, lower end of its interval"),
+    "sobol_first_high": Field("1", "first-order Sobol index, upper end of its interval"),
+    "sobol_total": Field("1", "total Sobol index S_T of p on q"),
+    "sobol_total_low": Field("1", "total Sobol index, lower end of its interval"),
+    "sobol_total_high": Field("1", "total Sobol index, upper end of its interval"),
+    "confidence_level": Field("1", "confidence level of the intervals"),
+    "sobol_rows": Field("1", "rows N of Saltelli's design behind the indices"),
+    "solves": Field("1", "number of forward solves"),
+    "samples_used": Field("1", "number of finite samples behind the statistics"),
+    # inverse design (SI; the unit of each variable and target in its row)
+    "variable_value": Field("per row: variable_unit", "designed value of the free variable"),
+    "variable_low": Field("per row: variable_unit", "lower bound of the free variable"),
+    "variable_high": Field("per row: variable_unit", "upper bound of the free variable"),
+    "requested": Field("per row: target_unit", "requested value of the target"),
+    "achieved": Field("per row: target_unit", "value of the target at the design"),
+    "target_error": Field("1", "relative error of the target, achieved/requested − 1"),
+    "margin": Field("1", "margin g of the constraint at the design (a fraction)"),
+    "required_margin": Field("1", "least margin m the constraint asks (a fraction)"),
+    "slack": Field("1", "slack g − m of the constraint (≥ 0: met)"),
+    "worst_slack": Field("1", "worst-case slack min(g − m) the design maximises"),
     # counts
     "iterations": Field("1", "iterations"),
     "point": Field("1", "point number"),
@@ -193,6 +228,15 @@ WORDS = frozenset(
         "quantity_unit",
         "parameter_unit",
         "derivative_unit",
+        "distribution",
+        "reason",
+        "variable",
+        "variable_unit",
+        "target",
+        "target_unit",
+        "constraint",
+        "binding",
+        "binding_constraint",
     }
 )
 

@@ -34,6 +34,14 @@ TABLES = (
     "parameters",
     "data",
     "sensitivities",
+    "statistics",
+    "sobol_indices",
+    "spreads",
+    "failures",
+    "design_variables",
+    "targets",
+    "constraints",
+    "design_quantities",
 )
 
 PATH = Path(__file__).with_name("schema.json")
