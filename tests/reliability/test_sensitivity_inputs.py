@@ -75,3 +75,17 @@ def test_setup_or_case_must_be_a_case_or_a_setup():
 def test_cli_bad_input_is_one_line_exit_2(args, words):
     rc, _, err = run("sensitivity", "vhb4905", "--elements", "4", "--order", "3", *args)
     one_line_error(rc, err, 2, *words, absent=("Traceback",))
+
+
+def test_a_critical_load_the_case_lacks_is_left_out_of_the_defaults_with_a_note():
+    # a Gent membrane that stiffens has no limit point in pressure: the default table keeps
+    # the other quantities and says why the critical pressure is missing; asked for by
+    # name, the missing quantity is an error
+    sets = ["material.model=gent", "material.jm=97.2", "loads.voltage=1kV"]
+    case = dm.load_case("vhb4905", sets)
+    res = sensitivities(case, parameters=("shear_modulus",))
+    assert "critical_pressure" not in res.quantities
+    assert {"f1", "critical_voltage", "apex"} <= set(res.quantities)
+    assert any("critical_pressure left out" in n and "no limit point" in n for n in res.notes)
+    with pytest.raises(dm.InputError, match="no limit point"):
+        sensitivities(case, quantities=("critical_pressure",), parameters=("shear_modulus",))

@@ -20,6 +20,7 @@ from ..membrane import Setup
 from ..membrane.harmonics import RZ
 from ..scaling import PARAMETER_UNITS, PHYSICAL_PARAMETERS, Scales, chain_rule, physical_value
 from . import sensitivity_core as core
+from .fold_search import NoLimitPointError
 from .sensitivity_result import Sensitivities
 
 #: The quantities by default.
@@ -167,8 +168,16 @@ def sensitivities(
         model = tuple(dict.fromkeys((*model, "pressure", "voltage")))
     ev = _Evaluator(m, P, phi, model, harmonics)
     values, derivs = {}, {}
-    for q, spec in parsed.items():
-        values[q], derivs[q] = ev.quantity(spec)
+    for q, spec in list(parsed.items()):
+        try:
+            values[q], derivs[q] = ev.quantity(spec)
+        except NoLimitPointError as exc:
+            # a critical load the case does not have (a stiffening material has no limit
+            # point in pressure): left out of the default list, noted; asked for, an error
+            if quantities is not DEFAULT_QUANTITIES:
+                raise
+            del parsed[q]
+            ev.notes.append(f"{q} left out: {exc}")
     return _result(m, setup, scales, case, values, derivs, names, parsed, ev, t0)
 
 
