@@ -94,7 +94,9 @@ def plot_acoustic(res, axes=None, marks=()):
         ax.plot(f[~ok], np.full((~ok).sum(), np.nanmin(L[ok, 0]) if ok.any() else 0), "kx",
                 label="no steady state")  # fmt: skip
     ax.set_ylabel(label)
-    ax.set_title(f"on axis at d, {res.settings.model.replace('_', ' ')}")
+    sc, d = getattr(res, "scales", None), res.settings.distance
+    at = f"{d * sc.length:.3g} m" if sc is not None else f"{d:.3g} A"
+    ax.set_title(f"on axis at {at}, {res.settings.model.replace('_', ' ')}")
     ax = axes[1]
     ax.plot(f[ok], 100 * res.thd[ok], "C1-", lw=1.5)
     ax.set_yscale("log")
