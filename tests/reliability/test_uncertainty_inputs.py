@@ -196,3 +196,57 @@ def test_failed_samples_are_counted_not_dropped():
     mu = res.inputs[..., list(res.parameters).index("material.shear_modulus")] / 25.1e3
     assert (p[~ok] >= crit * mu[~ok]).all() and (p[ok] < crit * mu[ok]).all()
     assert res.statistics("f1")["n"] == ok[:2].sum()
+
+
+OUT_OF_RANGE = [
+    # (--set items, words the one line must hold): a spread whose support leaves the
+    # key's accepted range is refused at load time, not turned into failed samples
+    (
+        [],
+        '[uncertainty.pressure]\ndistribution = "uniform"\nlow = "-50 Pa"\nhigh = "100 Pa"\n',
+        ("uncertainty.pressure", "loads.pressure must be ≥ 0"),
+    ),
+    (
+        [],
+        '[uncertainty.prestretch]\ndistribution = "uniform"\nspread = 2.5\n',
+        ("uncertainty.prestretch", "membrane.prestretch must be ≥ 1"),
+    ),
+    (
+        [],
+        '[uncertainty.voltage]\ndistribution = "normal"\nspread = "100 V"\n',
+        ("uncertainty.voltage", "loads.voltage must be ≥ 0", "lognormal"),
+    ),
+    (["material.shear_modulus=25.1 kPa ± 400%"], "", ("material.shear_modulus", "> 0")),
+    (
+        [],
+        '[uncertainty.alpha]\ndistribution = "uniform"\nspread = 0.5\n',
+        ("uncertainty.alpha", "in [0, 1)"),
+    ),
+]
+
+
+@pytest.mark.parametrize("sets, extra, words", OUT_OF_RANGE)
+def test_spread_outside_the_accepted_range_is_refused(tmp_path, sets, extra, words):
+    text = BASE.format(mu="25.1 kPa") + 'voltage = "0 V"\n'
+    if "alpha" in extra:
+        text = text.replace("[material]", '[material]\nmodel = "mooney-rivlin"\nalpha = 0.2')
+    path = tmp_path / "c.toml"
+    path.write_text(text + extra)
+    with pytest.raises(InputError) as err:
+        load_case(str(path), sets)
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
+    args = [a for s in sets for a in ("--set", s)]
+    rc, _, stderr = run("uncertainty", str(path), *args, "--samples", "40")
+    one_line_error(rc, stderr, 2, words[0])
+
+
+def test_spread_inside_the_range_loads():
+    """The limits are those of the key: a normal spread with < 1e-3 outside (σ = 10% of
+    a modulus: 1e-23 below 0) and a uniform pressure down to 0 are kept."""
+    case = load_case("vhb4905", ["material.shear_modulus=25.1 kPa ± 10%"])
+    assert case.uncertainty[0].scale == pytest.approx(2510.0)
+    case = load_case("vhb4905", ["loads.pressure=50 Pa ± 15 Pa"])  # 4e-4 below 0: kept
+    assert [s for s in case.uncertainty if s.name == "pressure"][0].outside(
+        0.0, np.inf
+    ) == pytest.approx(4.29e-4, rel=1e-2)

@@ -49,6 +49,27 @@ DISTRIBUTIONS = ("normal", "uniform", "lognormal")
 #: At most this many uncertain values (a Saltelli sample costs N·(d + 2) solves).
 MAX_SPREADS = 12
 _FIELDS = ("distribution", "spread", "sd", "low", "high")
+_INF = float("inf")
+#: The range each key accepts, as the loader checks it (`cases.load`, the material
+#: models): (low, high, low included, high included); a spread's support must keep to it.
+RANGES = {
+    "membrane.ring_radius": (0.0, _INF, False, False),
+    "membrane.undeformed_radius": (0.0, _INF, False, False),
+    "membrane.thickness": (0.0, _INF, False, False),
+    "membrane.prestretch": (1.0, _INF, True, False),
+    "membrane.density": (0.0, _INF, False, False),
+    "membrane.electrode_mass_ratio": (0.0, _INF, True, False),
+    "membrane.electrode_mass_per_area": (0.0, _INF, True, False),
+    "material.shear_modulus": (0.0, _INF, False, False),
+    "material.relative_permittivity": (1.0, _INF, True, False),
+    "material.jm": (0.0, _INF, False, False),
+    "material.stretch_limit": (1.0, _INF, False, False),
+    "material.alpha": (0.0, 1.0, True, False),
+    "loads.pressure": (0.0, _INF, True, False),
+    "loads.voltage": (0.0, _INF, True, False),
+}
+#: The most probability a normal or lognormal spread may put outside its key's range.
+MAX_OUTSIDE = 1e-3
 _PLUS_MINUS = re.compile(r"^(?P<value>.*?)\s*(?:±|\+/-|\+-)\s*(?P<spread>.*?)\s*$", re.DOTALL)
 _PERCENT = re.compile(r"^\s*(?P<number>[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+))\s*%\s*$")
 
@@ -90,6 +111,32 @@ class Spread:
         if self.distribution == "lognormal":
             return self.nominal * np.exp(self.scale * ndtri(u))
         return self.low + (self.high - self.low) * u
+
+    @property
+    def mean(self) -> float:
+        """The mean of the distribution (unit): x0; (low + high)/2; x0·exp(σ_ln²/2)."""
+        if self.distribution == "normal":
+            return self.nominal
+        if self.distribution == "lognormal":
+            return float(self.nominal * np.exp(0.5 * self.scale**2))
+        return 0.5 * (self.low + self.high)
+
+    def outside(self, low: float, high: float) -> float:
+        """The probability that a value falls below `low` or above `high` (unit)."""
+        from scipy.special import ndtr  # the standard normal's distribution function
+
+        if self.distribution == "uniform":
+            w = self.high - self.low
+            return float(
+                (np.clip(low, self.low, self.high) - self.low) / w
+                + (self.high - np.clip(high, self.low, self.high)) / w
+            )
+        if self.distribution == "normal":
+            z = (np.array([low, high]) - self.nominal) / self.scale
+        else:
+            with np.errstate(divide="ignore"):
+                z = np.log(np.maximum([low, high], 0.0) / self.nominal) / self.scale
+        return float(ndtr(z[0]) + 1.0 - ndtr(z[1]))
 
     @property
     def sd(self) -> float:
@@ -182,8 +229,44 @@ def parse_spreads(raw: list, values: dict) -> tuple[Spread, ...]:
         section, _, key = full.partition(".")
         if key not in values:
             raise InputError(f"{full} carries a spread but the case gives no value for it")
-        out.append(_spread(full, label, fields, values[key], *SCHEMA[section][key][:2]))
+        sp = _spread(full, label, fields, values[key], *SCHEMA[section][key][:2])
+        out.append(_check_support(sp, label))
     return tuple(out)
+
+
+def _range_text(full: str) -> str:
+    low, high, lo_in, hi_in = RANGES[full]
+    if high == _INF:
+        return f"{'≥' if lo_in else '>'} {low:g}"
+    return f"in {'[' if lo_in else '('}{low:g}, {high:g}{']' if hi_in else ')'}"
+
+
+def _check_support(sp: Spread, label: str) -> Spread:
+    """`sp` if its values keep to its key's range (`RANGES`): a uniform support inside it,
+    a normal or lognormal one outside it with probability ≤ `MAX_OUTSIDE`; else an error."""
+    low, high, lo_in, hi_in = RANGES[sp.key]
+    u = f" {sp.unit}" if sp.unit else ""
+    accepted = f"{sp.key} must be {_range_text(sp.key)}"
+    if sp.distribution == "uniform":
+        below = sp.low < low if lo_in else sp.low <= low
+        above = sp.high > high if hi_in else sp.high >= high
+        if below or above:
+            raise InputError(
+                f"{label}: uniform on [{sp.low:g}, {sp.high:g}]{u} leaves the accepted range "
+                f"({accepted}); narrow the spread or move low/high"
+            )
+        return sp
+    p = sp.outside(low, high)
+    if p > MAX_OUTSIDE:
+        hint = (
+            "lognormal or a smaller spread" if sp.distribution == "normal" else "a smaller spread"
+        )
+        raise InputError(
+            f"{label}: a {sp.distribution} spread ({sp.describe().split(': ', 1)[1]}) puts "
+            f"{100 * p:.3g}% of its values outside the accepted range ({accepted}; at most "
+            f"{100 * MAX_OUTSIDE:g}%); use {hint}"
+        )
+    return sp
 
 
 def _spread(full: str, name: str, fields: dict, x0: float, dim: str, unit: str) -> Spread:
@@ -253,11 +336,11 @@ def _amount(name: str, given, x0: float, dim: str, unit: str) -> float:
     return s
 
 
-def _positive(full: str, v: float, low: float = 0.0, inclusive: bool = False) -> float:
-    if not ((v >= low) if inclusive else (v > low)):
-        raise InputError(
-            f"{full} = {v:g} is out of range (must be {'≥' if inclusive else '>'} {low:g})"
-        )
+def _in_range(full: str, v: float) -> float:
+    """`v` if it lies in the range of `full` (`RANGES`), else an `InputError`."""
+    low, high, lo_in, hi_in = RANGES[full]
+    if not ((v >= low if lo_in else v > low) and (v <= high if hi_in else v < high)):
+        raise InputError(f"{full} = {v:g} is out of range (must be {_range_text(full)})")
     return v
 
 
@@ -269,15 +352,13 @@ def apply_values(case, values: dict):
     from dataclasses import replace
 
     membrane = case.source.get("membrane", {}) or {}
-    lam = _positive(
-        "membrane.prestretch", values.get("membrane.prestretch", case.prestretch), 1.0, True
-    )
+    lam = _in_range("membrane.prestretch", values.get("membrane.prestretch", case.prestretch))
     kw = {"prestretch": lam}
     if "membrane.undeformed_radius" in values:
-        kw["radius"] = _positive("membrane.undeformed_radius", values["membrane.undeformed_radius"])
+        kw["radius"] = _in_range("membrane.undeformed_radius", values["membrane.undeformed_radius"])
     elif "ring_radius" in membrane:
         a = values.get("membrane.ring_radius", case.ring_radius)
-        kw["radius"] = _positive("membrane.ring_radius", a) / lam
+        kw["radius"] = _in_range("membrane.ring_radius", a) / lam
     simple = {
         "membrane.thickness": "thickness",
         "membrane.density": "density",
@@ -289,21 +370,21 @@ def apply_values(case, values: dict):
     }
     for key, name in simple.items():
         if key in values:
-            kw[name] = _positive(key, values[key])
+            kw[name] = _in_range(key, values[key])
     for key, name in (("loads.pressure", "pressure"), ("loads.voltage", "voltage")):
         if key in values:
-            kw[name] = _positive(key, values[key], inclusive=True)
+            kw[name] = _in_range(key, values[key])
     if kw.get("relative_permittivity", 1.0) < 1.0:
         raise InputError(f"material.relative_permittivity = {kw['relative_permittivity']:g} < 1")
     rho, H = kw.get("density", case.density), kw.get("thickness", case.thickness)
     if "membrane.electrode_mass_ratio" in values:
-        kw["electrode_mass_ratio"] = _positive(
-            "membrane.electrode_mass_ratio", values["membrane.electrode_mass_ratio"], inclusive=True
+        kw["electrode_mass_ratio"] = _in_range(
+            "membrane.electrode_mass_ratio", values["membrane.electrode_mass_ratio"]
         )
     elif "electrode_mass_per_area" in membrane:
         nominal = case.electrode_mass_ratio * case.density * case.thickness / case.prestretch**2
         per_area = values.get("membrane.electrode_mass_per_area", nominal)
-        _positive("membrane.electrode_mass_per_area", per_area, inclusive=True)
+        _in_range("membrane.electrode_mass_per_area", per_area)
         kw["electrode_mass_ratio"] = per_area * lam**2 / (rho * H)
     if not H < kw.get("radius", case.radius):
         raise InputError("membrane.thickness exceeds the radius: no thin membrane")
