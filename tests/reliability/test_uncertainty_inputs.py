@@ -178,7 +178,9 @@ def test_bad_options_are_one_line(args, word):
 
 def test_failed_samples_are_counted_not_dropped():
     """A pressure spread across the critical pressure (564.6 Pa at these values): the
-    samples beyond it fail with their reason, carry NaN, and are counted."""
+    samples beyond it fail with their reason and are counted; they keep their critical
+    pressure and negative margin (in every statistic: the probability of exceeding is the
+    share of them), and only f1, which does not exist there, is NaN."""
     from demembrane import uncertainty
 
     case = load_case("vhb4905", ["pressure=540 Pa ± 5%"])  # with the preset's μ and ρ
@@ -187,15 +189,41 @@ def test_failed_samples_are_counted_not_dropped():
     assert res.failed == (~ok).sum() > 0 and ok.sum() > 0
     assert res.failed + ok.sum() == res.stats["solves"] == 60  # 12 rows × (d + 2), d = 3
     assert set(res.failures) == {"beyond a critical load"}
-    assert all("critical" in e for e in res.failure_examples)
-    assert np.isnan(res.values[~ok]).all() and np.isfinite(res.values[ok]).all()
-    # each failed point's pressure lies at or beyond its own critical pressure p_c ∝ μH/A
-    # (φ = 0): p ≥ p_c,nominal · μ/μ0
+    assert all("critical" in e and " Pa" in e for e in res.failure_examples)
+    q = list(res.quantities)
+    f1, pc, margin = (
+        res.values[..., q.index(k)] for k in ("f1", "critical_pressure", "pressure_margin")
+    )
+    assert np.isnan(f1[~ok]).all() and np.isfinite(f1[ok]).all()
+    assert np.isfinite(pc).all() and np.isfinite(margin).all()
+    # each point's critical pressure is p_c ∝ μH/A (φ = 0, the same normalised problem:
+    # equal to rounding, 1e-9), and it is beyond it exactly where its margin is < 0
     crit = res.nominal["critical_pressure"]
     p = res.inputs[..., list(res.parameters).index("loads.pressure")]
     mu = res.inputs[..., list(res.parameters).index("material.shear_modulus")] / 25.1e3
-    assert (p[~ok] >= crit * mu[~ok]).all() and (p[ok] < crit * mu[ok]).all()
+    np.testing.assert_allclose(pc, crit * mu, rtol=1e-9)
+    np.testing.assert_allclose(margin, crit * mu - p, rtol=1e-9, atol=1e-9 * crit)
+    assert ((margin < 0) == ~ok).all()
     assert res.statistics("f1")["n"] == ok[:2].sum()
+    st = res.statistics("pressure_margin")
+    share = (~ok[:2]).mean()
+    assert st["n"] == ok[:2].size and st["p_exceed"] == pytest.approx(share, abs=1e-12)
+    assert st["p_exceed_se"] == pytest.approx(np.sqrt(share * (1 - share) / st["n"]))
+    assert st["q05"] < 0  # P(margin < 0) > 5%: its 5% quantile is negative
+    rc, out, _ = run(
+        "uncertainty",
+        "vhb4905",
+        "--set",
+        "pressure=540 Pa ± 5%",
+        "--samples",
+        "60",
+        "--modes",
+        "1",
+        "--quiet",
+        "--workers",
+        "1",
+    )
+    assert rc == 0 and f"P(beyond the critical pressure) = {100 * share:.3g}%" in out
 
 
 OUT_OF_RANGE = [
@@ -250,3 +278,23 @@ def test_spread_inside_the_range_loads():
     assert [s for s in case.uncertainty if s.name == "pressure"][0].outside(
         0.0, np.inf
     ) == pytest.approx(4.29e-4, rel=1e-2)
+
+
+def test_failure_reasons_give_si():
+    """A failed sample's reason gives its loads in SI through the case's scales, as
+    `critical` does, never the normalised numbers of the solver's message."""
+    from demembrane.analyses.uncertainty_forward import _line
+
+    s = load_case("vhb4905").scales
+    msg = ValueError("bifurcation near voltage=0.298538; try a finer mesh\nmore")
+    v = f"{float(s.from_voltage(0.298538)):.6g} V"
+    assert _line(msg, s) == f"bifurcation near voltage {v}; try a finer mesh"
+    msg = ValueError(
+        "no stable equilibrium at pressure=0.799911, voltage=0 for prestretch=3: the critical "
+        "pressure at voltage=0 is 0.666592; past it"
+    )
+    p1, p2 = (f"{float(s.from_pressure(x)):.6g} Pa" for x in (0.799911, 0.666592))
+    assert _line(msg, s) == (
+        f"no stable equilibrium at pressure {p1}, voltage 0 V for prestretch=3: the critical "
+        f"pressure at voltage 0 V is {p2}; past it"
+    )

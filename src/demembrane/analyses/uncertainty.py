@@ -15,8 +15,12 @@ inverse distribution functions, every point is solved on the local process pool 
   with ∂q/∂x_i from `sensitivities` (the chain rule from the case's key to the parameter).
 
 A point that fails (beyond a critical load, no equilibrium, an inadmissible value) is
-counted with its reason and left out of every statistic of that row, never passed as a
-number.  Margins: the critical pressure minus the operating pressure p (Pa), the critical
+counted with its reason.  Beyond a critical load it still has that load, so its critical
+loads and (negative) margins enter every statistic and index, and the probability of
+exceeding each critical load is the share of negative margins; what it lacks (the
+frequencies and the apex of an equilibrium that does not exist) is NaN, never passed as a
+number, and the statistics of those quantities say over how many points they are.
+Margins: the critical pressure minus the operating pressure p (Pa), the critical
 voltage minus the peak of the applied voltage Φdc + Φac (V).
 """
 
@@ -108,11 +112,7 @@ def uncertainty(
     nominal = dict(zip(names, solve_sample((case, {}, ref))["values"]))
     linear, notes = _linearised(case, spreads, chosen) if linearised else ({}, [])
     notes = [f"no critical {c}: {why}" for c, why in ref.absent.items()] + list(notes)
-    if (status != "ok").any():
-        notes.append(
-            "failed points are left out: the statistics and the Sobol indices (over the rows "
-            "without a failure) describe the points that have an equilibrium"
-        )
+    notes += _failure_notes(status, values, chosen)
     return Uncertainty(
         case=case.name,
         spreads=spreads,
@@ -131,13 +131,36 @@ def uncertainty(
     )
 
 
+def _failure_notes(status, values, chosen) -> list[str]:
+    """What the failed points leave out (module doc), in sentences."""
+    if not (status != "ok").any():
+        return []
+    ab = values[:2].reshape(-1, values.shape[-1])
+    lacking = [
+        f"{q} (n = {np.isfinite(ab[:, j]).sum()} of {ab.shape[0]})"
+        for j, q in enumerate(chosen)
+        if not np.isfinite(ab[:, j]).all()
+    ]
+    out = [
+        "a point beyond a critical load keeps its critical loads and its negative margin in "
+        "every statistic, Sobol index and exceedance probability"
+    ]
+    if lacking:
+        out.append(
+            "quantities that do not exist at a failed point (no equilibrium: frequencies, "
+            "apex) are over the points that have them only, their Sobol indices over the "
+            "rows without such a point: " + ", ".join(lacking)
+        )
+    return out
+
+
 def _collect(out, names, chosen, blocks: int, n_rows: int):
-    """(values (blocks, N, q) with NaN where a point failed, status (blocks, N))."""
+    """(values (blocks, N, q) with NaN where a point lacks the quantity, status (blocks, N))."""
     values = np.full((len(out), len(names)), np.nan)
     status = []
     for k, r in enumerate(out):
         status.append(r["status"])
-        if r["status"] == "ok":
+        if r["values"] is not None:  # a failed point may keep its critical loads
             values[k] = r["values"]
     cols = [names.index(q) for q in chosen]
     values = values[:, cols].reshape(blocks, n_rows, len(chosen))

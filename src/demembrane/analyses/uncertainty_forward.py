@@ -19,12 +19,15 @@ state with every harmonic watched):
 * the equilibrium at the operating load starts from the nominal's state
   (`solve_equilibrium(initial=...)`), once the load is known to lie below the critical ones.
 
-A sample beyond a critical load, without equilibrium or with an inadmissible value is a
-failure with its reason (`status`), never a number.
+A sample beyond a critical load, or without equilibrium at its operating load, is a
+failure with its reason (`status`, loads in SI) that keeps its critical loads and margins
+(negative beyond the load): only its frequencies and apex height, which do not exist, are
+NaN.  A sample with an inadmissible value has no number at all.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -146,61 +149,128 @@ def _dense(band, u):
 
 
 class _Beyond(NoEquilibriumError):
-    """A load at or beyond the sample's critical load (no equilibrium there)."""
+    """A load at or beyond the sample's critical load (no equilibrium there); `values`
+    holds what the sample still has: its critical loads and (negative) margins."""
+
+    def __init__(self, message: str, values: list):
+        super().__init__(message)
+        self.values = values
+
+
+class _Partial(Exception):
+    """A sample whose critical loads are known but whose equilibrium failed (`cause`)."""
+
+    def __init__(self, cause: Exception, values: list):
+        super().__init__(str(cause))
+        self.cause, self.values = cause, values
 
 
 def solve_sample(item) -> dict:
     """{"status": "ok" | reason, "values": [...] (SI, `quantity_names` order) or None}
-    of one sample; `item` is (case, {"section.key": value} of the sample, `Reference`)."""
+    of one sample; `item` is (case, {"section.key": value} of the sample, `Reference`).
+    A sample beyond a critical load, or without equilibrium at its operating load, keeps
+    its critical loads and margins, NaN for the frequencies and the apex."""
     case, values, ref = item
+    scales = getattr(case, "scales", None)
     try:
         return {"status": "ok", "values": _solve(case.with_spread_values(values), ref)}
     except _Beyond as exc:
-        return {"status": f"beyond a critical load: {_line(exc)}", "values": None}
-    except NoEquilibriumError as exc:
-        return {"status": f"no equilibrium: {_line(exc)}", "values": None}
-    except NoLimitPointError as exc:  # the nominal has the load, this sample has none
-        return {"status": f"no critical load: {_line(exc)}", "values": None}
-    except InputError as exc:
-        return {"status": f"inadmissible: {_line(exc)}", "values": None}
-    except DemembraneError as exc:
-        return {"status": f"numerical failure: {_line(exc)}", "values": None}
+        return {"status": f"beyond a critical load: {_line(exc, scales)}", "values": exc.values}
+    except _Partial as exc:
+        return {**_failure(exc.cause, scales), "values": exc.values}
+    except Exception as exc:  # noqa: BLE001 — `_failure` re-raises what is no model error
+        return _failure(exc, scales)
 
 
-def _line(exc) -> str:
-    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+def _failure(exc: Exception, scales) -> dict:
+    """{"status": reason (SI), "values": None} of a model error; anything else re-raised."""
+    kinds = (
+        (NoEquilibriumError, "no equilibrium"),
+        (NoLimitPointError, "no critical load"),  # the nominal has the load, this sample none
+        (InputError, "inadmissible"),
+        (DemembraneError, "numerical failure"),
+    )
+    for kind, why in kinds:
+        if isinstance(exc, kind):
+            return {"status": f"{why}: {_line(exc, scales)}", "values": None}
+    raise exc
+
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_CRITICAL_AT = re.compile(rf"(critical (pressure|voltage)(?: at \S+?)?(?: is)? )({_NUMBER})\b")
+_LOAD_AT = re.compile(rf"\b(pressure|voltage)\s*=\s*({_NUMBER})")
+
+
+def _line(exc, scales=None) -> str:
+    """The first line of `exc`'s message, its normalised loads in SI where `scales` is
+    given ("voltage=0.298538" → "voltage 3142.84 V")."""
+    text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    if scales is None:
+        return text
+
+    def si(name: str, value: str) -> str:
+        if name == "pressure":
+            return f"{float(scales.from_pressure(float(value))):.6g} Pa"
+        return f"{float(scales.from_voltage(float(value))):.6g} V"
+
+    text = _CRITICAL_AT.sub(lambda m: m[1] + si(m[2], m[3]), text)
+    return _LOAD_AT.sub(lambda m: f"{m[1]} {si(m[1], m[2])}", text)
 
 
 def _solve(case, ref: Reference) -> list[float]:
+    """The sample's values (`quantity_names` order, SI); `_Beyond` or `_Partial` carry
+    the critical loads and margins of a sample with no (stable) equilibrium."""
     setup = case.to_setup("static")
     m = _membrane(setup.membrane)
     s = case.scales
     P, phi = setup.loads.pressure, setup.loads.voltage
-    key = setup.membrane
-    Pc = phic = np.nan  # NaN only where the nominal has no such load (`Reference.absent`)
-    if "pressure" not in ref.absent:
-        Pc = _critical(m, key, "pressure", phi, ref.pressure_fold, ref.harmonics)
-        if not P < Pc:
-            raise _Beyond(
-                f"pressure {s.from_pressure(P):.6g} Pa ≥ the critical {s.from_pressure(Pc):.6g} Pa"
-            )
-    if "voltage" not in ref.absent:
-        phic = _critical(m, key, "voltage", P, ref.voltage_fold, ref.harmonics)
-        if not phi < phic:
-            raise _Beyond(
-                f"voltage {s.from_voltage(phi):.6g} V ≥ the critical {s.from_voltage(phic):.6g} V"
-            )
-    eq = solve_equilibrium(m, P, phi, initial=ref.x)
-    omega = natural_modes(eq, count=ref.modes).omega
+    Pc, phic = _critical_loads(m, setup.membrane, P, phi, ref)
     pc, vc = float(s.from_pressure(Pc)), float(s.from_voltage(phic))
-    return [
-        *(float(f) for f in s.to_hz(omega)),
-        pc,
-        vc,
-        pc - case.pressure,
-        vc - case.voltage - case.ac_voltage,
-        float(eq.apex_height * s.length),
-    ]
+    loads = [pc, vc, pc - case.pressure, vc - case.voltage - case.ac_voltage]
+    missing = [np.nan] * ref.modes
+    if not P < Pc:
+        raise _Beyond(
+            f"pressure {s.from_pressure(P):.6g} Pa ≥ the critical {pc:.6g} Pa",
+            missing + loads + [np.nan],
+        )
+    if not phi < phic:
+        raise _Beyond(
+            f"voltage {s.from_voltage(phi):.6g} V ≥ the critical {vc:.6g} V",
+            missing + loads + [np.nan],
+        )
+    try:
+        eq = solve_equilibrium(m, P, phi, initial=ref.x)
+        omega = natural_modes(eq, count=ref.modes).omega
+    except DemembraneError as exc:
+        raise _Partial(exc, missing + loads + [np.nan]) from None
+    return [*(float(f) for f in s.to_hz(omega)), *loads, float(eq.apex_height * s.length)]
+
+
+def _critical_loads(m, key, P: float, phi: float, ref: Reference) -> tuple[float, float]:
+    """(P_c at the sample's φ, φ_c at its P), normalised; NaN where the nominal has no
+    such load (`Reference.absent`).  A critical load is 0 where the other load alone is
+    at or beyond its own critical load at zero of this one (no stable state at any
+    value of it: the limit of the fold curve), so a sample beyond one critical load
+    still has both, and a negative margin."""
+    folds = {"pressure": ref.pressure_fold, "voltage": ref.voltage_fold}
+
+    def crit(control: str, fixed: float) -> float:
+        if control in ref.absent:
+            return np.nan
+        other = "voltage" if control == "pressure" else "pressure"
+        try:
+            return _critical(m, key, control, fixed, folds[control], ref.harmonics)
+        except DemembraneError:
+            if fixed > 0 and fixed >= crit(other, 0.0):  # False where NaN (absent)
+                return 0.0
+            raise
+
+    Pc = crit("pressure", phi)
+    if P > 0 and P >= Pc and "voltage" not in ref.absent:  # beyond in pressure (not NaN)
+        phic = 0.0 if P >= (Pc if phi == 0 else crit("pressure", 0.0)) else crit("voltage", P)
+    else:
+        phic = crit("voltage", P)
+    return Pc, phic
 
 
 _MEMBRANES: dict = {}

@@ -11,6 +11,8 @@ from .display import html_summary
 
 #: The quantiles reported (probabilities).
 QUANTILES = (0.05, 0.5, 0.95)
+#: The statistics of `Uncertainty.statistics` besides n.
+STATISTICS = ("p_exceed", "p_exceed_se", "mean", "sd", "sem", "q05", "q50", "q95")
 
 
 @dataclass(frozen=True, eq=False)
@@ -23,7 +25,8 @@ class Uncertainty:
     quantities, units : the quantities reported and the SI unit of each.
     inputs : (d + 2, N, d) the values of the spreads at every point of Saltelli's design
         (A, B, AB_1 … AB_d), each in its key's unit (`Spread.unit`).
-    values : (d + 2, N, q) every quantity at every point; NaN where the point failed.
+    values : (d + 2, N, q) every quantity at every point; NaN where the point lacks it (a
+        point beyond a critical load keeps its critical loads and margins).
     status : (d + 2, N) "ok" or the reason a point failed.
     nominal : q → its value at the nominal case.
     sobol : q → `solvers.sobol.SobolIndices` (first order, total, intervals).
@@ -65,14 +68,19 @@ class Uncertainty:
         return v[np.isfinite(v)]
 
     def statistics(self, q: str) -> dict:
-        """mean, sd, standard error of the mean, q05, q50, q95 and n of q (see `sample`)."""
+        """mean, sd, standard error of the mean, q05, q50, q95 and n of q (see `sample`);
+        for a margin, p_exceed, the probability of exceeding its critical load (the share
+        of negative margins), and p_exceed_se, its sampling error √(p(1 − p)/n)."""
         v = self.sample(q)
         n = v.size
         if n < 2:
-            return dict.fromkeys(("mean", "sd", "sem", "q05", "q50", "q95"), np.nan) | {"n": n}
+            return dict.fromkeys(STATISTICS, np.nan) | {"n": n}
         q05, q50, q95 = np.quantile(v, QUANTILES)
         sd = float(np.std(v, ddof=1))
+        p = float(np.mean(v < 0)) if q.endswith("_margin") else np.nan
         return {
+            "p_exceed": p,
+            "p_exceed_se": float(np.sqrt(p * (1 - p) / n)) if q.endswith("_margin") else np.nan,
             "mean": float(np.mean(v)),
             "sd": sd,
             "sem": sd / np.sqrt(n),
@@ -175,8 +183,9 @@ class Uncertainty:
             "parameter_unit": ("parameter", [s.unit or "1" for s in self.spreads]),
             "distribution": ("parameter", [s.describe() for s in self.spreads]),
         }
-        for k in ("nominal", "mean", "sd", "sem", "q05", "q50", "q95", "linear_mean", "linear_sd"):
+        for k in ("nominal", *STATISTICS, "linear_mean", "linear_sd"):
             data[k] = ("quantity", np.array([r[k] for r in rows], float))
+        data["samples_used"] = ("quantity", np.array([r["n"] for r in rows], int))
         for k, v in sob.items():
             data[f"sobol_{k}"] = (("quantity", "parameter"), v, {"units": "1"})
         ds = xr.Dataset(data, coords={"quantity": qs, "parameter": ps, "point": np.arange(npt)})
@@ -241,10 +250,16 @@ class Uncertainty:
         }
         for r in self.rows():
             u = r["unit"]
+            exceed = (
+                f"; P(beyond the critical load) {100 * r['p_exceed']:.3g} ± "
+                f"{100 * r['p_exceed_se']:.2g}%"
+                if np.isfinite(r["p_exceed"])
+                else ""
+            )
             out[r["quantity"]] = (
-                f"median {r['q50']:.5g} {u} (5–95%: {r['q05']:.5g}–{r['q95']:.5g}); "
+                f"n = {r['n']}: median {r['q50']:.5g} {u} (5–95%: {r['q05']:.5g}–{r['q95']:.5g}); "
                 f"mean {r['mean']:.5g} ± sd {r['sd']:.3g}; first-order {r['linear_mean']:.5g}"
-                f" ± {r['linear_sd']:.3g}"
+                f" ± {r['linear_sd']:.3g}{exceed}"
             )
         return out
 

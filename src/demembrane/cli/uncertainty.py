@@ -167,6 +167,8 @@ _STATISTICS = {
     "sd": "sd",
     "sem": "sem",
     "samples_used": "n",
+    "p_exceed": "p_exceed",
+    "p_exceed_se": "p_exceed_se",
     "first_order_mean": "linear_mean",
     "first_order_sd": "linear_sd",
 }
@@ -179,14 +181,22 @@ def text_lines(res) -> list[str]:
     out += [f"  spread {s.describe()}" for s in res.spreads]
     out.append(
         f"{'quantity':<18} {'unit':<4} {'nominal':>10} {'q05':>10} {'median':>10} {'q95':>10}"
-        f" {'mean':>10} {'sd':>9} {'1st-order mean':>14} {'sd':>9}"
+        f" {'mean':>10} {'sd':>9} {'1st-order mean':>14} {'sd':>9} {'n':>6}"
     )
-    for r in res.rows():
+    rows = res.rows()
+    for r in rows:
         out.append(
             f"{r['quantity']:<18} {r['unit']:<4} {r['nominal']:>10.5g} {r['q05']:>10.5g} "
             f"{r['q50']:>10.5g} {r['q95']:>10.5g} {r['mean']:>10.5g} {r['sd']:>9.3g} "
-            f"{r['linear_mean']:>14.5g} {r['linear_sd']:>9.3g}"
+            f"{r['linear_mean']:>14.5g} {r['linear_sd']:>9.3g} {r['n']:>6d}"
         )
+    for r in rows:
+        if r["quantity"].endswith("_margin") and r["n"]:
+            load = r["quantity"].split("_")[0]
+            out.append(
+                f"P(beyond the critical {load}) = {100 * r['p_exceed']:.3g}% ± "
+                f"{100 * r['p_exceed_se']:.2g}% (share of negative {r['quantity']}, n = {r['n']})"
+            )
     level = 100 * st["level"]
     out.append(f"Sobol indices (first order S, total S_T; {level:.0f}% bootstrap intervals):")
     for r in res.sobol_rows():

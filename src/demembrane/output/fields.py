@@ -175,6 +175,8 @@ FIELDS: dict[str, Field] = {
     "sobol_rows": Field("1", "rows N of Saltelli's design behind the indices"),
     "solves": Field("1", "number of forward solves"),
     "samples_used": Field("1", "number of finite samples behind the statistics"),
+    "p_exceed": Field("1", "probability of exceeding the critical load (share of margins < 0)"),
+    "p_exceed_se": Field("1", "sampling error √(p(1 − p)/n) of p_exceed"),
     # inverse design (SI; the unit of each variable and target in its row)
     "variable_value": Field("per row: variable_unit", "designed value of the free variable"),
     "variable_low": Field("per row: variable_unit", "lower bound of the free variable"),
@@ -237,6 +239,7 @@ WORDS = frozenset(
         "constraint",
         "binding",
         "binding_constraint",
+        "certified",
     }
 )
 
