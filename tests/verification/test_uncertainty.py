@@ -200,3 +200,35 @@ def test_warm_started_critical_loads_equal_the_full_search(sets, changes):
     vc = s.from_voltage(dm.critical_voltage(m, setup.loads.pressure).voltage)
     assert got["critical_voltage"] == pytest.approx(vc, rel=1e-8)
     assert got["voltage_margin"] == pytest.approx(vc - sample.voltage - sample.ac_voltage, rel=1e-8)
+
+
+def test_first_order_estimate_is_about_the_distributions_mean(tmp_path):
+    """A uniform pressure on [20, 60] Pa beside a case value of 80 Pa: the first-order
+    estimate is linearised about the mean 40 Pa, not the case value (nominal column),
+    and a note says they differ.  Tolerance 1e-6 relative: the sensitivities' values and
+    the forward solve are the same equilibrium and fold, each converged to ~1e-10."""
+    from demembrane import uncertainty
+    from demembrane.analyses.uncertainty_forward import quantity_names, reference, solve_sample
+
+    path = tmp_path / "c.toml"
+    path.write_text(
+        '[material]\nrelative_permittivity = 4.55\nshear_modulus = "25.1 kPa"\n'
+        '[membrane]\nprestretch = 3\nundeformed_radius = "14.8 mm"\nthickness = "0.5 mm"\n'
+        'electrode_mass_ratio = 4\ndensity = "960 kg/m^3"\n[loads]\npressure = "80 Pa"\n'
+        '[uncertainty.pressure]\ndistribution = "uniform"\nlow = "20 Pa"\nhigh = "60 Pa"\n'
+    )
+    case = load_case(str(path))
+    res = uncertainty(case, 48, modes=1, progress=False, workers=1)
+    at_mean = dict(
+        zip(
+            quantity_names(1),
+            solve_sample((case, {"loads.pressure": 40.0}, reference(case, 1)))["values"],
+        )
+    )
+    for q in ("f1", "critical_pressure", "pressure_margin", "apex"):
+        assert res.linear[q][0] == pytest.approx(at_mean[q], rel=1e-6), q
+    assert res.nominal["pressure_margin"] == pytest.approx(at_mean["critical_pressure"] - 80.0)
+    assert any("means" in n and "loads.pressure mean 40" in n for n in res.notes), res.notes
+    # the sampled mean of the margin is linear in p (p_c does not depend on it): equal
+    st = res.statistics("pressure_margin")
+    assert st["mean"] == pytest.approx(res.linear["pressure_margin"][0], abs=3 * st["sem"])

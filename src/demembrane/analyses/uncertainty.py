@@ -291,8 +291,16 @@ def _solve_chunk(item) -> list[dict]:
 
 
 def _linearised(case, spreads, chosen) -> tuple[dict, list]:
-    """{q: (mean, sd)} of the first-order estimate, and notes (see the module doc)."""
+    """{q: (mean, sd)} of the first-order estimate, linearised about the spreads' means
+    (the case with every spread key at its distribution's mean), and notes."""
     from .sensitivity import sensitivities
+
+    means = {s.key: s.mean for s in spreads}
+    moved = [s for s in spreads if not np.isclose(s.mean, s.nominal, rtol=1e-12, atol=0)]
+    try:
+        centre = case.with_spread_values(means)
+    except InputError as exc:
+        return {}, [f"no first-order estimate: {str(exc).splitlines()[0]}"]
 
     base = [
         q
@@ -313,15 +321,15 @@ def _linearised(case, spreads, chosen) -> tuple[dict, list]:
         "electrode_mass",
         "model_parameter",
     )
-    J = _jacobian(case, spreads, names)
+    J = _jacobian(case, spreads, names, means)
     params = [p for p in names[:-1] if any(p in j for j in J)]
     try:
         if any("model_parameter" in j for j in J):  # a material constant: by its own name
-            res = sensitivities(case, quantities=tuple(sens_q))
+            res = sensitivities(centre, quantities=tuple(sens_q))
             const = [p for p in res.parameters if p not in names]
             J = [{(const[0] if k == "model_parameter" else k): v for k, v in j.items()} for j in J]
         else:
-            res = sensitivities(case, quantities=tuple(sens_q), parameters=tuple(params))
+            res = sensitivities(centre, quantities=tuple(sens_q), parameters=tuple(params))
     except Exception as exc:  # a sensitivity the model cannot give: say so, sample anyway
         return {}, [f"no first-order estimate: {str(exc).splitlines()[0]}"]
     sd = np.array([s.sd for s in spreads])
@@ -337,9 +345,20 @@ def _linearised(case, spreads, chosen) -> tuple[dict, list]:
         if q in needs:  # margin = critical − operating load: its own derivative
             load = "pressure" if q == "pressure_margin" else "voltage"
             grad = grad - np.array([J[i].get(load, 0.0) for i in range(len(spreads))])
-        mean = res.values[src] - _operating(case, q)
+        mean = res.values[src] - _operating(centre, q)
         out[q] = (float(mean), float(np.sqrt(np.sum((grad * sd) ** 2))))
-    return out, list(res.notes)
+    notes = (
+        [
+            "the first-order estimate is linearised about the spreads' means, which differ from "
+            "the case values of the nominal column: "
+            + ", ".join(
+                f"{s.key} mean {s.mean:.6g} (case {s.nominal:.6g}) {s.unit}".rstrip() for s in moved
+            )
+        ]
+        if moved
+        else []
+    )
+    return out, notes + list(res.notes)
 
 
 def _operating(case, q: str) -> float:
@@ -367,16 +386,18 @@ def _parameters(case, names) -> dict:
     return {p: fields[p] for p in names}
 
 
-def _jacobian(case, spreads, names) -> list[dict]:
-    """[{p: ∂p/∂x_i}] for each spread value x_i: central differences of the case's own
-    mapping (`Case.with_spread_values`) — exact for the linear ones, O(h²) for A = a/λ0."""
+def _jacobian(case, spreads, names, means: dict) -> list[dict]:
+    """[{p: ∂p/∂x_i}] for each spread value x_i at the point `means` (every spread key at
+    its mean): central differences of the case's own mapping (`Case.with_spread_values`)
+    — exact for the linear ones, O(h²) for A = a/λ0."""
     out = []
     for s in spreads:
-        h = 1e-6 * max(abs(s.nominal), s.sd)
-        hi = _parameters(case.with_spread_values({s.key: s.nominal + h}), names)
+        x = means[s.key]
+        h = 1e-6 * max(abs(x), s.sd)
+        hi = _parameters(case.with_spread_values(means | {s.key: x + h}), names)
         try:
-            lo, step = _parameters(case.with_spread_values({s.key: s.nominal - h}), names), 2 * h
+            lo, step = _parameters(case.with_spread_values(means | {s.key: x - h}), names), 2 * h
         except InputError:  # a value at its bound (a load of 0, λ0 = 1): one-sided
-            lo, step = _parameters(case.with_spread_values({}), names), h
+            lo, step = _parameters(case.with_spread_values(means), names), h
         out.append({p: (hi[p] - lo[p]) / step for p in names if hi[p] != lo[p]})
     return out
