@@ -298,3 +298,26 @@ def test_failure_reasons_give_si():
         f"no stable equilibrium at pressure {p1}, voltage 0 V for prestretch=3: the critical "
         f"pressure at voltage 0 V is {p2}; past it"
     )
+
+
+def test_few_rows_or_indices_outside_the_unit_interval_are_warned():
+    """At the fewest rows (8) the indices leave [0, 1] far: a `warning:` line on stderr
+    and the same sentence in the notes of every output; none at 64 rows in range."""
+    import json
+
+    from demembrane.analyses.uncertainty import _sobol_warnings
+    from demembrane.solvers.sobol import SobolIndices
+
+    rc, out, err = run("uncertainty", "vhb4905", "--samples", "32", "--quiet", "--json")
+    assert rc == 0
+    warned = [line for line in err.splitlines() if line.startswith("warning:")]
+    assert any("8 rows" in w for w in warned) and any("[-0.1, 1.1]" in w for w in warned)
+    notes = json.loads(out)["notes"]
+    for w in warned:
+        assert w.removeprefix("warning: ") in notes
+    ok = SobolIndices(
+        np.array([0.3]), np.array([0.4]), np.array([[0.0, 0.6]]), np.array([[0.2, 1.05]]), 1.0, 64
+    )
+    assert _sobol_warnings({"f1": ok}, 64) == []
+    bad = SobolIndices(ok.first, ok.total, ok.first_ci, np.array([[0.2, 1.2]]), 1.0, 64)
+    assert "f1" in _sobol_warnings({"f1": bad}, 64)[0]

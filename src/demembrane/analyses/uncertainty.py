@@ -42,6 +42,9 @@ from .uncertainty_result import Uncertainty
 MAX_SAMPLES = 2**20
 #: The fewest rows N of Saltelli's design (samples ≥ this × (d + 2)).
 MIN_ROWS = 8
+#: Fewer rows than this, or an index or interval outside `SOBOL_RANGE`, is warned about.
+WARN_ROWS = 64
+SOBOL_RANGE = (-0.1, 1.1)
 #: The most modes a frequency limit may take in.
 MAX_MODES = 20
 #: The SI unit of each non-frequency quantity.
@@ -113,6 +116,7 @@ def uncertainty(
     linear, notes = _linearised(case, spreads, chosen) if linearised else ({}, [])
     notes = [f"no critical {c}: {why}" for c, why in ref.absent.items()] + list(notes)
     notes += _failure_notes(status, values, chosen)
+    warnings = _sobol_warnings(sobol, n_rows)
     return Uncertainty(
         case=case.name,
         spreads=spreads,
@@ -126,9 +130,34 @@ def uncertainty(
         linear=linear,
         failures=dict(Counter(s.split(":")[0] for s in status.ravel() if s != "ok")),
         failure_examples=tuple(dict.fromkeys(s for s in status.ravel() if s != "ok"))[:5],
-        notes=tuple(notes),
+        notes=tuple(warnings + notes),
+        warnings=tuple(warnings),
         stats=_stats(t0, t_ref, t_solve, n_rows, len(points), workers, seed, level),
     )
+
+
+def _sobol_warnings(sobol: dict, n_rows: int) -> list[str]:
+    """Sentences warning that the Sobol indices are unreliable: fewer than `WARN_ROWS`
+    rows, or an index or its interval outside `SOBOL_RANGE` (the estimator's error, not
+    the model: an index lies in [0, 1])."""
+    lo, hi = SOBOL_RANGE
+    out = []
+    if n_rows < WARN_ROWS:
+        out.append(
+            f"only {n_rows} rows of Saltelli's design (< {WARN_ROWS}): the Sobol indices "
+            "are rough; raise --samples"
+        )
+    bad = []
+    for q, s in sobol.items():
+        arrays = (s.first, s.total, s.first_ci, s.total_ci)
+        if any(np.any((np.asarray(a) < lo) | (np.asarray(a) > hi)) for a in arrays):
+            bad.append(q)
+    if bad:
+        out.append(
+            f"Sobol indices or intervals outside [{lo:g}, {hi:g}] for {', '.join(bad)}: the "
+            "estimator has not converged (or too few rows without a failure); raise --samples"
+        )
+    return out
 
 
 def _failure_notes(status, values, chosen) -> list[str]:

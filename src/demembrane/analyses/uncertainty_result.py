@@ -32,7 +32,9 @@ class Uncertainty:
     sobol : q → `solvers.sobol.SobolIndices` (first order, total, intervals).
     linear : q → (mean, sd) of the first-order estimate ({} when not computed).
     failures : reason → how many points failed for it.  failure_examples : a few messages.
-    notes : sentences (e.g. why no first-order estimate).  stats : elapsed_s, rows N,
+    notes : sentences (e.g. why no first-order estimate), the warnings among them.
+    warnings : sentences on unreliable Sobol indices (too few rows, outside [−0.1, 1.1]).
+    stats : elapsed_s, rows N,
         solves, workers, seed, level.
     """
 
@@ -49,6 +51,7 @@ class Uncertainty:
     failures: dict = field(default_factory=dict)
     failure_examples: tuple = ()
     notes: tuple = ()
+    warnings: tuple = ()
     stats: dict = field(default_factory=dict, repr=False)
 
     @property

@@ -96,6 +96,8 @@ def uncertainty(
         scheduler=scheduler,
         progress=not quiet,
     )
+    for w in res.warnings:
+        click.echo(f"warning: {w}", err=True)
     write_figure(plot_path, lambda: res.plot(), dpi=120)
     emit(_result(case, res), as_json, out_path)
     if as_json:
