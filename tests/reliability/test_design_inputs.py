@@ -64,6 +64,19 @@ _FREE = ("--free", "prestretch=2:4")
             ("2 targets", "free variables"),
         ),
         (("--target", "f1 = 70 Hz", *_FREE, *_FREE), ("prestretch", "twice")),
+        # a target given twice (review item 2: before, "cannot be met … f1 ≥ 70.49 Hz")
+        (
+            (
+                "--target",
+                "f1 = 70 Hz",
+                "--target",
+                "f1 = 71 Hz",
+                *_FREE,
+                "--free",
+                "pressure=1Pa:9Pa",
+            ),
+            ("target 'f1'", "twice"),
+        ),
     ],
 )
 def test_cli_refuses_bad_input(args, words):

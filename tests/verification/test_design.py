@@ -76,6 +76,22 @@ def test_vhb4905_f1_70hz_through_the_cli(tmp_path):
     for name in ("report.md", "report.html", "design.png", "design.nc", "equilibrium.png"):
         assert (out / name).is_file(), name
     assert "critical voltage" in (out / "report.md").read_text()
+    # the report's data are the schema's Result, the one --json printed (review item 3)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary == res
+    jsonschema = pytest.importorskip("jsonschema")
+    from demembrane.output import schema
+
+    schema_obj = json.loads(schema.PATH.read_text())
+    jsonschema.validate(summary, schema_obj, cls=jsonschema.Draft202012Validator)
+    xr = pytest.importorskip("xarray")
+    with xr.open_dataset(out / "design.nc") as ds:
+        assert ds.attrs["schema"] == "demembrane/1" and ds.attrs["command"] == "design"
+        for name, var in ds.data_vars.items():
+            if var.dtype.kind == "f":
+                assert "units" in var.attrs, name
+        assert ds["pressure"].attrs["units"] == "Pa"
+        np.testing.assert_allclose(ds["margin"].values, cons["margin"], rtol=1e-15)
 
 
 def test_unreachable_target_names_the_binding_bound():
@@ -216,3 +232,92 @@ def test_gradients_in_thickness_electrode_mass_and_voltage():
         # is 0 and the difference quotient its noise, eigenvalue round-off ~1e-13/h ≈ 1e-8
         np.testing.assert_allclose(Jr[:, i], fr, rtol=1e-6, atol=1e-7)
     assert abs(Jr[0, 1]) < 1e-12  # the exact derivative in mₑ: 0 to round-off
+
+
+class _Boxed:
+    """A design problem in u ∈ [0, 1]² with exact margins g1 = u0, g2 = 1.5 − u0 − ½(1 −
+    u1): the largest worst slack min(g1, g2) is 0.75 at u = (0.75, 1) exactly.  Its forward
+    evaluation raises a solver failure (`NumericalError`) inside `bad` (a sub-box)."""
+
+    def __init__(self, bad=None):
+        from demembrane.analyses.design_margins import Constraint
+
+        self.cons = [Constraint("a", 0.0, "pressure"), Constraint("b", 0.0, "voltage")]
+        self.targets = ()
+        self.free = (free_variable("prestretch", 2, 4), free_variable("pressure", 0, 100))
+        self.bad = bad
+
+    def x(self, u):
+        return np.array([2, 0]) + np.clip(u, 0, 1) * np.array([2, 100])
+
+    def at(self, u):
+        return None
+
+    def evaluate(self, u, full=True, grad=False):
+        (a0, a1), (b0, b1) = self.bad or ((2, 2), (2, 2))
+        if a0 <= u[0] <= a1 and b0 <= u[1] <= b1:
+            from demembrane.errors import NumericalError
+
+            raise NumericalError("the voltage path could not be followed (simulated)")
+        return None, None
+
+    def margins(self, u, sides=None, grad=False):
+        self.evaluate(u)
+        g = np.array([u[0], 1.5 - u[0] - 0.5 * (1 - u[1])])
+        return g, (np.array([[1.0, 0.0], [-1.0, 0.5]]) if grad else None)
+
+
+@pytest.mark.parametrize(
+    "bad, holds_optimum",
+    [
+        (None, False),  # nothing fails: the true optimum, certified
+        (((0.6, 0.9), (0.8, 1.0)), True),  # the optimum lies where the model fails
+        (((0.0, 0.2), (0.0, 1.0)), False),  # a failing strip away from the optimum
+    ],
+)
+def test_search_survives_failed_evaluations_and_says_so(bad, holds_optimum):
+    """Item 1 of the review: a design where the forward model fails is read as
+    infeasible (SLSQP backs off), and the optimum is the true one or is flagged as not
+    certified, with the note saying why."""
+    from demembrane.analyses.design_search import Failures, best_margin
+
+    pb = _Boxed(bad)
+    found = best_margin(pb, _sobol(2, 16, 0), Failures())
+    if holds_optimum:  # the true optimum cannot be reached: flagged, and no better claimed
+        assert not found.certified
+        assert "not certified" in found.notes[0] and "failed" in found.notes[0]
+        assert found.t < 0.75
+    else:  # SLSQP's ftol 1e-9 on t; the optimum is a vertex of two linear margins
+        assert found.t == pytest.approx(0.75, abs=1e-7)
+        np.testing.assert_allclose(found.u, [0.75, 1.0], atol=1e-6)
+    if bad is None:
+        assert found.certified and found.notes == ()
+    else:  # a start (or a trial point) failed: never certified, the failure named
+        assert not found.certified and "simulated" in found.notes[0]
+
+
+def test_design_that_meets_a_failing_region_is_flagged(monkeypatch):
+    """The issue's vhb4905 design (f1 = 70 Hz), its best pressure, the lower bound 20 Pa,
+    made unevaluable (the forward model raises a solver failure for p < 40 Pa, as the
+    critical-voltage search did for 1–6 Pa): the result is flagged in every output."""
+    from demembrane.analyses import design_model
+    from demembrane.case_analysis.design_output import design_result
+    from demembrane.case_analysis.design_report import report_blocks
+    from demembrane.errors import NumericalError
+
+    raw = design_model.DesignModel.raw
+
+    def failing(self, x, full=True):
+        if full and x[1] < 40.0:
+            raise NumericalError("the voltage path could not be followed (simulated)")
+        return raw(self, x, full)
+
+    monkeypatch.setattr(design_model.DesignModel, "raw", failing)
+    case = dm.load_case("vhb4905")
+    res = dm.design(case, {"f1": 70.0}, {"prestretch": (2, 4), "pressure": (20, 150)}, starts=4)
+    assert not res.certified and "simulated" in res.notes[0]
+    assert res.design["pressure"] >= 40.0  # SLSQP backed off from the failing region
+    record = design_result(res).to_json()
+    assert record["certified"] is False
+    assert any("not certified" in f for f in record["flags"])
+    assert any("not certified" in str(b) for b in report_blocks(res))

@@ -12,9 +12,12 @@ with SLSQP (scipy.optimize) and the exact gradients of the frequencies and criti
 (`demembrane.sensitivities`; `design_model`).  The global start: a scrambled Sobol sample
 of the box (scipy.stats.qmc); each point is first brought onto the targets (SLSQP on
 ½Σr_j² within the box; frequencies only, cheap), the margins are evaluated at those
-points and the best starts the SLSQP above.  A last Gauss–Newton step holds the targets
-to round-off.  When the targets cannot be met within the bounds, or no design meets them
-with every margin, `InfeasibleDesign` names the binding bound or constraint.
+points and the best starts the SLSQP above (`design_search`: a design where the forward
+model fails reads as infeasible, SLSQP restarts from the next best starts while a run is
+not clean, and the result says whether its optimum is certified and, if not, why).  A
+last Gauss–Newton step holds the targets to round-off.  When the targets cannot be met
+within the bounds, or no design meets them with every margin, `InfeasibleDesign` names
+the binding bound or constraint.
 """
 
 from __future__ import annotations
@@ -24,9 +27,10 @@ import time
 import numpy as np
 
 from ..errors import DemembraneError, InputError
-from .design_margins import At, constraints, margin, needs, side_of
+from .design_margins import At, constraints, margin, needs
 from .design_model import DesignModel
 from .design_result import DesignResult
+from .design_search import Failures, InfeasibleDesign, best_margin
 from .design_spec import Free, Margins, Target, free_variable, target
 
 #: Targets are met when every |r_j| is below this (relative; SLSQP's equality
@@ -34,15 +38,6 @@ from .design_spec import Free, Margins, Target, free_variable, target
 TARGET_TOL = 1e-9
 #: A bound is active when u is this close to 0 or 1.
 ACTIVE = 1e-6
-
-
-class InfeasibleDesign(InputError):
-    """No design within the bounds meets the targets (with every margin): the message
-    names the binding bound or constraint; `binding` is its name."""
-
-    def __init__(self, message: str, binding: str = ""):
-        super().__init__(message, parameter="target")
-        self.binding = binding
 
 
 class _Problem:
@@ -157,21 +152,26 @@ def design(
     pb = _Problem(case, free, targets, margins or Margins(), tongue if case.band else ())
     _probe(pb)
     points = _sobol(len(free), starts, seed)
+    failures = Failures()
     if targets:
-        points = _onto_targets(pb, points)
-    u, t, iterations = _best_margin(pb, points)
-    if targets:
-        u = _newton(pb, u)
+        points = _onto_targets(pb, points, failures)
+    found = best_margin(pb, points, failures)
+    u = _newton(pb, found.u) if targets else found.u
     slack, _ = pb.margins(u)
     if slack.min() < -1e-9:
-        raise InfeasibleDesign(_margin_message(pb, u, slack), pb.cons[int(slack.argmin())].name)
+        message = _margin_message(pb, u, slack)
+        if not found.certified:  # the search that says so could not see everywhere
+            message += " (" + "; ".join(found.notes) + ")"
+        raise InfeasibleDesign(message, pb.cons[int(slack.argmin())].name)
     stats = {
         "evaluations": pb.model.evaluations,
         "starts": starts,
-        "iterations": iterations,
+        "iterations": found.iterations,
+        "slsqp_runs": found.runs,
+        "solver_failures": len(failures.solver),
         "elapsed_s": time.perf_counter() - t0,
     }
-    return DesignResult.build(pb, u, stats)
+    return DesignResult.build(pb, u, stats, found.certified, found.notes)
 
 
 def _as_targets(targets) -> tuple:
@@ -194,6 +194,12 @@ def _check(free, targets, starts, tongue_modes):
     for n in names:
         if names.count(n) > 1:
             raise InputError(f"design variable {n!r} is given twice", parameter="free")
+    given = [t.name for t in targets]
+    for n in given:
+        if given.count(n) > 1:
+            raise InputError(
+                f"target {n!r} is given twice; give each target once", parameter="target"
+            )
     if len(targets) > len(free):
         raise InputError(
             f"{len(targets)} targets need at least as many free variables, got {len(free)}",
@@ -227,9 +233,10 @@ def _sobol(d: int, n: int, seed: int) -> np.ndarray:
         return qmc.Sobol(d, scramble=True, seed=seed).random(n)
 
 
-def _onto_targets(pb: _Problem, points) -> np.ndarray:
+def _onto_targets(pb: _Problem, points, failures: Failures | None = None) -> np.ndarray:
     """Each point moved onto the targets (SLSQP on ½Σr² in the box); those that reach
-    them, or `InfeasibleDesign` naming the binding bounds when none does."""
+    them, or `InfeasibleDesign` naming the binding bounds when none does.  A point whose
+    forward evaluation raises is passed over and recorded in `failures`."""
     from scipy.optimize import minimize
 
     def fun(u):
@@ -249,7 +256,9 @@ def _onto_targets(pb: _Problem, points) -> np.ndarray:
             )
             u = _newton(pb, np.clip(res.x, 0, 1))
             r, _ = pb.residuals(u)
-        except DemembraneError:
+        except DemembraneError as exc:
+            if failures is not None:
+                failures.add(pb, u0, exc, "start")
             continue
         if np.max(np.abs(r)) < TARGET_TOL:
             reached.append(u)
@@ -276,61 +285,6 @@ def _newton(pb: _Problem, u, steps: int = 8):
         step[free] = np.linalg.lstsq(J[:, free], r, rcond=None)[0]
         u = np.clip(u - step, 0.0, 1.0)
     return u
-
-
-def _best_margin(pb: _Problem, points):
-    """The largest worst slack t = min_i(g_i − m_i): the best of `points`, refined by
-    SLSQP on (u, t) with the targets as equalities; returns (u, t, iterations)."""
-    from scipy.optimize import minimize
-
-    scored = []
-    for u in points:
-        try:
-            scored.append((float(pb.margins(u)[0].min()), tuple(u)))
-        except DemembraneError:
-            continue
-    if not scored:
-        raise InfeasibleDesign("no design within the bounds could be solved: narrow the bounds")
-    t0, u0 = max(scored)
-    u0 = np.array(u0)
-    sides = [side_of(c, pb.at(u0), pb.evaluate(u0)[0]) for c in pb.cons]
-    d = len(u0)
-    cons = [
-        {
-            "type": "ineq",
-            "fun": lambda z: pb.margins(z[:d], sides)[0] - z[d],
-            "jac": lambda z: np.hstack(
-                [pb.margins(z[:d], sides, grad=True)[1], -np.ones((len(pb.cons), 1))]
-            ),
-        }
-    ]
-    if pb.targets:
-        cons.append(
-            {
-                "type": "eq",
-                "fun": lambda z: pb.residuals(z[:d])[0],
-                "jac": lambda z: np.hstack(
-                    [pb.residuals(z[:d], grad=True)[1], np.zeros((len(pb.targets), 1))]
-                ),
-            }
-        )
-    z0 = np.append(u0, t0)
-    try:
-        res = minimize(
-            lambda z: (-z[d], np.append(np.zeros(d), -1.0)),
-            z0,
-            jac=True,
-            method="SLSQP",
-            bounds=[(0.0, 1.0)] * d + [(-2.0, 2.0)],
-            constraints=cons,
-            options={"ftol": 1e-9, "maxiter": 60},
-        )
-    except DemembraneError:  # a step left the solvable region: keep the best start
-        return u0, t0, 0
-    u = np.clip(res.x[:d], 0, 1)
-    ok = not pb.targets or np.max(np.abs(pb.residuals(u)[0])) < 1e-6
-    t = float(pb.margins(u)[0].min()) if ok else -np.inf
-    return (u, t, int(res.nit)) if t >= t0 else (u0, t0, int(res.nit))
 
 
 def _bounds_text(pb: _Problem, u, grad) -> list[str]:

@@ -28,7 +28,10 @@ class DesignResult(SummaryHTML):
     quantities : the raw quantities at the design (SI: "f1" Hz, "p_c" Pa, "phi_c" V,
         "field" V/m, "tension", "tongue<j>_low/high" Hz).
     gradients : how the gradients were computed.
-    stats : evaluations, starts, iterations, elapsed_s.
+    stats : evaluations, starts, iterations, slsqp_runs, solver_failures, elapsed_s.
+    certified : whether the optimum is certified: the SLSQP run it comes from reported
+        success with no failed forward evaluation, and no start failed
+        (`design_search`).  notes : when not, the sentence saying exactly why.
     """
 
     case: object
@@ -46,9 +49,11 @@ class DesignResult(SummaryHTML):
     quantities: dict = field(default_factory=dict)
     gradients: str = ""
     stats: dict = field(default_factory=dict)
+    certified: bool = True
+    notes: tuple = ()
 
     @classmethod
-    def build(cls, pb, u, stats) -> DesignResult:
+    def build(cls, pb, u, stats, certified: bool = True, notes=()) -> DesignResult:
         """The result of the problem `pb` (`design._Problem`) at its design `u`."""
         raw, _ = pb.evaluate(u)
         at = pb.at(u)
@@ -72,6 +77,8 @@ class DesignResult(SummaryHTML):
             quantities={k: float(v) for k, v in raw.values.items()},
             gradients=how,
             stats=dict(stats),
+            certified=bool(certified),
+            notes=tuple(notes),
         )
 
     @property
@@ -95,7 +102,9 @@ class DesignResult(SummaryHTML):
         d = {f"{n} ({u or '1'})": v for n, u, v in zip(self.variables, self.units, self.values)}
         d |= {f"{n} achieved": v for n, v in zip(self.targets, self.achieved)}
         d |= {f"{n} margin": m for n, m in zip(self.constraints, self.margins)}
-        return d | {"worst slack": self.worst, "binding": self.binding}
+        d |= {"worst slack": self.worst, "binding": self.binding}
+        d["certified"] = self.certified
+        return d | ({"warning": "; ".join(self.notes)} if self.notes else {})
 
     def to_dict(self) -> dict:
         """Plain numbers and words (SI), for JSON."""
@@ -116,6 +125,8 @@ class DesignResult(SummaryHTML):
             },
             "worst_slack": self.worst,
             "binding": self.binding,
+            "certified": self.certified,
+            "notes": list(self.notes),
             "quantities": self.quantities,
             "gradients": self.gradients,
             "stats": self.stats,
@@ -145,6 +156,8 @@ class DesignResult(SummaryHTML):
         ds.attrs |= {
             "worst_slack": self.worst,
             "binding": self.binding,
+            "certified": int(self.certified),
+            "notes": "; ".join(self.notes),
             "gradients": self.gradients,
         }
         return ds
@@ -167,9 +180,10 @@ class DesignResult(SummaryHTML):
         ax.scatter(100 * self.required, y, marker="|", s=400, color="k", zorder=3)
         ax.set_yticks(y, list(self.constraints))
         ax.set_xlabel("margin (%)")
-        ax.set_title(
-            f"margins (bars; |: least margin; orange: binding, {self.binding})", fontsize="small"
-        )
+        title = f"margins (bars; |: least margin; orange: binding, {self.binding})"
+        if not self.certified:
+            title += "\nwarning: the optimum is not certified (see the notes)"
+        ax.set_title(title, fontsize="small", color="k" if self.certified else "tab:red")
         if bx is not None:
             frac = (self.values - self.low) / (self.high - self.low)
             yv = np.arange(len(self.variables))

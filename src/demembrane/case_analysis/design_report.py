@@ -1,12 +1,15 @@
 """The report of `demembrane design`: the design, its targets, its margins, and the
 equilibrium and modes of the designed membrane, written as `analyze` writes its own
-(`reports.write_report`, `reports.save_figure`, the datasets by `files.write_dataset`)."""
+(`reports.write_report`, `reports.save_figure`).  ``summary.json`` and ``design.nc`` are
+the run's `output.Result` (schema demembrane/1, `design_output`) — what ``--json``
+prints — written by `output.write`."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..io import atomic_folder, check_out_dir, write_result
+from ..io import atomic_folder, check_out_dir
+from ..output import write
 from ..reports import (
     Bullets,
     Heading,
@@ -17,34 +20,36 @@ from ..reports import (
     save_figure,
     write_report,
 )
-from .files import write_dataset
+from .design_output import design_result
 from .steps import equilibrium_step, modes_step
 
 TITLE = "demembrane design"
 
 
-def write_design_report(result, out_dir) -> Path:
+def write_design_report(result, out_dir, record=None) -> Path:
     """Write the report of the `DesignResult` `result` into the folder `out_dir` (as a
-    whole: an interrupted run leaves the previous folder as it was); returns it."""
+    whole: an interrupted run leaves the previous folder as it was); returns it.
+    `record`: its `output.Result` (default `design_output.design_result(result)`)."""
     from ..plotting import require_matplotlib
 
     require_matplotlib("design")
     check_out_dir(out_dir, "out_dir")
+    record = design_result(result) if record is None else record
     with atomic_folder(out_dir, "out_dir") as tmp:
-        _write(result, Path(tmp))
+        _write(result, record, Path(tmp))
     return Path(out_dir)
 
 
-def _write(result, out: Path) -> None:
+def _write(result, record, out: Path) -> None:
     case = result.case
     fig, ax = new_figure((11, 0.45 * len(result.constraints) + 2.4), 1, 2)
     result.plot(ax=ax)
     save_figure(fig, out, "design")
-    write_dataset(out / "design.nc", result.to_xarray(), case)
+    write(record, out / "design.nc")
     setup = case.to_setup()
     eq = equilibrium_step(case, setup, setup.membrane.build(), out)
     modes_step(case, eq, 6, out)
-    write_result(out / "summary.json", record=result.to_dict())
+    write(record, out / "summary.json")
     write_report(out, report_blocks(result), TITLE)
 
 
@@ -92,8 +97,10 @@ def report_blocks(result) -> list:
         lines.append(f"critical voltage at the design's pressure: {q['phi_c']:.5g} V")
     if "field" in q:
         lines.append(f"largest true field at the peak voltage: {q['field']:.4g} V/m")
+    warning = [Paragraph(f"**warning: the optimum is not certified.** {n}") for n in result.notes]
     return [
         Heading(f"demembrane design of case `{result.case.name}`", 1),
+        *warning,
         Paragraph(
             "The feasible design that meets the targets with the largest worst-case margin: "
             "SLSQP on the smallest slack (margin − least margin) with the targets as "

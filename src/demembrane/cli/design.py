@@ -156,8 +156,9 @@ def design(
     """
     from ..analyses.design import design as run
     from ..analyses.design_spec import Margins
+    from ..case_analysis.design_output import design_result
     from ..cases import load_case
-    from .outputs import check_out_dir, emit
+    from .outputs import check_out_dir, command_line, emit
 
     if out_dir:
         from ..plotting import require_matplotlib
@@ -175,87 +176,15 @@ def design(
     res = run(
         case, parsed_targets, parsed_free, margins=margins, starts=starts, tongue_modes=tongue_modes
     )
+    record = design_result(res)
+    record.command_line = command_line()
     if out_dir:
         from ..case_analysis.design_report import write_design_report
 
-        write_design_report(res, out_dir)
-    emit(_result(res), as_json)
+        write_design_report(res, out_dir, record)
+    emit(record, as_json)
     if not as_json:
         _echo(res, out_dir)
-
-
-def _result(res):
-    """The `Result` (schema demembrane/1) of the design `res`: the designed membrane's
-    values and the tables `design_variables` (value and bounds), `targets` (requested,
-    achieved), `constraints` (margin, least margin, slack, binding) and
-    `design_quantities` (the raw quantities at the design).  The tables are SI already,
-    each row naming its unit (as `sensitivity` does); the values are normalised and made
-    SI by the designed case's scales (a free thickness or prestretch changes them)."""
-    from ..output import Result, Table
-
-    case = res.case
-    s = case.scales
-    result = Result("design", s, case.name)
-    result.values = {
-        "prestretch": float(case.prestretch),
-        "electrode_mass": float(case.electrode_mass_ratio),
-        "material": case.material_spec(),
-        "pressure": float(s.to_pressure(case.pressure)),
-        "voltage_dc": float(s.to_voltage(case.voltage)),
-        "voltage_ac": float(s.to_voltage(case.ac_voltage)),
-        "worst_slack": res.worst,
-        "binding_constraint": res.binding,
-    }
-    result.tables["design_variables"] = Table(
-        "variable_row",
-        {
-            "variable": list(res.variables),
-            "variable_value": res.values,
-            "variable_low": res.low,
-            "variable_high": res.high,
-            "variable_unit": [u or "1" for u in res.units],
-        },
-    )
-    result.tables["targets"] = Table(
-        "target_row",
-        {
-            "target": list(res.targets),
-            "requested": res.requested,
-            "achieved": res.achieved,
-            "target_error": res.achieved / res.requested - 1,
-            "target_unit": ["1" if "/" in t else "Hz" for t in res.targets],
-        },
-    )
-    result.tables["constraints"] = Table(
-        "constraint_row",
-        {
-            "constraint": list(res.constraints),
-            "margin": res.margins,
-            "required_margin": res.required,
-            "slack": res.slack,
-            "binding": [n == res.binding for n in res.constraints],
-        },
-    )
-    q = res.quantities
-    result.tables["design_quantities"] = Table(
-        "quantity_row",
-        {
-            "quantity": list(q),
-            "quantity_value": list(q.values()),
-            "quantity_unit": [_QUANTITY_UNITS.get(k, "Hz") for k in q],
-        },
-    )
-    result.notes = [
-        "margins are fractions: g = 1 − load/critical load, 1 − field/breakdown field, the "
-        "least tension over the flat prestretched tension, the band's relative distance",
-        f"gradients: {res.gradients}",
-    ]
-    result.stats = dict(res.stats)
-    return result
-
-
-#: The SI unit of each raw quantity at the design that is not a frequency (Hz).
-_QUANTITY_UNITS = {"p_c": "Pa", "phi_c": "V", "field": "V/m", "tension": "1"}
 
 
 def _echo(res, out_dir) -> None:
@@ -266,5 +195,7 @@ def _echo(res, out_dir) -> None:
     for n, m, q in zip(res.constraints, res.margins, res.required):
         mark = "  (binding)" if n == res.binding else ""
         click.echo(f"margin {n}: {100 * m:.4g}% (least {100 * q:.3g}%){mark}")
+    for note in res.notes:
+        click.echo(f"warning: {note}")
     if out_dir:
         click.echo(f"wrote the design report to {out_dir}/report.md (and .html)")
