@@ -203,6 +203,7 @@ class _Guard:
 
     def __init__(self, pb, sides, d, failures: Failures):
         self.pb, self.sides, self.d, self.failures = pb, sides, d, failures
+        self.bad = set()  # the designs (u, rounded) whose evaluation failed
         n = len(pb.cons)
         self.last = {
             "slack": np.hstack([np.zeros((n, d)), -np.ones((n, 1))]),
@@ -210,16 +211,26 @@ class _Guard:
         }
 
     def _failed(self, z, exc) -> None:
+        self.bad.add(self._key(z))
         self.failures.add(self.pb, np.clip(z[: self.d], 0, 1), exc, "search")
+
+    def _key(self, z) -> tuple:
+        return tuple(np.round(np.clip(z[: self.d], 0, 1), 15))
 
     def slack(self, z):
         try:
+            if self._key(z) in self.bad:  # failed before: not evaluated again
+                raise _Known
             return self.pb.margins(z[: self.d], self.sides)[0] - z[self.d]
+        except _Known:
+            return np.full(len(self.pb.cons), FAILED_SLACK - z[self.d])
         except DemembraneError as exc:
             self._failed(z, exc)
             return np.full(len(self.pb.cons), FAILED_SLACK - z[self.d])
 
     def slack_jac(self, z):
+        if self._key(z) in self.bad:
+            return self.last["slack"]
         try:
             g = self.pb.margins(z[: self.d], self.sides, grad=True)[1]
         except DemembraneError:
@@ -235,9 +246,15 @@ class _Guard:
             return np.full(len(self.pb.targets), FAILED_RESIDUAL)
 
     def residual_jac(self, z):
+        if self._key(z) in self.bad:
+            return self.last["residual"]
         try:
             J = self.pb.residuals(z[: self.d], grad=True)[1]
         except DemembraneError:
             return self.last["residual"]
         self.last["residual"] = np.hstack([J, np.zeros((len(self.pb.targets), 1))])
         return self.last["residual"]
+
+
+class _Known(Exception):
+    """A design whose evaluation failed before (`_Guard.bad`)."""
