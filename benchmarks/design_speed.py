@@ -1,7 +1,8 @@
 """Inverse-design benchmark (issue 18, item 3): `design vhb4905 --target "f1 = 70 Hz"` with
 λ0 ∈ [2, 4] and p ∈ [20, 150] Pa free, best of N, with its forward evaluations.
 
-Prints figures (CPU seconds of this process, and wall seconds, with the core count);
+Prints figures (CPU seconds of this process, and wall seconds, with the core count and
+the load average: on a shared machine the wall time grows with the load, the CPU time not);
 asserts nothing (timings on a shared machine are noisy).
 Run: python benchmarks/design_speed.py [--repeat N] [--starts S]
 """
@@ -32,7 +33,8 @@ def main() -> None:
         res = dm.design(case, {"f1": 70.0}, free, starts=args.starts)
         best_cpu = min(best_cpu, time.process_time() - t)
         best_wall = min(best_wall, time.perf_counter() - w)
-    print(f"cores: {os.cpu_count()}")
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"cores: {os.cpu_count()}; load average (1, 5, 15 min) at the end: {load}")
     print(
         f"design vhb4905, f1 = 70 Hz, λ0 and p free, {args.starts} starts: best of "
         f"{args.repeat}: {best_cpu:.2f} s CPU, {best_wall:.2f} s wall"
@@ -41,7 +43,8 @@ def main() -> None:
         f"  {res.stats['evaluations']} forward evaluations, {res.stats['iterations']} SLSQP "
         f"iterations; design λ0 = {res.design['prestretch']:.6g}, p = "
         f"{res.design['pressure']:.6g} Pa, f1 error {res.achieved[0] / 70 - 1:.1e}, "
-        f"worst slack {100 * res.worst:.3g}% ({res.binding})"
+        f"worst slack {100 * res.worst:.3g}% ({res.binding}), "
+        f"{'certified' if res.certified else 'NOT certified: ' + '; '.join(res.notes)}"
     )
 
 
