@@ -301,8 +301,10 @@ def test_failure_reasons_give_si():
 
 
 def test_few_rows_or_indices_outside_the_unit_interval_are_warned():
-    """At the fewest rows (8) the indices leave [0, 1] far: a `warning:` line on stderr
-    and the same sentence in the notes of every output; none at 64 rows in range."""
+    """At the fewest rows (8) the indices are rough: a `warning:` line on stderr and the
+    same sentence in the notes of every output; an index outside [−0.1, 1.1] is warned of
+    too; none at 64 rows with the indices in range, whatever their intervals (a bootstrap
+    interval about an index of 1 reaches past 1 at any sample size)."""
     import json
 
     from demembrane.analyses.uncertainty import _sobol_warnings
@@ -311,7 +313,7 @@ def test_few_rows_or_indices_outside_the_unit_interval_are_warned():
     rc, out, err = run("uncertainty", "vhb4905", "--samples", "32", "--quiet", "--json")
     assert rc == 0
     warned = [line for line in err.splitlines() if line.startswith("warning:")]
-    assert any("8 rows" in w for w in warned) and any("[-0.1, 1.1]" in w for w in warned)
+    assert any("8 rows" in w for w in warned)
     notes = json.loads(out)["notes"]
     for w in warned:
         assert w.removeprefix("warning: ") in notes
@@ -319,5 +321,8 @@ def test_few_rows_or_indices_outside_the_unit_interval_are_warned():
         np.array([0.3]), np.array([0.4]), np.array([[0.0, 0.6]]), np.array([[0.2, 1.05]]), 1.0, 64
     )
     assert _sobol_warnings({"f1": ok}, 64) == []
-    bad = SobolIndices(ok.first, ok.total, ok.first_ci, np.array([[0.2, 1.2]]), 1.0, 64)
-    assert "f1" in _sobol_warnings({"f1": bad}, 64)[0]
+    wide = SobolIndices(ok.first, ok.total, ok.first_ci, np.array([[0.2, 1.9]]), 1.0, 64)
+    assert _sobol_warnings({"f1": wide}, 64) == []
+    bad = SobolIndices(ok.first, np.array([1.25]), ok.first_ci, ok.total_ci, 1.0, 64)
+    (warning,) = _sobol_warnings({"f1": bad}, 64)
+    assert "f1" in warning and "[-0.1, 1.1]" in warning

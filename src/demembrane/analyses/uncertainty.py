@@ -138,8 +138,11 @@ def uncertainty(
 
 def _sobol_warnings(sobol: dict, n_rows: int) -> list[str]:
     """Sentences warning that the Sobol indices are unreliable: fewer than `WARN_ROWS`
-    rows, or an index or its interval outside `SOBOL_RANGE` (the estimator's error, not
-    the model: an index lies in [0, 1])."""
+    rows, or an index outside `SOBOL_RANGE` (the estimator's error, not the model: an
+    index lies in [0, 1]).  An interval reaching past the range is not warned of: a
+    bootstrap interval about an index of 1 (a quantity that one input alone decides, as
+    the critical loads by μ) reaches past 1 at any sample size, and says itself how
+    wide it is."""
     lo, hi = SOBOL_RANGE
     out = []
     if n_rows < WARN_ROWS:
@@ -149,12 +152,12 @@ def _sobol_warnings(sobol: dict, n_rows: int) -> list[str]:
         )
     bad = []
     for q, s in sobol.items():
-        arrays = (s.first, s.total, s.first_ci, s.total_ci)
+        arrays = (s.first, s.total)
         if any(np.any((np.asarray(a) < lo) | (np.asarray(a) > hi)) for a in arrays):
             bad.append(q)
     if bad:
         out.append(
-            f"Sobol indices or intervals outside [{lo:g}, {hi:g}] for {', '.join(bad)}: the "
+            f"Sobol indices outside [{lo:g}, {hi:g}] for {', '.join(bad)}: the "
             "estimator has not converged (or too few rows without a failure); raise --samples"
         )
     return out
