@@ -191,7 +191,10 @@ def _echo(res, out_dir) -> None:
     for n, u, v in zip(res.variables, res.units, res.values):
         click.echo(f"{n} = {v:.8g}{' ' + u if u else ''}")
     for n, r, a in zip(res.targets, res.requested, res.achieved):
-        click.echo(f"target {n}: {a:.10g} (requested {r:.8g}, relative error {a / r - 1:.1e})")
+        u = "" if "/" in n else " Hz"  # a frequency, or a ratio of two
+        click.echo(
+            f"target {n}: {a:.10g}{u} (requested {r:.8g}{u}, relative error {a / r - 1:.1e})"
+        )
     for n, m, q in zip(res.constraints, res.margins, res.required):
         mark = "  (binding)" if n == res.binding else ""
         click.echo(f"margin {n}: {100 * m:.4g}% (least {100 * q:.3g}%){mark}")
