@@ -72,6 +72,32 @@ def corrector(fun, dfun, u, y_pred, t, *, xw=1.0, tol=1e-10, max_iter=12):
     return None, max_iter
 
 
+#: The angle (rad) below which a chord's deviation from its tangents' bisector is round-off
+#: or a step too short to matter (the corrector's own tolerance is 1e-10).
+CHORD_FLOOR = 1e-3
+
+
+def _angle(u, v, xw) -> float:
+    """The angle between u and v in the arclength metric."""
+    c = (u @ _metric(v, xw)) / np.sqrt((u @ _metric(u, xw)) * (v @ _metric(v, xw)))
+    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+def _smooth_step(t, t_new, secant, xw) -> bool:
+    """Whether a step from tangent t to t_new along `secant` is one smooth arc.
+
+    The tangent may turn by at most ~60° (at a sharp fold a long step can land on the path
+    behind and retrace it).  And the chord of an arc lies along the bisector of its end
+    tangents (to O(Δκ/κ) of the turn): a chord further from it than the tangents turn
+    joins two branches, not one arc — the predictor overshot a sharp fold and the
+    corrector found another branch with a like tangent (measured: ~0.1 rad off for a
+    0.06 rad turn there, where the steps of one branch stay under 0.4 of their turn).
+    """
+    if t_new @ _metric(t, xw) <= 0.5:
+        return False
+    return _angle(secant, t + t_new, xw) <= max(_angle(t, t_new, xw), CHORD_FLOOR)
+
+
 def continue_path(
     fun,
     dfun,
@@ -112,14 +138,13 @@ def continue_path(
             if y_new is not None:
                 F, K = fun(y_new[:-1], y_new[-1])
                 # orient the new tangent along the step actually taken (the secant), and
-                # refuse a step over which the tangent turns by more than ~60°: at a sharp
-                # fold a long step can land on the path behind and retrace it
+                # refuse a step that is not one smooth arc (`_smooth_step`)
                 secant = y_new - y
                 try:
                     t_new = tangent_at(K, u, dfun(y_new[:-1], y_new[-1]), secant, xw)
                 except np.linalg.LinAlgError:
                     t_new = None
-                if t_new is not None and t_new @ _metric(t, xw) > 0.5:
+                if t_new is not None and _smooth_step(t, t_new, secant, xw):
                     break
             ds *= 0.5
             if ds < ds_min:
