@@ -8,6 +8,7 @@ elastomer's density; the electrodes enter the model as the mass ratio mₑ.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -294,3 +295,25 @@ def chain_rule(value: float, unit: str, dload: dict, loads: dict, scales: Scales
     for load in LOAD_EXPONENTS:  # the loads themselves: ∂q̂/∂L over the SI per unit of L
         out[load] = S * dload[load] / getattr(scales, load)
     return out
+
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_CRITICAL_AT = re.compile(rf"(critical (pressure|voltage)(?: at \S+?)?(?: is)? )({_NUMBER})\b")
+_LOAD_AT = re.compile(rf"\b(pressure|voltage)\s*=\s*({_NUMBER})")
+
+
+def loads_in_si(text: str, scales: Scales | None) -> str:
+    """`text` (a solver's message) with its normalised loads in SI: "voltage=0.298538" →
+    "voltage 3142.84 V", "the critical pressure at … is 0.666592" → "… is 564.62 Pa";
+    unchanged without `scales`.  A message of another form keeps its numbers as they
+    are (normalised, docs/model.md)."""
+    if scales is None:
+        return text
+
+    def si(name: str, value: str) -> str:
+        if name == "pressure":
+            return f"{float(scales.from_pressure(float(value))):.6g} Pa"
+        return f"{float(scales.from_voltage(float(value))):.6g} V"
+
+    text = _CRITICAL_AT.sub(lambda m: m[1] + si(m[2], m[3]), text)
+    return _LOAD_AT.sub(lambda m: f"{m[1]} {si(m[1], m[2])}", text)

@@ -121,3 +121,17 @@ def test_unknown_and_mismatched_units_are_refused():
     with pytest.raises(KeyError):
         present.to_si(ds, s)
     assert set(DISPLAY_UNITS) == {"mm", "ml", "kV", "Hz"}
+
+
+def test_solver_messages_get_their_loads_in_si():
+    from demembrane import load_case
+    from demembrane.scaling import loads_in_si
+
+    s = load_case("vhb4905").scales
+    text = "the path failed near voltage=0.298538; the critical pressure at voltage=0 is 0.666592"
+    out = loads_in_si(text, s)
+    # the scales' own conversions, to the 6 digits printed
+    assert f"voltage {float(s.from_voltage(0.298538)):.6g} V" in out
+    assert f"is {float(s.from_pressure(0.666592)):.6g} Pa" in out
+    assert "0.298538" not in out and "0.666592" not in out
+    assert loads_in_si(text, None) == text  # normalised run: unchanged

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import DemembraneError, InputError
+from ..scaling import loads_in_si
 from .design_margins import side_of
 
 #: The slack a design that cannot be evaluated reads inside SLSQP: below any t it may
@@ -59,7 +60,9 @@ class Failures:
         if isinstance(exc, InputError):
             self.infeasible += 1
         else:
-            self.solver.append((pb.x(u), str(exc).splitlines()[0], where))
+            line = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            scales = getattr(getattr(pb.at(u), "case", None), "scales", None)
+            self.solver.append((pb.x(u), loads_in_si(line, scales), where))
 
     def count(self, where: str) -> int:
         return sum(1 for f in self.solver if f[2] == where)

@@ -27,13 +27,13 @@ NaN.  A sample with an inadmissible value has no number at all.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import DemembraneError, InputError, NoEquilibriumError
 from ..membrane import as_membrane
+from ..scaling import loads_in_si
 from ..solvers.banded import is_positive_definite
 from ..solvers.fold import refine_fold
 from .bifurcation import watched_families
@@ -196,25 +196,11 @@ def _failure(exc: Exception, scales) -> dict:
     raise exc
 
 
-_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-_CRITICAL_AT = re.compile(rf"(critical (pressure|voltage)(?: at \S+?)?(?: is)? )({_NUMBER})\b")
-_LOAD_AT = re.compile(rf"\b(pressure|voltage)\s*=\s*({_NUMBER})")
-
-
 def _line(exc, scales=None) -> str:
     """The first line of `exc`'s message, its normalised loads in SI where `scales` is
-    given ("voltage=0.298538" → "voltage 3142.84 V")."""
+    given (`scaling.loads_in_si`)."""
     text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-    if scales is None:
-        return text
-
-    def si(name: str, value: str) -> str:
-        if name == "pressure":
-            return f"{float(scales.from_pressure(float(value))):.6g} Pa"
-        return f"{float(scales.from_voltage(float(value))):.6g} V"
-
-    text = _CRITICAL_AT.sub(lambda m: m[1] + si(m[2], m[3]), text)
-    return _LOAD_AT.sub(lambda m: f"{m[1]} {si(m[1], m[2])}", text)
+    return loads_in_si(text, scales)
 
 
 def _solve(case, ref: Reference) -> list[float]:
