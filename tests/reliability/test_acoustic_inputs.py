@@ -9,7 +9,7 @@ import pytest
 from demembrane.analyses.acoustic import on_axis_pressure
 from demembrane.analyses.acoustic_response import acoustic_response
 from demembrane.cases import load_case
-from demembrane.errors import InputError
+from demembrane.errors import InputError, NumericalError
 from demembrane.membrane import MembraneSpec
 from demembrane.membrane.dissipation import Damping
 from demembrane.membrane.setup import Loads, Setup
@@ -97,6 +97,13 @@ def test_a_point_without_a_steady_state_is_marked_and_the_sweep_goes_on():
     ds = res.to_xarray()
     assert list(ds["converged"].values) == [1, 0, 1]
     assert ds["pressure_amplitude"].attrs["units"] == "mu"
+
+
+def test_no_steady_state_anywhere_is_a_failure_not_a_result():
+    # every point refused (as `sweep`): an error naming the first reason, not exit 0 with
+    # an empty curve
+    with pytest.raises(NumericalError, match="no steady state at any of the 2 frequencies"):
+        acoustic_response(_setup(), [1e6, 2e6], 60.0, **AIR, workers=1)
 
 
 def test_cli_writes_the_dataset_with_units_and_json(tmp_path):

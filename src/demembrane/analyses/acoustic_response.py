@@ -14,7 +14,7 @@ from functools import partial
 
 import numpy as np
 
-from ..errors import InputError, check_finite
+from ..errors import InputError, NumericalError, check_finite
 from ..parallel import map_points
 from .acoustic import check_distance, check_model
 from .acoustic_orbit import ACOUSTIC_STEPS_PER_PERIOD, AcousticSettings, run_point
@@ -82,6 +82,11 @@ def acoustic_response(
             "carries no internal state of the branches)"
         )
     failed = [p for p in points if not p.converged]
+    if failed and len(failed) == len(points):  # nothing computed: not a result (as `sweep`)
+        raise NumericalError(
+            f"no steady state at any of the {len(points)} frequencies; the first: "
+            f"{failed[0].message}"
+        )
     if failed:
         notes.append(f"{len(failed)} of {len(points)} points found no steady state (marked)")
     stats = {"elapsed_s": time.perf_counter() - t0, "points": len(points)}
