@@ -43,6 +43,8 @@ DISPLAY_UNITS: dict[str, tuple[str, str, float]] = {
     "ml": ("m^3", "*", 1e6),
     "kV": ("V", "/", 1e3),
     "Hz": ("rad/s", "/", 2 * np.pi),
+    "kPa": ("Pa", "/", 1e3),
+    "MV/m": ("V/m", "/", 1e6),
 }
 
 
@@ -73,6 +75,16 @@ def _display(si: str, to: str | None) -> tuple[str, float] | None:
     if to not in DISPLAY_UNITS or DISPLAY_UNITS[to][0] != si:
         raise KeyError(f"cannot show a value in {si} as {to!r}")
     return DISPLAY_UNITS[to][1:]
+
+
+def in_display_unit(value, si: str, to: str | None):
+    """`value` in the SI unit `si` shown in the display unit `to` of `DISPLAY_UNITS`
+    (None or `si` itself: unchanged), e.g. ``in_display_unit(2.51e4, "Pa", "kPa")``."""
+    step = _display(si, to)
+    if step is None:
+        return value
+    op, number = step
+    return value * number if op == "*" else value / number
 
 
 @dataclass(frozen=True)

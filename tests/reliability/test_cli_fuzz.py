@@ -33,7 +33,10 @@ from demembrane.cli import main
 # tests/reliability/test_acoustic_inputs.py
 # design: a CASE argument, --out a report folder, and an optimisation of seconds per run;
 # its bad inputs are tests/reliability/test_design_inputs.py
+# explore: serves a web page until interrupted; its inputs are tested in tests/browser
+# and tests/unit/test_explore_*.py
 SKIP_COMMANDS = {
+    "explore",
     "reproduce",
     "analyze",
     "demo",

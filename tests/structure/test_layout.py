@@ -25,7 +25,7 @@ LAYERS = [
     {"analyses"},
     {"cases", "io", "output", "present", "plotting", "reports", "case_analysis", "presets"},
     {"reproduce"},
-    {"cli", "__main__"},
+    {"cli", "explore", "__main__"},
 ]
 
 

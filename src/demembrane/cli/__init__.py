@@ -17,7 +17,7 @@ import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy and scipy load OpenBLAS
 
-from . import acoustic, chart, core, design, dynamics, fitting, path, periodic, product, sensitivity, stability, uncertainty  # noqa: E402, F401, E501, I001
+from . import acoustic, chart, core, design, dynamics, explore, fitting, path, periodic, product, sensitivity, stability, uncertainty  # noqa: E402, F401, E501, I001
 from .app import main  # noqa: E402
 
 __all__ = ["main"]

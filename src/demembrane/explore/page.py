@@ -1,0 +1,314 @@
+"""The explorer's page (Panel): the controls, the live views and their wiring.
+
+One `Page` per browser session.  A change of any control updates the `Explorer`, takes a
+`Snapshot` (the equilibrium and spectrum, ~30–40 ms) and fills the fast views at once;
+the background views (`explore.background`) are cancelled and restarted for the new
+inputs.  An infeasible input shows the library's one-line message under its control and
+in the status line; the page keeps answering.  The css classes of the elements are the
+contract of the browser tests (tests/browser).
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import time
+
+import panel as pn
+
+from ..cases.load import preset_names
+from ..cases.schema import MODEL_PARAMS, MODELS
+from . import exports, surface
+from .background import Background
+from .controls import CONTROLS, MODEL_LABELS, Explorer
+from .figures import Figures, Units
+from .snapshot import take
+from .units_switch import LOADS, from_shown, shown_control
+
+#: The animation of a mode: frames per second of the page, seconds per cycle.
+FRAME_MS = 100
+CYCLE_S = 1.6
+
+
+class Page:
+    """The page of one session, for the case `spec` (a preset name or a case file)."""
+
+    def __init__(self, spec: str):
+        self.spec = spec
+        self.explorer = Explorer.from_case(spec)
+        self.units = Units(False)
+        self.figures = Figures()
+        self.shot = None
+        self.scales = None
+        self._quiet = False  # set while the page itself moves the controls
+        self._mode = None
+        self._t0 = time.perf_counter()
+        self._build_widgets()
+        self.background = Background(self)
+        self.refresh()
+
+    # ---- widgets -------------------------------------------------------------------
+    def _build_widgets(self):
+        self.controls, self.errors = {}, {}
+        for c in CONTROLS:
+            value = self.explorer.values.get(c.key)
+            w = pn.widgets.EditableFloatSlider(
+                name=c.label,
+                start=c.low,
+                end=c.high,
+                step=c.step,
+                value=0.0 if value is None else float(value),
+                css_classes=["dm-control", f"dm-control-{c.key}"],
+                width=300,
+            )
+            w.param.watch(lambda e, key=c.key: self._on_control(key, e.new), "value")
+            self.controls[c.key] = w
+            self.errors[c.key] = TextPane(f"dm-error-{c.key}", "color:#b00020", width=300)
+        names = preset_names()
+        if self.explorer.name not in names:
+            names = [self.explorer.name, *names]
+        self.preset = pn.widgets.Select(
+            name="case",
+            options=names,
+            value=self.explorer.name,
+            css_classes=["dm-preset"],
+            width=300,
+        )
+        self.preset.param.watch(lambda e: self._on_preset(e.new), "value")
+        self.model = pn.widgets.Select(
+            name="material model",
+            options=list(MODELS),
+            value=self.explorer.model,
+            css_classes=["dm-model"],
+            width=300,
+        )
+        self.model.param.watch(lambda e: self._on_model(e.new), "value")
+        self.units_w = pn.widgets.RadioButtonGroup(
+            options=["SI", "normalised"], value="SI", css_classes=["dm-units"]
+        )
+        self.units_w.param.watch(lambda e: self._on_units(e.new), "value")
+        self.f1 = TextPane("dm-f1", "font-size:20px;font-weight:bold", width=600)
+        self.status = TextPane("dm-status", "font-family:monospace", width=900)
+        self.warnings = TextPane("dm-warnings", "color:#a05a00", width=900)
+        self.table = pn.widgets.Tabulator(
+            _empty_table(),
+            show_index=False,
+            disabled=True,
+            selectable=1,
+            height=300,
+            width=430,
+            css_classes=["dm-spectrum"],
+            pagination=None,
+        )
+        self.table.param.watch(lambda e: self._on_select_mode(e.new), "selection")
+        self.animate = pn.widgets.Toggle(
+            name="animate the selected mode", value=False, css_classes=["dm-animate"], width=220
+        )
+        self.animate.param.watch(lambda e: self._on_animate(e.new), "value")
+        self._model_label()
+
+    def downloads(self):
+        """The export buttons: the case (.toml), the figures (.png), the data (.nc)."""
+        items = [
+            ("toml", "Export case (.toml)", self._toml),
+            ("png", "Figures (.png)", self._png),
+            ("nc", "Data (.nc)", self._nc),
+        ]
+        return [
+            pn.widgets.FileDownload(
+                callback=cb,
+                filename=self._filename(ext),
+                label=label,
+                css_classes=[f"dm-export-{ext}"],
+                width=200,
+            )
+            for ext, label, cb in items
+        ]
+
+    def _filename(self, ext):
+        return f"{self.explorer.name}-explore.{ext}"
+
+    def _toml(self):
+        import io
+
+        return io.BytesIO(exports.case_toml(self.explorer))
+
+    def _png(self):
+        import io
+
+        return io.BytesIO(exports.figures_png(self.shot)) if self._feasible() else None
+
+    def _nc(self):
+        import io
+
+        return io.BytesIO(exports.datasets_nc(self.shot)) if self._feasible() else None
+
+    def _feasible(self):
+        return self.shot is not None and self.shot.ok
+
+    # ---- events --------------------------------------------------------------------
+    def _on_control(self, key, value):
+        if self._quiet:
+            return
+        if value is None or (isinstance(value, float) and not math.isfinite(value)):
+            return
+        si = from_shown(key, float(value), self.units, self.scales)
+        self.explorer.set(key, si)
+        self.refresh()
+
+    def _on_preset(self, name):
+        if self._quiet:
+            return
+        spec = self.spec if name == Explorer.from_case(self.spec).name else name
+        self.explorer = Explorer.from_case(spec)
+        self._quiet = True
+        try:
+            self.model.value = self.explorer.model
+        finally:
+            self._quiet = False
+        self._sync_controls()
+        self.refresh()
+
+    def _on_model(self, model):
+        if self._quiet:
+            return
+        self.explorer.set_model(model)
+        self._sync_controls()
+        self.refresh()
+
+    def _on_units(self, label):
+        self.units = Units(label == "normalised")
+        self._sync_controls()
+        self.refresh()
+
+    def _on_select_mode(self, selection):
+        self._mode = int(selection[0]) if selection else None
+        self._draw_surface(0.0)
+
+    def _on_animate(self, on):
+        if on and getattr(self, "_anim", None) is None:
+            self._anim = pn.state.add_periodic_callback(self._frame, period=FRAME_MS)
+        elif not on and getattr(self, "_anim", None) is not None:
+            self._anim.stop()
+            self._anim = None
+            self._draw_surface(0.0)
+
+    def _frame(self):
+        phase = math.sin(2 * math.pi * (time.perf_counter() - self._t0) / CYCLE_S)
+        self._draw_surface(phase)
+
+    # ---- updates -------------------------------------------------------------------
+    def _sync_controls(self):
+        """Show the explorer's values in the controls (their units as the switch says)."""
+        self._quiet = True
+        try:
+            for c in CONTROLS:
+                label, value = shown_control(
+                    c, self.explorer.values.get(c.key), self.units, self.scales
+                )
+                w = self.controls[c.key]
+                w.name = label
+                w.value = 0.0 if value is None else float(value)
+                if c.key in LOADS:
+                    w.end = max(w.end, w.value) if not self.units.normalised else max(1.0, w.value)
+                    w.step = c.step if not self.units.normalised else 0.001
+            self._model_label()
+        finally:
+            self._quiet = False
+
+    def _model_label(self):
+        w = self.controls["model_parameter"]
+        has = self.explorer.model in MODEL_PARAMS
+        w.disabled = not has
+        w.name = MODEL_LABELS.get(self.explorer.model, "model parameter (none for this model)")
+
+    def refresh(self):
+        """Take a snapshot of the controls and show it (the fast path of every change)."""
+        self.background.cancel_all()
+        shot = take(self.explorer)
+        self.shot = shot
+        for key, pane in self.errors.items():
+            pane.text = shot.error if (shot.error and shot.error_control == key) else ""
+        if not shot.ok:
+            self.f1.text = "f1 = —"
+            self.status.text = shot.error
+            self.warnings.text = ""
+            self.figures.clear()
+            self.table.value = _empty_table()
+            return
+        self.scales = shot.case.scales
+        self.f1.text = _f1_text(shot, self.units)
+        self.status.text = f"ok ({shot.elapsed_ms:.0f} ms)"
+        self.warnings.text = "\n".join(f"warning: {n}" for n in shot.flags + shot.warnings)
+        self.figures.show(shot, self.units)
+        self.table.value = _table(shot, self.units)
+        self._mode = None
+        self._draw_surface(0.0)
+        self.background.inputs_changed(self.explorer.to_toml(), shot)
+
+    def _draw_surface(self, phase):
+        shot = self.shot
+        if shot is None or not shot.ok:
+            return
+        if self._mode is None or self._mode >= len(shot.spectrum):
+            self.figures.show_surface(surface.equilibrium_patches(shot.eq))
+            self.figures.show_mode_section(None, self.units, shot.case.scales)
+            return
+        self.figures.show_surface(surface.mode_patches(shot.spectrum, self._mode, phase))
+        sec = surface.section(shot.eq, shot.spectrum, self._mode, phase)
+        self.figures.show_mode_section(sec, self.units, shot.case.scales)
+
+    def close(self):
+        """End of the session: stop the animation and every background job."""
+        if getattr(self, "_anim", None) is not None:
+            self._anim.stop()
+        self.background.close()
+
+
+class TextPane(pn.pane.HTML):
+    """A line of text in a span of css class `cls` (the tests find it by that class);
+    hidden while empty.  The text is escaped: it may repeat a value typed on the page."""
+
+    def __init__(self, cls: str, style: str = "", **kw):
+        self._cls, self._style = cls, style
+        super().__init__("", visible=False, **kw)
+
+    @property
+    def text(self) -> str:
+        return getattr(self, "_text", "")
+
+    @text.setter
+    def text(self, value: str) -> None:
+        self._text = value
+        body = html.escape(value).replace("\n", "<br>")
+        self.object = f'<span class="{self._cls}" style="{self._style}">{body}</span>'
+        self.visible = bool(value)
+
+
+def _f1_text(shot, units: Units) -> str:
+    if units.normalised:
+        return f"f1 = ω1 {shot.omega1:.6f} √(μ/ρ)/A  ({shot.f1_hz:.4f} Hz)"
+    return f"f1 = {shot.f1_hz:.4f} Hz"
+
+
+def _empty_table():
+    import pandas as pd
+
+    return pd.DataFrame({"n": [], "k": [], "kind": [], "mult": [], "f": []})
+
+
+def _table(shot, units: Units):
+    import pandas as pd
+
+    sp = shot.spectrum
+    f = units.omega(sp.omega, shot.case.scales)
+    label = "ω" if units.normalised else "f (Hz)"
+    return pd.DataFrame(
+        {
+            "n": sp.harmonic,
+            "k": sp.index,
+            "kind": sp.kind,
+            "mult": sp.multiplicity,
+            label: [round(float(x), 4) for x in f],
+        }
+    )

@@ -1,0 +1,40 @@
+"""The page's units switch: the loads shown in SI or normalised (docs/model.md).
+
+In normalised units the four load controls show P = pA/(μH), φ = Φ/(H√(μ/ε)),
+φac and Ω = 2πf·A√(ρ/μ); the membrane's own constants (which make the scales) stay in SI.
+The explorer always holds SI values; these functions convert at the controls only, with
+the `Scales` of the last feasible case.
+"""
+
+from __future__ import annotations
+
+from ..present import normalised, quantity, si
+from .controls import Control
+
+#: The load controls, their normalised unit and the label shown in normalised units.
+LOADS = {
+    "pressure": ("mu*H/A", "pressure P = pA/(μH)"),
+    "voltage": ("H*sqrt(mu/epsilon)", "DC voltage φ = Φ/(H√(μ/ε))"),
+    "ac_voltage": ("H*sqrt(mu/epsilon)", "AC amplitude φac"),
+    "frequency": ("sqrt(mu/rho)/A", "AC frequency Ω (√(μ/ρ)/A)"),
+}
+
+
+def shown_control(control: Control, value, units, scales):
+    """(label, shown value) of `control` holding the SI `value` (its display unit)."""
+    if not units.normalised or control.key not in LOADS or scales is None or value is None:
+        return control.label, value
+    unit, label = LOADS[control.key]
+    if control.key == "frequency":
+        return label, float(normalised(value, unit, scales, "Hz"))
+    return label, float(normalised(value, unit, scales))
+
+
+def from_shown(key: str, value: float, units, scales) -> float:
+    """The SI value (the control's display unit) of `value` as the control shows it."""
+    if not units.normalised or key not in LOADS or scales is None:
+        return value
+    unit, _ = LOADS[key]
+    if key == "frequency":
+        return float(quantity("omega", value, scales, "Hz"))
+    return float(si(value, unit, scales))
