@@ -76,7 +76,7 @@ class Figures:
         self.shape = _figure("inflated shape (meridian section)", "x", "z", match_aspect=True)
         self.shape.line("x", "z", source=self.shape_src, line_width=2, color="#444444")
         self.shape.line("x", "z", source=self.mode_src, line_width=2, color=Category10[10][3])
-        self.surface_src = ColumnDataSource({"xs": [], "ys": [], "value": []})
+        self.surface_src = ColumnDataSource({"xs": [], "ys": [], "value": [], "depth": []})
         self.mapper = LinearColorMapper(palette=Viridis256)
         self.surface = _figure("3D view", "", "", match_aspect=True)
         self.surface.patches(

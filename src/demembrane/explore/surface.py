@@ -45,8 +45,8 @@ def project(points: np.ndarray):
 
 def patches(points: np.ndarray, value: np.ndarray) -> dict:
     """The Bokeh patches data of a surface grid (3, rings, angles) with a value per grid
-    point: ``xs``, ``ys`` (one quadrilateral each, far to near) and ``value`` (the mean of
-    its corners)."""
+    point: ``xs``, ``ys`` (one quadrilateral each, far to near), ``value`` and ``depth``
+    (the means of its corners)."""
     sx, sy, depth = project(points)
 
     def corners(a):
@@ -56,7 +56,7 @@ def patches(points: np.ndarray, value: np.ndarray) -> dict:
     qd = corners(depth).reshape(-1, 4).mean(axis=1)
     qv = corners(value).reshape(-1, 4).mean(axis=1)
     order = np.argsort(-qd)  # the camera looks along −toward: the largest depth is far
-    return {"xs": list(qx[order]), "ys": list(qy[order]), "value": qv[order]}
+    return {"xs": list(qx[order]), "ys": list(qy[order]), "value": qv[order], "depth": qd[order]}
 
 
 def equilibrium_patches(eq) -> dict:
