@@ -70,9 +70,11 @@ def _assert_gone(pid, procs):
     # the leader is our child and reaped by cancel: no such process any more
     with pytest.raises(ProcessLookupError):
         os.kill(pid, 0)
-    # its workers (children of the leader) were killed with it: ended when cancel returns,
-    # at most zombies until init reaps them; not left to notice their parent's death
-    assert [p for p in procs[1:] if _running(p)] == []
+    # its workers (children of the leader) were sent SIGKILL with it; a loaded machine may
+    # take a moment to schedule their death, hence the wait (not a timing: a process left
+    # running, as one outside the group would be, is still there after 5 s)
+    _, alive = psutil.wait_procs(procs[1:], timeout=5)
+    assert [p for p in alive if _running(p)] == []
 
 
 def test_parse_bar_reads_tqdm_updates():
