@@ -131,10 +131,11 @@ def test_the_units_switch_round_trips_the_loads():
     for key, value in (("pressure", 80.0), ("voltage", 2000.0), ("frequency", 29.0)):
         label, shown = shown_control(BY_KEY[key], value, units, s)
         assert label != BY_KEY[key].label
-        assert from_shown(key, shown, units, s) == pytest.approx(value, rel=1e-12)
+        # shown to 6 significant digits: back to SI within half a unit of the 6th digit
+        assert from_shown(key, shown, units, s) == pytest.approx(value, rel=5e-6)
     # P = pA/(μH) of the preset's 80 Pa (docs/model.md)
     _, shown = shown_control(BY_KEY["pressure"], 80.0, units, s)
-    assert shown == pytest.approx(80.0 * s.radius / (s.shear_modulus * s.thickness))
+    assert shown == pytest.approx(80.0 * s.radius / (s.shear_modulus * s.thickness), rel=5e-6)
 
 
 def test_only_loopback_is_served_without_allow_remote():

@@ -120,7 +120,7 @@ class Figures:
         self.ladder.scatter(
             "n", "f", source=self.ladder_src, color="colour", size=7, legend_field="kind"
         )
-        self.ladder.legend.location = "top_left"
+        self.ladder.add_layout(self.ladder.legend[0], "right")
         self.margin_src = ColumnDataSource(
             {"name": ["pressure", "voltage"], "share": [0, 0], "colour": ["#888888", "#888888"]}
         )
@@ -184,7 +184,12 @@ class Figures:
         self.breakdown.visible = False
         self.show_margins(None, None)
 
-    def show_surface(self, data: dict) -> None:
+    def show_surface(
+        self,
+        data: dict,
+        title: str = "3D view: the inflated surface, coloured by the area stretch λ1λ2",
+    ) -> None:
+        self.surface.title.text = title
         values = np.asarray(data["value"], float)
         lo, hi = (float(values.min()), float(values.max())) if values.size else (0, 1)
         if hi - lo < 1e-12:

@@ -10,7 +10,6 @@ contract of the browser tests (tests/browser).
 
 from __future__ import annotations
 
-import html
 import math
 import time
 
@@ -23,6 +22,7 @@ from .background import Background
 from .controls import CONTROLS, MODEL_LABELS, Explorer
 from .figures import Figures, Units
 from .snapshot import take
+from .text import TextPane
 from .units_switch import LOADS, from_shown, shown_control
 
 #: The animation of a mode: frames per second of the page, seconds per cycle.
@@ -183,7 +183,13 @@ class Page:
 
     def _on_select_mode(self, selection):
         self._mode = int(selection[0]) if selection else None
-        self._draw_surface(0.0)
+        # the table's events run outside the document lock, which the Bokeh sources need:
+        # draw on the next tick of the server's loop, under the lock
+        doc = pn.state.curdoc
+        if doc is None:
+            self._draw_surface(0.0)
+        else:
+            doc.add_next_tick_callback(lambda: self._draw_surface(0.0))
 
     def _on_animate(self, on):
         if on and getattr(self, "_anim", None) is None:
@@ -254,7 +260,14 @@ class Page:
             self.figures.show_surface(surface.equilibrium_patches(shot.eq))
             self.figures.show_mode_section(None, self.units, shot.case.scales)
             return
-        self.figures.show_surface(surface.mode_patches(shot.spectrum, self._mode, phase))
+        sp, i = shot.spectrum, self._mode
+        f = self.units.omega(sp.omega[i], shot.case.scales)
+        unit = "√(μ/ρ)/A" if self.units.normalised else "Hz"
+        title = (
+            f"3D view: mode n = {sp.harmonic[i]}, k = {sp.index[i]}, {sp.kind[i]}, "
+            f"{f:.4f} {unit} (colour: normal displacement)"
+        )
+        self.figures.show_surface(surface.mode_patches(sp, i, phase), title)
         sec = surface.section(shot.eq, shot.spectrum, self._mode, phase)
         self.figures.show_mode_section(sec, self.units, shot.case.scales)
 
@@ -263,26 +276,6 @@ class Page:
         if getattr(self, "_anim", None) is not None:
             self._anim.stop()
         self.background.close()
-
-
-class TextPane(pn.pane.HTML):
-    """A line of text in a span of css class `cls` (the tests find it by that class);
-    hidden while empty.  The text is escaped: it may repeat a value typed on the page."""
-
-    def __init__(self, cls: str, style: str = "", **kw):
-        self._cls, self._style = cls, style
-        super().__init__("", visible=False, **kw)
-
-    @property
-    def text(self) -> str:
-        return getattr(self, "_text", "")
-
-    @text.setter
-    def text(self, value: str) -> None:
-        self._text = value
-        body = html.escape(value).replace("\n", "<br>")
-        self.object = f'<span class="{self._cls}" style="{self._style}">{body}</span>'
-        self.visible = bool(value)
 
 
 def _f1_text(shot, units: Units) -> str:

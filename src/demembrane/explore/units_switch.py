@@ -21,13 +21,14 @@ LOADS = {
 
 
 def shown_control(control: Control, value, units, scales):
-    """(label, shown value) of `control` holding the SI `value` (its display unit)."""
+    """(label, shown value) of `control` holding the SI `value` (its display unit); a
+    normalised value is shown to 6 digits (the explorer keeps the SI value until the
+    control is moved)."""
     if not units.normalised or control.key not in LOADS or scales is None or value is None:
         return control.label, value
     unit, label = LOADS[control.key]
-    if control.key == "frequency":
-        return label, float(normalised(value, unit, scales, "Hz"))
-    return label, float(normalised(value, unit, scales))
+    given = "Hz" if control.key == "frequency" else None
+    return label, float(f"{float(normalised(value, unit, scales, given)):.6g}")
 
 
 def from_shown(key: str, value: float, units, scales) -> float:
