@@ -1,0 +1,98 @@
+"""Issue 20, resources: after 100 rapid control changes the server's memory grows by no more
+than 50 MB, the page ends on the f1 of the last inputs (no stale result overwrites it), and
+no background computation (a child process of the server) is left running."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from .explore_server import Server, set_control, text_of, wait_for_text, wait_text
+from .test_explore_page import cli_f1, same_digits, shown_f1
+
+pytestmark = pytest.mark.xdist_group("browser")
+
+#: The issue's bound on the growth of the server's resident memory over 100 changes.
+GROWTH_LIMIT = 50 * 2**20
+
+
+def _change(page, i: int, state: dict) -> None:
+    """Change number `i`: pressure and prestretch in turn, every value feasible (vhb4905:
+    critical pressure ≈ 565 Pa near λ0 = 3); `state` keeps the inputs it leaves."""
+    if i % 2 == 0:
+        key, value = "pressure", f"{80 + i % 97}"
+    else:
+        key, value = "prestretch", f"{3.0 + 0.01 * (i // 2 % 20):.2f}"
+    set_control(page, key, value)
+    state[key] = value
+
+
+def _settle(page, prestretch: str, pressure: str, timeout: float = 120.0) -> str:
+    """Wait until the page shows the f1 of `modes` for these inputs (to its digits)."""
+    printed = shown_f1(text_of(page, ".dm-f1") or "f1 = 0.0000 Hz")
+    want = f"f1 = {same_digits(printed, cli_f1('vhb4905', prestretch, pressure))} Hz"
+    return wait_for_text(page, ".dm-f1", want, timeout=timeout)
+
+
+def _live_children(proc) -> list:
+    import psutil
+
+    out = []
+    for child in proc.children(recursive=True):
+        try:
+            if child.status() != psutil.STATUS_ZOMBIE:
+                out.append(child)
+        except psutil.NoSuchProcess:
+            pass
+    return out
+
+
+def test_rapid_changes_keep_memory_and_leave_no_stale_jobs(page, explore_server):
+    import psutil
+
+    server = psutil.Process(explore_server.proc.pid)
+    state = {"prestretch": "3.00", "pressure": "80"}
+    for i in range(6):  # warm-up: the caches and lazy imports a first change fills
+        _change(page, i, state)
+    _settle(page, state["prestretch"], state["pressure"])
+    before = server.memory_info().rss
+    for view in ("sweep", "chart", "path"):  # heavy jobs, to be cancelled by the changes
+        page.locator(f".dm-run-{view}").first.click()
+    for i in range(6, 106):  # 100 changes, typed without waiting for the page
+        _change(page, i, state)
+    final = _settle(page, state["prestretch"], state["pressure"])
+    after = server.memory_info().rss
+    growth = after - before
+    assert growth <= GROWTH_LIMIT, f"RSS grew by {growth / 2**20:.1f} MB ({final})"
+    deadline = time.monotonic() + 15  # cancelled jobs are reaped within a few seconds
+    while _live_children(server) and time.monotonic() < deadline:
+        time.sleep(0.25)
+    left = [(c.pid, " ".join(c.cmdline())[:120]) for c in _live_children(server)]
+    assert not left, f"child processes of the server still running: {left}"
+
+
+def test_ctrl_c_stops_the_server_and_its_jobs(browser):
+    """Ctrl-C (SIGINT) exits 0 and takes the background jobs of the page with it."""
+    import signal
+
+    import psutil
+
+    server = Server("vhb4905")
+    try:
+        context = browser.new_context()
+        page = context.new_page()
+        page.goto(server.url)
+        wait_text(page, ".dm-f1", timeout=60)
+        set_control(page, "pressure", "90")  # a change: the background views start
+        for view in ("sweep", "chart", "path"):  # and the heavy ones
+            page.locator(f".dm-run-{view}").first.click()
+        children = psutil.Process(server.proc.pid).children(recursive=True)
+        server.proc.send_signal(signal.SIGINT)
+        assert server.proc.wait(30) == 0, server.stderr()[-2000:]
+        context.close()
+    finally:
+        server.stop()
+    _, alive = psutil.wait_procs(children, timeout=10)
+    left = [c.pid for c in alive if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
+    assert not left, f"jobs of the stopped server still running: {left}"
