@@ -14,9 +14,10 @@ INTRO = (
 )
 
 
-def app(spec: str):
-    """The page of one session (Panel calls this for each browser session)."""
-    page = Page(spec)
+def app(spec: str, initial=None):
+    """The page of one session (Panel calls this for each browser session); `initial` is
+    the snapshot of the case as loaded (taken once when the server starts)."""
+    page = Page(spec, initial)
     pn.state.on_session_destroyed(lambda _ctx: page.close())
     controls = []
     for c in CONTROLS:

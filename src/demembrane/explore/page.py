@@ -14,6 +14,7 @@ import math
 import time
 
 import panel as pn
+from panel.io.state import set_curdoc
 
 from ..cases.load import preset_names
 from ..cases.schema import MODEL_PARAMS, MODELS
@@ -21,7 +22,8 @@ from . import exports, surface
 from .background import Background
 from .controls import CONTROLS, MODEL_LABELS, Explorer
 from .figures import Figures, Units
-from .snapshot import take
+from .snapshot import Snapshot, take
+from .solver import LIMIT_S, FastSolver
 from .text import TextPane
 from .units_switch import LOADS, from_shown, shown_control
 
@@ -33,7 +35,7 @@ CYCLE_S = 1.6
 class Page:
     """The page of one session, for the case `spec` (a preset name or a case file)."""
 
-    def __init__(self, spec: str):
+    def __init__(self, spec: str, initial=None):
         self.spec = spec
         self.explorer = Explorer.from_case(spec)
         self.units = Units(False)
@@ -43,9 +45,12 @@ class Page:
         self._quiet = False  # set while the page itself moves the controls
         self._mode = None
         self._t0 = time.perf_counter()
+        self._seq = 0
+        self._doc = pn.state.curdoc
         self._build_widgets()
         self.background = Background(self)
-        self.refresh()
+        self.solver = FastSolver(self._deliver)
+        self._show(0, take(self.explorer) if initial is None else initial)
 
     # ---- widgets -------------------------------------------------------------------
     def _build_widgets(self):
@@ -229,9 +234,34 @@ class Page:
         w.name = MODEL_LABELS.get(self.explorer.model, "model parameter (none for this model)")
 
     def refresh(self):
-        """Take a snapshot of the controls and show it (the fast path of every change)."""
+        """Ask for the snapshot of the controls (the fast path of every change): the
+        background jobs stop, the worker solves (`explore.solver`), `_show` draws."""
         self.background.cancel_all()
-        shot = take(self.explorer)
+        self._seq += 1
+        self.solver.submit(self._seq, self.explorer.name, self.explorer.entries())
+
+    def _deliver(self, seq, shot):
+        """A snapshot from the worker's reader thread: drawn on the document's next tick,
+        under its lock."""
+        if self._doc is None:
+            self._show(seq, shot)
+            return
+
+        def show():
+            with set_curdoc(self._doc):  # Panel's calls (periodic callbacks) need it
+                self._show(seq, shot)
+
+        self._doc.add_next_tick_callback(show)
+
+    def _show(self, seq, shot):
+        """Show the snapshot of request `seq`, unless a newer request has been made."""
+        if seq != self._seq:
+            return
+        if shot is None:  # the worker was stopped: the solve ran past its limit
+            shot = Snapshot(
+                error=f"refused: the solve took longer than {LIMIT_S:g} s and was "
+                "stopped; change an input"
+            )
         self.shot = shot
         for key, pane in self.errors.items():
             pane.text = shot.error if (shot.error and shot.error_control == key) else ""
@@ -275,6 +305,7 @@ class Page:
         """End of the session: stop the animation and every background job."""
         if getattr(self, "_anim", None) is not None:
             self._anim.stop()
+        self.solver.close()
         self.background.close()
 
 

@@ -48,12 +48,15 @@ def free_port(host: str = LOOPBACK) -> int:
         return s.getsockname()[1]
 
 
-def warm_up(spec: str) -> None:
-    """Solve the case once, so the compiled kernels are loaded before the first page."""
+def warm_up(spec: str):
+    """The snapshot of the case as loaded (every new page starts from it), taken once;
+    the fork server of the pages' workers starts now too (`explore.solver`)."""
     from .controls import Explorer
     from .snapshot import take
+    from .solver import FastSolver
 
-    take(Explorer.from_case(spec))
+    FastSolver(lambda *_: None).close()  # starts the fork server, which warms itself
+    return take(Explorer.from_case(spec))
 
 
 def serve(
@@ -70,7 +73,7 @@ def serve(
     from .controls import Explorer
 
     name = Explorer.from_case(spec).name  # a bad case is refused before anything starts
-    warm_up(spec)
+    initial = warm_up(spec)
     import panel as pn
 
     from .layout import app
@@ -80,7 +83,7 @@ def serve(
     url = f"http://{host}:{port}/"
     try:
         server = pn.serve(
-            {"/": lambda: app(spec)},
+            {"/": lambda: app(spec, initial)},
             port=port,
             address=host,
             show=False,

@@ -49,9 +49,16 @@ class Snapshot:
 
 def take(explorer: Explorer) -> Snapshot:
     """The `Snapshot` of `explorer`'s current values."""
+    return take_entries(explorer.name, explorer.entries())
+
+
+def take_entries(name: str, entries: dict) -> Snapshot:
+    """The `Snapshot` of a case's entries (``{section: {key: value}}``, as its file)."""
+    from ..cases.load import case_from_entries
+
     t0 = time.perf_counter()
     try:
-        case = explorer.case()
+        case = case_from_entries(name, entries)
     except InputError as exc:
         return Snapshot(error=str(exc), error_control=control_of(str(exc)))
     try:
