@@ -14,11 +14,30 @@ INTRO = (
 )
 
 
+#: The largest number of browser pages served at once: each holds a worker process
+#: (`explore.solver`) and at most one background job per view (`explore.jobs`).
+MAX_SESSIONS = 8
+#: The pages open now.
+_LIVE: set = set()
+
+
 def app(spec: str, initial=None):
     """The page of one session (Panel calls this for each browser session); `initial` is
-    the snapshot of the case as loaded (taken once when the server starts)."""
+    the snapshot of the case as loaded (taken once when the server starts).  Past
+    `MAX_SESSIONS` open pages a new one only says so."""
+    if len(_LIVE) >= MAX_SESSIONS:
+        return pn.pane.Markdown(
+            f"demembrane explore: {MAX_SESSIONS} pages are open already; close one "
+            "(each holds a solver process) and reload this page."
+        )
     page = Page(spec, initial)
-    pn.state.on_session_destroyed(lambda _ctx: page.close())
+    _LIVE.add(page)
+
+    def closed(_ctx):
+        _LIVE.discard(page)
+        page.close()
+
+    pn.state.on_session_destroyed(closed)
     controls = []
     for c in CONTROLS:
         controls += [page.controls[c.key], page.errors[c.key]]

@@ -15,9 +15,6 @@ import sys
 from ..errors import InputError
 
 LOOPBACK = "127.0.0.1"
-#: The largest number of browser sessions served at once (each holds its own state and
-#: at most one background job per view).
-MAX_SESSIONS = 8
 
 
 def is_loopback(host: str) -> bool:
