@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import statistics
 import sys
 import time
@@ -21,7 +22,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests.browser's helpers
 
-from tests.browser.explore_server import FIND_DEEP, SHADOW_TEXT, Server, launch_chromium, wait_text
+from tests.browser.explore_server import (  # noqa: E402
+    FIND_DEEP,
+    SHADOW_TEXT,
+    Server,
+    launch_chromium,
+    text_of,
+    wait_text,
+)
 
 #: JS: arm a measurement — the next keydown starts the clock, the next f1 text that differs
 #: from the present one stops it (window.__dm.dt, ms).
@@ -45,12 +53,15 @@ ARM = f"""() => {{
 }}"""
 
 
-def change_latency(page) -> float:
-    """One ArrowRight on the prestretch handle: ms from the keydown to the new f1 text."""
+def change_latency(page, pause: float = 0.0) -> tuple[float, float | None]:
+    """One ArrowRight on the prestretch handle: ms from the keydown to the new f1 text, and
+    the server's own time for it where `.dm-status` reports one (`ok (32 ms)`)."""
+    time.sleep(pause)
     page.evaluate(ARM)
     page.locator(".dm-control-prestretch .noUi-handle").first.press("ArrowRight")
     page.wait_for_function("() => window.__dm.dt !== null", timeout=60_000)
-    return page.evaluate("() => window.__dm.dt")
+    match = re.search(r"\((\d+) ms\)", text_of(page, ".dm-status"))
+    return page.evaluate("() => window.__dm.dt"), float(match.group(1)) if match else None
 
 
 def load_time(browser, url: str) -> float:
@@ -75,6 +86,9 @@ def main():
     parser.add_argument("case", nargs="?", default="vhb4905")
     parser.add_argument("--changes", type=int, default=30)
     parser.add_argument("--warmup", type=int, default=5)
+    parser.add_argument(
+        "--pause", type=float, default=0.0, help="seconds between changes (0: back to back)"
+    )
     opts = parser.parse_args()
     from playwright.sync_api import sync_playwright
 
@@ -88,18 +102,23 @@ def main():
             page.goto(server.url)
             wait_text(page, ".dm-f1", timeout=120)
             page.locator(".dm-control-prestretch .noUi-handle").first.focus()
-            times = [change_latency(page) for _ in range(opts.warmup + opts.changes)]
+            runs = [change_latency(page, opts.pause) for _ in range(opts.warmup + opts.changes)]
             browser.close()
     finally:
         server.stop()
-    times = times[opts.warmup :]
+    times = [t for t, _ in runs[opts.warmup :]]
+    served = [s for _, s in runs[opts.warmup :] if s is not None]
     print(f"demembrane explore {opts.case}: cpu_count {os.cpu_count()}")
     print(f"  first load (cold server): {cold:.2f} s; second load: {warm:.2f} s")
     print(
         f"  slider change -> f1 on the page ({len(times)} changes after {opts.warmup} warm-ups):"
         f" median {statistics.median(times):.0f} ms, p90 {percentile(times, 0.9):.0f} ms,"
-        f" max {max(times):.0f} ms  (goal: <= 150 ms on 2 cores)"
+        f" max {max(times):.0f} ms  (goal: <= 150 ms on 2 cores; pause {opts.pause} s)"
     )
+    if served:
+        print(
+            f"  of which the server's solve (.dm-status): median {statistics.median(served):.0f} ms"
+        )
 
 
 if __name__ == "__main__":

@@ -72,8 +72,21 @@ def test_rapid_changes_keep_memory_and_leave_no_stale_jobs(page, explore_server)
     assert not left, f"child processes of the server still running: {left}"
 
 
-def test_ctrl_c_stops_the_server_and_its_jobs(browser):
-    """Ctrl-C (SIGINT) exits 0 and takes the background jobs of the page with it."""
+def _jobs(proc, timeout: float = 15.0) -> list:
+    """The server's child processes once a `demembrane` job is among them."""
+    deadline = time.monotonic() + timeout
+    while True:
+        children = _live_children(proc)
+        if any("demembrane" in " ".join(c.cmdline()) for c in children):
+            return children
+        assert time.monotonic() < deadline, f"no background job started: {children}"
+        time.sleep(0.1)
+
+
+@pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
+def test_stopping_the_server_takes_its_jobs(browser, signame):
+    """Ctrl-C (SIGINT, exit 0) and SIGTERM stop the server and the background jobs of the
+    page with it: none is left running as an orphan."""
     import signal
 
     import psutil
@@ -87,12 +100,17 @@ def test_ctrl_c_stops_the_server_and_its_jobs(browser):
         set_control(page, "pressure", "90")  # a change: the background views start
         for view in ("sweep", "chart", "path"):  # and the heavy ones
             page.locator(f".dm-run-{view}").first.click()
-        children = psutil.Process(server.proc.pid).children(recursive=True)
-        server.proc.send_signal(signal.SIGINT)
-        assert server.proc.wait(30) == 0, server.stderr()[-2000:]
+        children = _jobs(psutil.Process(server.proc.pid))
+        server.proc.send_signal(getattr(signal, signame))
+        status = server.proc.wait(30)
+        assert status in ((0,) if signame == "SIGINT" else (0, -signal.SIGTERM)), status
         context.close()
     finally:
         server.stop()
-    _, alive = psutil.wait_procs(children, timeout=10)
-    left = [c.pid for c in alive if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
+    _, alive = psutil.wait_procs(children, timeout=3)  # a cancelled job gets 1 s, then KILL
+    left = [
+        (c.pid, " ".join(c.cmdline())[:100])
+        for c in alive
+        if c.is_running() and c.status() != psutil.STATUS_ZOMBIE
+    ]
     assert not left, f"jobs of the stopped server still running: {left}"
