@@ -1,6 +1,7 @@
 """Issue 20, resources: after 100 rapid control changes the server's memory grows by no more
 than 50 MB, the page ends on the f1 of the last inputs (no stale result overwrites it), and
-no background computation (a child process of the server) is left running."""
+no background computation is left running for stale inputs: every job still running is
+for the inputs on the page, and the server's other children (its solver worker) are idle."""
 
 from __future__ import annotations
 
@@ -65,11 +66,75 @@ def test_rapid_changes_keep_memory_and_leave_no_stale_jobs(page, explore_server)
     after = server.memory_info().rss
     growth = after - before
     assert growth <= GROWTH_LIMIT, f"RSS grew by {growth / 2**20:.1f} MB ({final})"
+    # the jobs still running (the margins and the curve start again 0.4 s after the last
+    # change) are for the inputs on the page, never for the stale ones the changes left
     deadline = time.monotonic() + 15  # cancelled jobs are reaped within a few seconds
-    while _live_children(server) and time.monotonic() < deadline:
+    while _stale_jobs(server, state) and time.monotonic() < deadline:
         time.sleep(0.25)
-    left = [(c.pid, " ".join(c.cmdline())[:120]) for c in _live_children(server)]
-    assert not left, f"child processes of the server still running: {left}"
+    assert not _stale_jobs(server, state)
+    # and the other children (the fork server, the page's worker) are idle: no solve of an
+    # old state goes on in them (a busy one burns 2 s of CPU in 2 s)
+    _wait_for_jobs_to_end(server, timeout=60)
+    cpu = _children_cpu(server)
+    time.sleep(2.0)
+    assert _children_cpu(server) - cpu < 0.3, "a child process of the server is computing"
+
+
+def _job_case(child) -> dict | None:
+    """The case file a `demembrane` job runs (`--case FILE`), parsed; None for the other
+    children (the fork server and the page's solver worker)."""
+    import tomllib
+
+    args = child.cmdline()
+    if "demembrane" not in args or "--case" not in args:
+        return None
+    path = args[args.index("--case") + 1]
+    try:
+        with open(path, "rb") as fh:
+            return tomllib.load(fh)
+    except OSError:  # the job's folder went with it
+        return {}
+
+
+def _stale_jobs(server, state: dict) -> list:
+    """The server's `demembrane` jobs whose inputs are not those on the page."""
+    stale = []
+    for child in _live_children(server):
+        try:
+            case = _job_case(child)
+        except Exception:  # ended meanwhile
+            continue
+        if case is None:
+            continue
+        membrane, loads = case.get("membrane", {}), case.get("loads", {})
+        same = float(membrane.get("prestretch", -1)) == float(state["prestretch"]) and str(
+            loads.get("pressure", "")
+        ).split()[:1] == [state["pressure"]]
+        if not same:
+            stale.append((child.pid, " ".join(child.cmdline())[:120]))
+    return stale
+
+
+def _wait_for_jobs_to_end(server, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if not any(_job_case(c) is not None for c in _live_children(server)):
+            return
+        time.sleep(0.25)
+    raise AssertionError("the margins and curve jobs of the last inputs did not finish")
+
+
+def _children_cpu(server) -> float:
+    import psutil
+
+    total = 0.0
+    for child in _live_children(server):
+        try:
+            t = child.cpu_times()
+            total += t.user + t.system
+        except psutil.NoSuchProcess:
+            pass
+    return total
 
 
 def _jobs(proc, timeout: float = 15.0) -> list:

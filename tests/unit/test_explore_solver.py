@@ -63,11 +63,14 @@ def test_the_worker_answers_what_the_library_computes(solver):
     assert shot.f1_hz == take(e).f1_hz  # the same solve in another process: bit for bit
 
 
-def test_a_stale_slow_solve_is_killed_and_the_newest_request_answered(solver):
+def test_a_stale_slow_solve_is_killed_and_the_newest_request_answered(solver, monkeypatch):
+    # beyond the flat loss of tension the library follows the path to prove there is no
+    # equilibrium: ≥ 0.3 s quiet (seconds loaded), far beyond a stale limit of 50 ms
+    monkeypatch.setattr(solver_module, "STALE_S", 0.05)
     e = Explorer.from_case("vhb4905")
-    e.set("voltage", 5000.0)  # beyond the flat loss of tension: seconds to prove it
+    e.set("voltage", 5000.0)
     solver.submit(1, e.name, e.entries())
-    time.sleep(0.1)
+    time.sleep(0.02)
     slow_pid = solver.pid
     e.set("voltage", 100.0)
     solver.submit(2, e.name, e.entries())
@@ -82,7 +85,7 @@ def test_a_stale_slow_solve_is_killed_and_the_newest_request_answered(solver):
 
 
 def test_a_solve_past_the_limit_is_stopped_and_refused(solver, monkeypatch):
-    monkeypatch.setattr(solver_module, "LIMIT_S", 0.5)
+    monkeypatch.setattr(solver_module, "LIMIT_S", 0.1)  # the 5 kV solve takes ≥ 0.3 s
     e = Explorer.from_case("vhb4905")
     e.set("voltage", 5000.0)
     solver.submit(1, e.name, e.entries())

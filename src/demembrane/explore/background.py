@@ -12,6 +12,8 @@ does not depend on the loads), so moving a load only moves the operating point.
 
 from __future__ import annotations
 
+import threading
+
 import panel as pn
 import tomllib
 
@@ -44,7 +46,7 @@ class Background:
     def __init__(self, page):
         self.page = page
         self.slots = {name: jobs.Slot() for name in ("margins", "curve", *HEAVY)}
-        self.margin_text = TextPane("dm-margins", "font-family:monospace", width=430)
+        self.margin_text = TextPane("dm-margins", "font-family:monospace", width=430, height=40)
         self.curves: dict = {}  # membrane key → (volts, pascals)
         self._toml, self._shot, self._generation = None, None, 0
         self.progress, self.results, self.messages, self.buttons = {}, {}, {}, {}
@@ -56,7 +58,9 @@ class Background:
             self.progress[view] = pn.indicators.Progress(
                 value=0, max=100, width=330, visible=False, css_classes=[f"dm-progress-{view}"]
             )
-            self.messages[view] = TextPane(f"dm-message-{view}", "font-family:monospace", width=430)
+            self.messages[view] = TextPane(
+                f"dm-message-{view}", "font-family:monospace", width=430, height=22
+            )
             self.results[view] = pn.Column(css_classes=[f"dm-result-{view}"])
         self._poll = pn.state.add_periodic_callback(self.poll, period=POLL_MS)
 
@@ -71,12 +75,15 @@ class Background:
     def cancel_all(self) -> None:
         """Any input changed: every job of this page stops now (its results are stale)."""
         self._generation += 1
-        jobs.cancel_all(self.slots.values())
+        running = [slot for slot in self.slots.values() if _running(slot)]
+        if running:  # reaped in a thread: the new f1 does not wait for the processes to end
+            threading.Thread(target=jobs.cancel_all, args=(running,), daemon=True).start()
         for view in HEAVY:
             if self.progress[view].visible:
                 self.messages[view].text = "cancelled: the inputs changed"
             self.progress[view].visible = False
-            self.results[view].objects = []
+            if self.results[view].objects:
+                self.results[view].objects = []
         self.margin_text.text = ""
         self.page.figures.show_margins(None, None)
 
@@ -199,6 +206,11 @@ class Background:
         """The session ended: stop polling and close every job (their folders go)."""
         self._poll.stop()
         jobs.cancel_all(self.slots.values(), close=True)
+
+
+def _running(slot) -> bool:
+    job = slot.job
+    return job is not None and job.state == "running"
 
 
 def _flat(values) -> list:

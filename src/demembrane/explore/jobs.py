@@ -90,6 +90,19 @@ def _end(proc: subprocess.Popen) -> None:
     proc.wait()
 
 
+#: The niceness of a job's processes (its workers inherit it): the page's own solves and
+#: the server come first on a machine of few cores.
+NICENESS = 10
+
+
+def _lower_priority(pid: int) -> None:
+    """Run `pid` (and what it starts later) at `NICENESS`, where the OS allows."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, NICENESS)
+    except (AttributeError, OSError):
+        pass
+
+
 def _open_stderr():
     """(read fd, child's stderr fd): a pseudo-terminal 120 columns wide where `pty` exists
     (the CLI's bars show on a terminal only), else a pipe."""
@@ -251,6 +264,7 @@ class Job:
                     env={**os.environ, "MPLBACKEND": "Agg"},
                     start_new_session=True,  # its own process group, for cancel
                 )
+                _lower_priority(self._proc.pid)
             os.close(child_fd)
             child_fd = None
             self._pump(read_fd, i)

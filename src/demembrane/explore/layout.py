@@ -54,7 +54,7 @@ def app(spec: str, initial=None):
     views = pn.Column(
         head,
         pn.Row(f.shape, f.surface),
-        pn.Row(page.animate, pn.pane.Str("select a row of the table to view its mode")),
+        pn.Row(page.mode_w, page.animate),
         pn.Row(f.stretch, f.field),
         pn.Row(f.ladder, page.table),
         pn.Row(pn.Column(f.margins, page.background.margin_text), f.curve),
@@ -63,3 +63,9 @@ def app(spec: str, initial=None):
         pn.pane.Markdown(INTRO, width=880),
     )
     return pn.Row(side, views)
+
+
+def close_pages() -> None:
+    """Close every open page: its worker and its background jobs (the server stops)."""
+    while _LIVE:
+        _LIVE.pop().close()

@@ -24,9 +24,13 @@ from .controls import CONTROLS, MODEL_LABELS, Explorer
 from .figures import Figures, Units
 from .snapshot import Snapshot, take
 from .solver import LIMIT_S, FastSolver
+from .spectrum_table import spectrum_table
 from .text import TextPane
 from .units_switch import LOADS, from_shown, shown_control
 
+#: The figures and the table are sent this long after f1, ms: the browser renders the
+#: new f1 first (sent together, f1 waited ~150 ms for the figures' redraw; measured).
+VIEWS_DELAY_MS = 150
 #: The animation of a mode: frames per second of the page, seconds per cycle.
 FRAME_MS = 100
 CYCLE_S = 1.6
@@ -92,20 +96,19 @@ class Page:
             options=["SI", "normalised"], value="SI", css_classes=["dm-units"]
         )
         self.units_w.param.watch(lambda e: self._on_units(e.new), "value")
-        self.f1 = TextPane("dm-f1", "font-size:20px;font-weight:bold", width=600)
-        self.status = TextPane("dm-status", "font-family:monospace", width=900)
-        self.warnings = TextPane("dm-warnings", "color:#a05a00", width=900)
-        self.table = pn.widgets.Tabulator(
-            _empty_table(),
-            show_index=False,
-            disabled=True,
-            selectable=1,
-            height=300,
-            width=430,
-            css_classes=["dm-spectrum"],
-            pagination=None,
+        self.f1 = TextPane("dm-f1", "font-size:20px;font-weight:bold", width=600, height=34)
+        self.status = TextPane("dm-status", "font-family:monospace", width=900, height=60)
+        self.warnings = TextPane("dm-warnings", "color:#a05a00", width=900, height=44)
+        self.table = pn.pane.HTML("", width=430, height=300)
+        self.mode_w = pn.widgets.IntInput(
+            name="mode # to view (a row of the table; 0: none)",
+            start=0,
+            end=1000,
+            value=0,
+            css_classes=["dm-mode"],
+            width=220,
         )
-        self.table.param.watch(lambda e: self._on_select_mode(e.new), "selection")
+        self.mode_w.param.watch(lambda e: self._on_select_mode(e.new), "value")
         self.animate = pn.widgets.Toggle(
             name="animate the selected mode", value=False, css_classes=["dm-animate"], width=220
         )
@@ -186,15 +189,9 @@ class Page:
         self._sync_controls()
         self.refresh()
 
-    def _on_select_mode(self, selection):
-        self._mode = int(selection[0]) if selection else None
-        # the table's events run outside the document lock, which the Bokeh sources need:
-        # draw on the next tick of the server's loop, under the lock
-        doc = pn.state.curdoc
-        if doc is None:
-            self._draw_surface(0.0)
-        else:
-            doc.add_next_tick_callback(lambda: self._draw_surface(0.0))
+    def _on_select_mode(self, number):
+        self._mode = None if not number else int(number) - 1
+        self._draw_surface(0.0)
 
     def _on_animate(self, on):
         if on and getattr(self, "_anim", None) is None:
@@ -243,15 +240,7 @@ class Page:
     def _deliver(self, seq, shot):
         """A snapshot from the worker's reader thread: drawn on the document's next tick,
         under its lock."""
-        if self._doc is None:
-            self._show(seq, shot)
-            return
-
-        def show():
-            with set_curdoc(self._doc):  # Panel's calls (periodic callbacks) need it
-                self._show(seq, shot)
-
-        self._doc.add_next_tick_callback(show)
+        self._next_tick(lambda: self._show(seq, shot))
 
     def _show(self, seq, shot):
         """Show the snapshot of request `seq`, unless a newer request has been made."""
@@ -270,17 +259,41 @@ class Page:
             self.status.text = shot.error
             self.warnings.text = ""
             self.figures.clear()
-            self.table.value = _empty_table()
+            self.table.object = ""
             return
         self.scales = shot.case.scales
         self.f1.text = _f1_text(shot, self.units)
         self.status.text = f"ok ({shot.elapsed_ms:.0f} ms)"
         self.warnings.text = "\n".join(f"warning: {n}" for n in shot.flags + shot.warnings)
+        # the figures and the table go in a message of their own, after f1's: the
+        # browser shows the new f1 before it redraws them
+        self._next_tick(lambda: self._show_views(seq, shot), VIEWS_DELAY_MS)
+
+    def _next_tick(self, fn, delay_ms: int = 0):
+        """Run `fn` on the document's loop after `delay_ms` (at once without a document)."""
+        if self._doc is None:
+            fn()
+            return
+
+        def run():
+            with set_curdoc(self._doc):  # Panel's calls (periodic callbacks) need it
+                fn()
+
+        if delay_ms:  # from the loop's own thread only (not thread-safe)
+            self._doc.add_timeout_callback(run, delay_ms)
+        else:  # thread-safe: the worker's reader thread hands results over with it
+            self._doc.add_next_tick_callback(run)
+
+    def _show_views(self, seq, shot):
+        if seq != self._seq:
+            return
         self.figures.show(shot, self.units)
-        self.table.value = _table(shot, self.units)
-        self._mode = None
+        self.table.object = spectrum_table(shot, self.units)
         self._draw_surface(0.0)
-        self.background.inputs_changed(self.explorer.to_toml(), shot)
+        import os as _o
+
+        if not _o.environ.get("DMSKIPBG"):
+            self.background.inputs_changed(self.explorer.to_toml(), shot)
 
     def _draw_surface(self, phase):
         shot = self.shot
@@ -313,26 +326,3 @@ def _f1_text(shot, units: Units) -> str:
     if units.normalised:
         return f"f1 = ω1 {shot.omega1:.6f} √(μ/ρ)/A  ({shot.f1_hz:.4f} Hz)"
     return f"f1 = {shot.f1_hz:.4f} Hz"
-
-
-def _empty_table():
-    import pandas as pd
-
-    return pd.DataFrame({"n": [], "k": [], "kind": [], "mult": [], "f": []})
-
-
-def _table(shot, units: Units):
-    import pandas as pd
-
-    sp = shot.spectrum
-    f = units.omega(sp.omega, shot.case.scales)
-    label = "ω" if units.normalised else "f (Hz)"
-    return pd.DataFrame(
-        {
-            "n": sp.harmonic,
-            "k": sp.index,
-            "kind": sp.kind,
-            "mult": sp.multiplicity,
-            label: [round(float(x), 4) for x in f],
-        }
-    )

@@ -9,6 +9,7 @@ background jobs are stopped when its session ends and when the server stops.
 from __future__ import annotations
 
 import ipaddress
+import signal
 import socket
 import sys
 
@@ -73,7 +74,7 @@ def serve(
     initial = warm_up(spec)
     import panel as pn
 
-    from .layout import app
+    from .layout import app, close_pages
 
     port = free_port(host) if port == 0 else port
     origins = [f"{host}:{port}"] + ([f"localhost:{port}"] if is_loopback(host) else [])
@@ -99,9 +100,12 @@ def serve(
         import webbrowser
 
         webbrowser.open(url)
+    loop = server.io_loop
+    signal.signal(signal.SIGTERM, lambda *_: loop.add_callback_from_signal(loop.stop))
     try:
-        server.io_loop.start()
+        loop.start()
     except KeyboardInterrupt:
         pass
-    finally:
+    finally:  # every page's worker and background jobs go with the server
+        close_pages()
         server.stop()

@@ -17,8 +17,8 @@ from ..plotting.revolve import displaced_surface, surface_points
 AZIMUTH = np.radians(35.0)
 ELEVATION = np.radians(28.0)
 #: The grid drawn: about this many rings of nodes and this many angles.
-RINGS = 18
-ANGLES = 40
+RINGS = 12
+ANGLES = 32
 
 
 def theta_grid() -> np.ndarray:
