@@ -252,8 +252,8 @@ class Page:
                 "stopped; change an input"
             )
         self.shot = shot
-        for key, pane in self.errors.items():
-            pane.text = shot.error if (shot.error and shot.error_control == key) else ""
+        for key, pane in self.errors.items():  # beside the control, in the case's units
+            pane.text = _short(shot.error) if (shot.error and shot.error_control == key) else ""
         if not shot.ok:
             self.f1.text = "f1 = —"
             self.status.text = shot.error
@@ -320,6 +320,12 @@ class Page:
             self._anim.stop()
         self.solver.close()
         self.background.close()
+
+
+def _short(message: str) -> str:
+    """A message without its ``[normalised: …]`` restatement (the status line keeps it)."""
+    head, sep, _ = message.partition(" [normalised: ")
+    return head if sep else message
 
 
 def _f1_text(shot, units: Units) -> str:
