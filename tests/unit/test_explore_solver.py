@@ -92,6 +92,7 @@ def test_a_solve_past_the_limit_is_stopped_and_refused(solver, monkeypatch):
     pid = solver.pid
     assert solver.inbox.wait_for(1, timeout=30) is None  # refused: the page says so
     assert solver.pid != pid
+    monkeypatch.setattr(solver_module, "LIMIT_S", 20.0)  # a loaded machine: ≥ 0.1 s too
     e.set("voltage", 0.0)
     solver.submit(2, e.name, e.entries())
     assert solver.inbox.wait_for(2).ok  # a fresh worker answers the next request

@@ -139,10 +139,13 @@ def test_the_units_switch_round_trips_the_loads():
 
 
 def test_only_loopback_is_served_without_allow_remote():
-    for host in ("127.0.0.1", "localhost", "::1", "127.0.0.2"):
+    for host in ("127.0.0.1", "localhost", "127.0.0.2"):
         assert is_loopback(host)
         check_address(host, 5006, False)
-    for host in ("0.0.0.0", "192.168.1.4", "example.org", "::"):
+    for host in ("::1", "::"):  # Bokeh's origin check cannot take IPv6: refused, one line
+        with pytest.raises(InputError, match="IPv6"):
+            check_address(host, 5006, True)
+    for host in ("0.0.0.0", "192.168.1.4", "example.org"):
         assert not is_loopback(host)
         with pytest.raises(InputError, match="--allow-remote"):
             check_address(host, 5006, False)

@@ -120,7 +120,7 @@ def test_unknown_and_mismatched_units_are_refused():
     ds = xr.Dataset({"x": ("i", [1.0], {"units": "parsec"})})
     with pytest.raises(KeyError):
         present.to_si(ds, s)
-    assert set(DISPLAY_UNITS) == {"mm", "ml", "kV", "Hz"}
+    assert set(DISPLAY_UNITS) == {"mm", "ml", "kV", "Hz", "kPa", "MV/m"}
 
 
 def test_solver_messages_get_their_loads_in_si():

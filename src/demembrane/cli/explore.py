@@ -45,9 +45,14 @@ def explore(case_spec, port, no_browser, host, allow_remote):
         import tomli_w  # noqa: F401
     except ImportError:
         raise InputError(NEEDS_EXTRA) from None
+    from ..cases import load_case
     from ..explore.server import check_address, is_loopback, serve
 
     check_address(host, port, allow_remote)
+    try:
+        load_case(case_spec)  # refused before the server starts, in this command's words
+    except InputError as exc:
+        raise InputError(str(exc).replace("--case ", "CASE ", 1)) from None
     if not is_loopback(host):
         click.echo(
             f"warning: serving on {host}: anyone who can reach this address and port can "

@@ -75,6 +75,10 @@ class Background:
     def cancel_all(self) -> None:
         """Any input changed: every job of this page stops now (its results are stale)."""
         self._generation += 1
+        self._toml = self._shot = None  # until the new inputs' snapshot comes, feasible
+        for slot in self.slots.values():  # a job done but not yet shown is stale too
+            if slot.job is not None:
+                slot.job._shown = True
         running = [slot for slot in self.slots.values() if _running(slot)]
         if running:  # reaped in a thread: the new f1 does not wait for the processes to end
             threading.Thread(target=jobs.cancel_all, args=(running,), daemon=True).start()
@@ -112,7 +116,7 @@ class Background:
     def run(self, view: str) -> None:
         """A button: start the heavy `view` for the current inputs."""
         if self._toml is None or self._shot is None or not self._shot.ok:
-            self.messages[view].text = "not started: the inputs are infeasible"
+            self.messages[view].text = "not started: the inputs are infeasible (or still solving)"
             return
         options = {} if view == "path" else {"f1_hz": self._shot.f1_hz}
         self.slots[view].start(view, self._toml, options, name=self.page.explorer.name)

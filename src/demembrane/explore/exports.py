@@ -22,22 +22,17 @@ def figures_png(shot) -> bytes:
     normalised units as the library draws them, one PNG of two panels."""
     import io
 
-    import matplotlib
+    from matplotlib.figure import Figure  # no pyplot: no backend chosen for the process
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
-    try:
-        shot.eq.plot(ax=left)
-        shot.spectrum.plot(ax=right)
-        left.set_title(f"case {shot.case.name}: f1 = {shot.f1_hz:.4f} Hz")
-        fig.tight_layout()
-        out = io.BytesIO()
-        fig.savefig(out, format="png", dpi=110)
-        return out.getvalue()
-    finally:
-        plt.close(fig)
+    fig = Figure(figsize=(10, 4))
+    left, right = fig.subplots(1, 2)
+    shot.eq.plot(ax=left)
+    shot.spectrum.plot(ax=right)
+    left.set_title(f"case {shot.case.name}: f1 = {shot.f1_hz:.4f} Hz")
+    fig.tight_layout()
+    out = io.BytesIO()
+    fig.savefig(out, format="png", dpi=110)
+    return out.getvalue()
 
 
 def datasets_nc(shot) -> bytes:

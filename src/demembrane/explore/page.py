@@ -20,7 +20,7 @@ from ..cases.load import preset_names
 from ..cases.schema import MODEL_PARAMS, MODELS
 from . import exports, surface
 from .background import Background
-from .controls import CONTROLS, MODEL_LABELS, Explorer
+from .controls import BY_KEY, CONTROLS, MODEL_LABELS, Explorer
 from .figures import Figures, Units
 from .snapshot import Snapshot, take
 from .solver import LIMIT_S, FastSolver
@@ -31,6 +31,8 @@ from .units_switch import LOADS, from_shown, shown_control
 #: The figures and the table are sent this long after f1, ms: the browser renders the
 #: new f1 first (sent together, f1 waited ~150 ms for the figures' redraw; measured).
 VIEWS_DELAY_MS = 150
+#: A solve still running this long after a change empties the views (ms).
+PENDING_MS = 250
 #: The animation of a mode: frames per second of the page, seconds per cycle.
 FRAME_MS = 100
 CYCLE_S = 1.6
@@ -49,7 +51,8 @@ class Page:
         self._quiet = False  # set while the page itself moves the controls
         self._mode = None
         self._t0 = time.perf_counter()
-        self._seq = 0
+        self._seq = self._shown = 0
+        self._last_key = None  # the control changed last: where a message goes by default
         self._doc = pn.state.curdoc
         self._build_widgets()
         self.background = Background(self)
@@ -114,16 +117,17 @@ class Page:
         )
         self.animate.param.watch(lambda e: self._on_animate(e.new), "value")
         self._model_label()
+        self._build_downloads()
 
-    def downloads(self):
+    def _build_downloads(self):
         """The export buttons: the case (.toml), the figures (.png), the data (.nc)."""
         items = [
             ("toml", "Export case (.toml)", self._toml),
             ("png", "Figures (.png)", self._png),
             ("nc", "Data (.nc)", self._nc),
         ]
-        return [
-            pn.widgets.FileDownload(
+        self._downloads = {
+            ext: pn.widgets.FileDownload(
                 callback=cb,
                 filename=self._filename(ext),
                 label=label,
@@ -131,7 +135,10 @@ class Page:
                 width=200,
             )
             for ext, label, cb in items
-        ]
+        }
+
+    def downloads(self):
+        return list(self._downloads.values())
 
     def _filename(self, ext):
         return f"{self.explorer.name}-explore.{ext}"
@@ -144,12 +151,13 @@ class Page:
     def _png(self):
         import io
 
-        return io.BytesIO(exports.figures_png(self.shot)) if self._feasible() else None
+        # disabled while infeasible; an empty file, never an error, if clicked meanwhile
+        return io.BytesIO(exports.figures_png(self.shot) if self._feasible() else b"")
 
     def _nc(self):
         import io
 
-        return io.BytesIO(exports.datasets_nc(self.shot)) if self._feasible() else None
+        return io.BytesIO(exports.datasets_nc(self.shot) if self._feasible() else b"")
 
     def _feasible(self):
         return self.shot is not None and self.shot.ok
@@ -158,8 +166,10 @@ class Page:
     def _on_control(self, key, value):
         if self._quiet:
             return
+        self._last_key = key
         if value is None or (isinstance(value, float) and not math.isfinite(value)):
-            return
+            self.errors[key].text = f"{BY_KEY[key].label} must be a finite number, got {value}"
+            return  # the state is unchanged: the f1 shown is still its own
         si = from_shown(key, float(value), self.units, self.scales)
         self.explorer.set(key, si)
         self.refresh()
@@ -169,6 +179,7 @@ class Page:
             return
         spec = self.spec if name == Explorer.from_case(self.spec).name else name
         self.explorer = Explorer.from_case(spec)
+        self._last_key = None
         self._quiet = True
         try:
             self.model.value = self.explorer.model
@@ -181,6 +192,7 @@ class Page:
         if self._quiet:
             return
         self.explorer.set_model(model)
+        self._last_key = "model_parameter"
         self._sync_controls()
         self.refresh()
 
@@ -235,7 +247,25 @@ class Page:
         background jobs stop, the worker solves (`explore.solver`), `_show` draws."""
         self.background.cancel_all()
         self._seq += 1
-        self.solver.submit(self._seq, self.explorer.name, self.explorer.entries())
+        seq = self._seq
+        self.solver.submit(seq, self.explorer.name, self.explorer.entries())
+        self._next_tick(lambda: self._still_solving(seq), PENDING_MS)
+
+    def _still_solving(self, seq):
+        """A solve slower than `PENDING_MS`: the last state's f1 and views go, so nothing
+        on show belongs to other inputs than the controls'."""
+        if seq != self._seq or self._shown == seq:
+            return
+        self.f1.text = "f1 = … (solving)"
+        self.status.text = "solving…"
+        self.warnings.text = ""
+        self.figures.clear()
+        self.table.object = ""
+        self._downloads_enabled(False)
+
+    def _downloads_enabled(self, on: bool) -> None:
+        for ext in ("png", "nc"):
+            self._downloads[ext].disabled = not on
 
     def _deliver(self, seq, shot):
         """A snapshot from the worker's reader thread: drawn on the document's next tick,
@@ -246,14 +276,18 @@ class Page:
         """Show the snapshot of request `seq`, unless a newer request has been made."""
         if seq != self._seq:
             return
+        self._shown = seq
         if shot is None:  # the worker was stopped: the solve ran past its limit
             shot = Snapshot(
                 error=f"refused: the solve took longer than {LIMIT_S:g} s and was "
                 "stopped; change an input"
             )
         self.shot = shot
-        for key, pane in self.errors.items():  # beside the control, in the case's units
-            pane.text = _short(shot.error) if (shot.error and shot.error_control == key) else ""
+        self._downloads_enabled(shot.ok)
+        # beside the control it names, else beside the one just changed
+        where = shot.error_control or self._last_key
+        for key, pane in self.errors.items():
+            pane.text = _short(shot.error) if (shot.error and where == key) else ""
         if not shot.ok:
             self.f1.text = "f1 = —"
             self.status.text = shot.error
@@ -261,7 +295,10 @@ class Page:
             self.figures.clear()
             self.table.object = ""
             return
+        rescaled = shot.case.scales != self.scales
         self.scales = shot.case.scales
+        if rescaled and self.units.normalised:  # the loads shown normalised by new scales
+            self._sync_controls()
         self.f1.text = _f1_text(shot, self.units)
         self.status.text = f"ok ({shot.elapsed_ms:.0f} ms)"
         self.warnings.text = "\n".join(f"warning: {n}" for n in shot.flags + shot.warnings)
@@ -290,10 +327,7 @@ class Page:
         self.figures.show(shot, self.units)
         self.table.object = spectrum_table(shot, self.units)
         self._draw_surface(0.0)
-        import os as _o
-
-        if not _o.environ.get("DMSKIPBG"):
-            self.background.inputs_changed(self.explorer.to_toml(), shot)
+        self.background.inputs_changed(self.explorer.to_toml(), shot)
 
     def _draw_surface(self, phase):
         shot = self.shot

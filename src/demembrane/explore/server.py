@@ -32,6 +32,8 @@ def check_address(host: str, port: int, allow_remote: bool) -> None:
     """Refuse a port out of range, or a non-loopback `host` without `allow_remote`."""
     if not 0 <= port <= 65535:
         raise InputError(f"--port must be in 0…65535, got {port}")
+    if ":" in host:  # Bokeh's origin check reads host:port and cannot take an IPv6 address
+        raise InputError(f"--host {host}: IPv6 addresses are not supported; use 127.0.0.1")
     if not is_loopback(host) and not allow_remote:
         raise InputError(
             f"--host {host} would serve the explorer beyond this machine; it binds only to "
