@@ -105,13 +105,17 @@ class Background:
     def _start_auto(self, generation: int) -> None:
         if generation != self._generation or self._toml is None:
             return  # the inputs changed again: a newer call will start them
-        name = self.page.explorer.name
-        self.slots["margins"].start("margins", self._toml, name=name)
+        self.slots["margins"].start("margins", self._toml, name=self.page.explorer.name)
         key = _membrane_key(self._toml)
         if key in self.curves:
             self._show_curve(key)
-        else:
-            self.slots["curve"].start("curve", self._toml, {"points": 24}, name=name)
+
+    def _start_curve(self) -> None:
+        """After the margins (one job at a time: the page's own solves keep the cores),
+        the critical curve of this membrane unless it is known already."""
+        if self._toml is None or _membrane_key(self._toml) in self.curves:
+            return
+        self.slots["curve"].start("curve", self._toml, {"points": 24}, name=self.page.explorer.name)
 
     def run(self, view: str) -> None:
         """A button: start the heavy `view` for the current inputs."""
@@ -136,19 +140,21 @@ class Background:
         if job is None or getattr(job, "_shown", False) or job.state == "running":
             return
         job._shown = True
-        if job.state != "done":
+        if job.state in ("done", "failed") and self._shot is not None:
+            self._start_curve()
+        if job.state != "done" or self._shot is None:
             if job.state == "failed":
                 self.margin_text.text = f"margins: {job.message}"
             return
         case = self._shot.case
-        pc, vc = job.result["critical_pressure"], job.result["critical_voltage"]
+        pc, vc = job.result.get("critical_pressure"), job.result.get("critical_voltage")
         p_share = case.pressure / pc if pc else None
         v_share = case.voltage / vc if vc else None
         self.page.figures.show_margins(p_share, v_share)
         self.margin_text.text = (
-            f"critical pressure {pc:.4g} Pa at Φ = {case.voltage:g} V "
-            f"(p at {100 * p_share:.0f} %)\ncritical voltage {vc:.4g} V at p = "
-            f"{case.pressure:g} Pa (Φ at {100 * v_share:.0f} %)"
+            f"critical pressure {_value(pc, 'Pa')} at Φ = {case.voltage:g} V "
+            f"(p at {_share(p_share)})\ncritical voltage {_value(vc, 'V')} at p = "
+            f"{case.pressure:g} Pa (Φ at {_share(v_share)})"
         )
 
     def _poll_curve(self) -> None:
@@ -210,6 +216,14 @@ class Background:
         """The session ended: stop polling and close every job (their folders go)."""
         self._poll.stop()
         jobs.cancel_all(self.slots.values(), close=True)
+
+
+def _value(x, unit: str) -> str:
+    return "none found" if x is None else f"{x:.4g} {unit}"
+
+
+def _share(x) -> str:
+    return "—" if x is None else f"{100 * x:.0f} %"
 
 
 def _running(slot) -> bool:
