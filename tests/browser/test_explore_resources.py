@@ -125,11 +125,15 @@ def _wait_for_jobs_to_end(server, timeout: float) -> None:
 
 
 def _children_cpu(server) -> float:
+    """The CPU seconds of the server's children other than its `demembrane` jobs (the
+    curve of the last inputs may start after their margins, legitimately)."""
     import psutil
 
     total = 0.0
     for child in _live_children(server):
         try:
+            if _job_case(child) is not None:
+                continue
             t = child.cpu_times()
             total += t.user + t.system
         except psutil.NoSuchProcess:
