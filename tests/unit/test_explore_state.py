@@ -165,3 +165,24 @@ def test_the_3d_view_draws_far_quadrilaterals_first():
     assert depth[0] > depth[-1]  # a real projection, not a flat copy
     mode = surface.mode_patches(shot.spectrum, 0, 1.0)
     assert not np.allclose(mode["ys"], data["ys"])  # the mode displaces the surface
+
+
+def test_a_background_result_carries_its_warnings_flags_and_notes():
+    """A partly failed job is not shown as a plain success (issue 20; 'a wrong answer
+    with exit status 0')."""
+    pytest.importorskip("panel")
+    from demembrane.explore.background import caveats
+
+    class Job:
+        warnings = ["warning: 2 of 25 frequencies found no steady state"]
+        result = {
+            "flags": ["tension lost"],
+            "notes": ["coarse mesh"],
+            "pressure": {"schema": "demembrane/1", "flags": ["tension lost"], "notes": []},
+        }
+
+    assert caveats(Job()) == [
+        "warning: 2 of 25 frequencies found no steady state",
+        "flag: tension lost",
+        "note: coarse mesh",
+    ]  # once each, in order

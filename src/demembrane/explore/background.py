@@ -46,7 +46,7 @@ class Background:
     def __init__(self, page):
         self.page = page
         self.slots = {name: jobs.Slot() for name in ("margins", "curve", *HEAVY)}
-        self.margin_text = TextPane("dm-margins", "font-family:monospace", width=430, height=40)
+        self.margin_text = TextPane("dm-margins", "font-family:monospace", width=430, height=60)
         self.curves: dict = {}  # membrane key → (volts, pascals)
         self._toml, self._shot, self._generation = None, None, 0
         self.progress, self.results, self.messages, self.buttons = {}, {}, {}, {}
@@ -59,7 +59,7 @@ class Background:
                 value=0, max=100, width=330, visible=False, css_classes=[f"dm-progress-{view}"]
             )
             self.messages[view] = TextPane(
-                f"dm-message-{view}", "font-family:monospace", width=430, height=22
+                f"dm-message-{view}", "font-family:monospace", width=860, height=44
             )
             self.results[view] = pn.Column(css_classes=[f"dm-result-{view}"])
         self._poll = pn.state.add_periodic_callback(self.poll, period=POLL_MS)
@@ -147,6 +147,7 @@ class Background:
                 self.margin_text.text = f"margins: {job.message}"
             return
         case = self._shot.case
+        notes = caveats(job)
         pc, vc = job.result.get("critical_pressure"), job.result.get("critical_voltage")
         p_share = case.pressure / pc if pc else None
         v_share = case.voltage / vc if vc else None
@@ -155,7 +156,7 @@ class Background:
             f"critical pressure {_value(pc, 'Pa')} at Φ = {case.voltage:g} V "
             f"(p at {_share(p_share)})\ncritical voltage {_value(vc, 'V')} at p = "
             f"{case.pressure:g} Pa (Φ at {_share(v_share)})"
-        )
+        ) + "".join(f"\n{n}" for n in notes)
 
     def _poll_curve(self) -> None:
         job = self.slots["curve"].job
@@ -193,7 +194,9 @@ class Background:
             return
         job._shown = True
         bar.visible = False
-        self.messages[view].text = job.message
+        # a partly failed run is not shown as a plain success: the command's warnings and
+        # the flags and notes of its record go with the message
+        self.messages[view].text = "\n".join([job.message, *caveats(job)])
         if job.state == "done" and "png" in job.files:
             with open(job.files["png"], "rb") as fh:
                 image = pn.pane.PNG(fh.read(), width=860)
@@ -216,6 +219,18 @@ class Background:
         """The session ended: stop polling and close every job (their folders go)."""
         self._poll.stop()
         jobs.cancel_all(self.slots.values(), close=True)
+
+
+def caveats(job) -> list[str]:
+    """The command's ``warning:`` lines and the ``flags`` and ``notes`` of its JSON
+    record(s) (the margins job holds two, under "pressure" and "voltage")."""
+    out = list(job.warnings)
+    result = job.result if isinstance(job.result, dict) else {}
+    records = [result] + [r for r in result.values() if isinstance(r, dict) and "schema" in r]
+    for record in records:
+        for key in ("flags", "notes"):
+            out += [f"{key[:-1]}: {x}" for x in record.get(key) or [] if isinstance(x, str)]
+    return list(dict.fromkeys(out))
 
 
 def _value(x, unit: str) -> str:

@@ -151,9 +151,9 @@ class Explorer:
     @classmethod
     def from_case(cls, spec: str) -> Explorer:
         """The explorer of a preset name or a case file (read and checked as ``--case``)."""
-        case = load.load_case(spec)
-        name, raw = load._read(spec)
+        name, raw = load._read(spec)  # read once: the case, and the entries it came from
         base = copy.deepcopy(raw)
+        case = load.case_from_entries(name, raw)
         values = {c.key: _case_value(c, case) for c in CONTROLS}
         if values["frequency"] is None:
             values["frequency"] = 50.0

@@ -44,6 +44,7 @@ class Page:
     def __init__(self, spec: str, initial=None):
         self.spec = spec
         self.explorer = Explorer.from_case(spec)
+        self._spec_name = self.explorer.name  # the case the server was started with
         self.units = Units(False)
         self.figures = Figures()
         self.shot = None
@@ -177,7 +178,7 @@ class Page:
     def _on_preset(self, name):
         if self._quiet:
             return
-        spec = self.spec if name == Explorer.from_case(self.spec).name else name
+        spec = self.spec if name == self._spec_name else name
         self.explorer = Explorer.from_case(spec)
         self._last_key = None
         self._quiet = True

@@ -8,15 +8,16 @@ the `Scales` of the last feasible case.
 
 from __future__ import annotations
 
-from ..present import normalised, quantity, si
+from ..present import QUANTITY_UNITS, normalised, quantity, si
 from .controls import Control
 
-#: The load controls, their normalised unit and the label shown in normalised units.
+#: The load controls, their normalised unit (`present.QUANTITY_UNITS`) and their label in
+#: normalised units.
 LOADS = {
-    "pressure": ("mu*H/A", "pressure P = pA/(μH)"),
-    "voltage": ("H*sqrt(mu/epsilon)", "DC voltage φ = Φ/(H√(μ/ε))"),
-    "ac_voltage": ("H*sqrt(mu/epsilon)", "AC amplitude φac"),
-    "frequency": ("sqrt(mu/rho)/A", "AC frequency Ω (√(μ/ρ)/A)"),
+    "pressure": (QUANTITY_UNITS["pressure"], "pressure P = pA/(μH)"),
+    "voltage": (QUANTITY_UNITS["voltage"], "DC voltage φ = Φ/(H√(μ/ε))"),
+    "ac_voltage": (QUANTITY_UNITS["ac"], "AC amplitude φac"),
+    "frequency": (QUANTITY_UNITS["omega"], "AC frequency Ω (√(μ/ρ)/A)"),
 }
 
 
