@@ -8,6 +8,7 @@ returns a `Tongue`: mode n, order k, tip, the boundary as a closed polygon
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -59,8 +60,11 @@ MAX_EXTRAPOLATION = 4.0
 
 #: ‖Φ(y) − y‖/(1 + ‖y‖) of an orbit found (as `shooting.shoot`'s default tolerance).
 ORBIT_TOL = 1e-10
-#: The most chord steps of `PredictedOrbits` before Newton takes over.
+#: The most chord steps with one factorised matrix before it is refreshed.
 CHORD_STEPS = 6
+#: How often the chord matrix may be refreshed (a monodromy at the current iterate: one
+#: Newton step) before Newton (`shooting.shoot`) takes over.
+REFRESHES = 2
 
 
 class PredictedOrbits:
@@ -74,22 +78,29 @@ class PredictedOrbits:
     one tangent pass an evaluation needs, for its multipliers — is then the only one
     computed, and the orbit meets `shooting.shoot`'s test ‖Φ(y) − y‖ ≤ `ORBIT_TOL`·(1 +
     ‖y‖) there.  Where the chord steps stall (they contract less than twofold, or
-    `CHORD_STEPS` are not enough) Newton (`shooting.shoot`) goes on from the last
-    iterate; for the first orbit, or where Newton fails, the test's own start (the last
-    orbit, else the ramp in φac) is taken.
+    `CHORD_STEPS` are not enough) the matrix is refreshed: the monodromy at the last
+    iterate makes one Newton step and the chord steps go on with it, at most
+    `REFRESHES` times (a refresh costs one tangent pass, where Newton takes one per
+    step).  Past that Newton (`shooting.shoot`) goes on from the last iterate; for the
+    first orbit, or where Newton fails, the test's own start (the last orbit, else the
+    ramp in φac) is taken.
     """
 
     def orbit(self, omega, a):
+        from .krylov import LinearMap
         from .shooting import shoot
 
         history = getattr(self, "history", [])
         guess = predicted_orbit(history, omega, a)
-        if guess is None and history:
+        solve = getattr(self, "chord", None)
+        if guess is None:
             guess = self.y
+        if not history:  # the first orbit: chord steps with the linear map, from rest
+            solve = functools.partial(LinearMap(self.pm, omega).solve, sigma=1.0)
         found = None
-        if guess is not None:
+        if solve is not None:
             try:
-                found = self._chord(omega, a, guess)
+                found = self._chord(omega, a, guess, solve)
                 found = found if len(found) == 2 else shoot(self.pm, omega, a, found[0])[:2]
             except NumericalError:
                 found = None
@@ -101,34 +112,43 @@ class PredictedOrbits:
         self.chord = _factor(mon)
         return y, mon
 
-    def _chord(self, omega, a, y):
-        """(y, monodromy) of the orbit by chord steps from y; (y,) of the last iterate
-        where they stall."""
-        lu = getattr(self, "chord", None)
-        if lu is None:
-            return (y,)
-        from scipy.linalg import lu_solve
-
-        last = np.inf
-        for _ in range(CHORD_STEPS):
-            g = self.pm(y, omega, a, tangent=False)[0] - y
-            res = float(np.linalg.norm(g)) / (1.0 + float(np.linalg.norm(y)))
-            if not res < 0.5 * last:
-                return (y,)
-            if res <= ORBIT_TOL:
-                yT, mon = self.pm(y, omega, a)
+    def _chord(self, omega, a, y, solve):
+        """(y, monodromy) of the orbit by chord steps y ← y − solve(Φ(y) − y) from y,
+        `solve` refreshed with the monodromy at the last iterate where they stall
+        (`REFRESHES`); (y,) of the last iterate where that is not enough."""
+        for refresh in range(REFRESHES + 1):
+            last = np.inf
+            for _ in range(CHORD_STEPS):
+                g = self.pm(y, omega, a, tangent=False)[0] - y
+                res = _residual(g, y)
+                if not res < 0.5 * last:
+                    break
+                if res <= ORBIT_TOL:
+                    return (y, self.pm(y, omega, a)[1])
+                y, last = y - solve(g), res
+            if refresh == REFRESHES:
+                break
+            yT, mon = self.pm(y, omega, a)  # a fresh matrix: one Newton step
+            if _residual(yT - y, y) <= ORBIT_TOL:
                 return (y, mon)
-            y, last = y - lu_solve(lu, g), res
+            solve = _factor(mon)
+            y = y - solve(yT - y)
         return (y,)
 
 
+def _residual(g, y) -> float:
+    """‖Φ(y) − y‖/(1 + ‖y‖), as `shooting.shoot` measures it."""
+    return float(np.linalg.norm(g)) / (1.0 + float(np.linalg.norm(y)))
+
+
 def _factor(mon):
-    """The LU factors of M − I for the chord steps; None where M is not a dense matrix."""
+    """r ↦ (M − I)⁻¹r by the LU factors of M − I, for the chord steps; None where M is not
+    a dense matrix."""
     if not isinstance(mon, np.ndarray):
         return None
-    from scipy.linalg import lu_factor
+    from scipy.linalg import lu_factor, lu_solve
 
-    return lu_factor(mon - np.eye(len(mon)))
+    return functools.partial(lu_solve, lu_factor(mon - np.eye(len(mon))))
 
 
 @dataclass(frozen=True, eq=False)

@@ -87,7 +87,9 @@ def tangent_kick(t, u, dt, mass, damping):
         return
     band_to_dense(t.K, u, t.Kd)
     dVh = t.dV
-    dVn = (dVh @ t.B1t if t.damped else dVh) - (t.dX @ t.Kd) @ t.B2t
+    # δx'·(K B2ᵀ): the n × n product first, then one m × n × n product for the m rows
+    # (6n³ flops per step for the whole monodromy, m = 2n, against 8n³ as (δx' K) B2ᵀ)
+    dVn = (dVh @ t.B1t if t.damped else dVh) - t.dX @ (t.Kd @ t.B2t)
     t.dA[:, :] = (2.0 / dt) * (dVn - dVh)
     dVh[:, :] = dVn
 
