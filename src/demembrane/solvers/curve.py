@@ -79,15 +79,17 @@ def trace_curve(
     dg = grad @ nrm  # derivative of g along the normal, refined by secants
     reason = "the point budget ran out"
     while len(pts) < max_points:
-        q_pred = p / scale + h * t
-        s, dg = _correct(g, q_pred, nrm, dg, scale, failures)
+        q_pred, ahead = _predict(pts, scale, t, h)
+        normal = np.array([ahead[1], -ahead[0]])
+        normal = normal if normal @ nrm >= 0 else -normal
+        s, dg = _correct(g, q_pred, normal, dg, scale, failures)
         if s is None:
             h *= 0.5
             if h < min_step:
                 reason = "the trace stalled"
                 break
             continue
-        p_new = (q_pred + s * nrm) * scale
+        p_new = (q_pred + s * normal) * scale
         t_new = (p_new - p) / scale  # secant tangent
         t_new /= np.linalg.norm(t_new)
         nrm = np.array([t_new[1], -t_new[0]])
@@ -103,6 +105,50 @@ def trace_curve(
             break
         h = min(max_step, h * 1.4)
     return np.array(pts), reason
+
+
+#: The parabolic predictor (`_predict`) is used only where the last two chords turn by
+#: less than about 11° (cos 11° = 0.98).  A smooth curve traced in steps ≤ `max_step`
+#: turns less except round a sharp bend, where the secant predictor is the safer; a
+#: larger turn is also what a point on a stretch where g jumps (its root offset, e.g. a
+#: Krein collision of the pair) makes, and a parabola through it can throw the
+#: prediction onto another branch of g = 0.
+BEND = 0.98
+
+
+def _predict(pts, scale, t, h):
+    """(the predicted point, the unit tangent there), scaled, a step h beyond the last of
+    `pts`: along the parabola through the last three points (parametrised by the lengths
+    of their chords), or along the secant tangent t while there are fewer.  The parabola
+    follows the curve's bend, so the corrector starts closer to it (one evaluation of g
+    fewer per point, most often)."""
+    q = np.asarray(pts[-3:], float) / scale
+    if len(q) < 3:
+        return q[-1] + h * t, t
+    h1, h2 = np.linalg.norm(q[1] - q[0]), np.linalg.norm(q[2] - q[1])
+    if not (h1 > 0 and h2 > 0) or (q[1] - q[0]) @ (q[2] - q[1]) < BEND * h1 * h2:
+        return q[-1] + h * t, t  # a sharp bend, or a point off a g that jumps: the secant
+    s0, s1, s = -(h1 + h2), -h2, h
+    # Lagrange weights of the three points at s (and their derivatives), nodes s0, s1, 0
+    w = np.array(
+        [
+            s * (s - s1) / (s0 * (s0 - s1)),
+            s * (s - s0) / (s1 * (s1 - s0)),
+            (s - s0) * (s - s1) / (s0 * s1),
+        ]
+    )
+    d = np.array(
+        [
+            (2 * s - s1) / (s0 * (s0 - s1)),
+            (2 * s - s0) / (s1 * (s1 - s0)),
+            (2 * s - s0 - s1) / (s0 * s1),
+        ]
+    )
+    ahead = d @ q
+    norm = np.linalg.norm(ahead)
+    if not (np.isfinite(norm) and norm > 0) or ahead @ t <= 0:
+        return q[-1] + h * t, t
+    return w @ q, ahead / norm
 
 
 def _correct(g, q_pred, nrm, dg, scale, failures):

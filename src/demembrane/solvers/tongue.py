@@ -120,7 +120,16 @@ class _Tracer:
         """The boundary at v = lv on `side` of the interior point u = c (g = fc < 0): by
         Brent's method between the nearest of the `samples` [(u, g)] at that level where
         g > 0 and the farthest on the way to it where g < 0, if there is one on that side;
-        else from c, by a bracket search in doubling steps."""
+        else from c, by a bracket search in doubling steps.  Where the samples predict the
+        root (`_edge_guess`), g there is sampled first: it narrows the bracket, or starts
+        the search near the root."""
+        guess = _edge_guess(side, c, samples)
+        step = 1e-5 * self.tip
+        if guess is not None:
+            fg = self.g(guess, lv)
+            samples = [*samples, (guess, fg)]
+            if fg < 0:  # inside: search on from there, in steps of a tenth of the way
+                c, fc, step = guess, fg, max(0.1 * abs(guess - c), step)
         ahead = sorted(((u, f) for u, f in samples if (u - c) * side > 0), key=lambda p: p[0])
         outside = [p for p in ahead[::side] if p[1] > 0][:1]
         if outside:
@@ -131,7 +140,7 @@ class _Tracer:
         return root_near(
             lambda u: self.g(u, lv),
             c,
-            1e-5 * self.tip,
+            step,
             -side,
             f0=fc,
             bounds=self.bounds,
@@ -155,7 +164,7 @@ class _Tracer:
             g,
             bounds=self.bounds,
             method="bounded",
-            options={"xatol": 1e-7 * self.tip},
+            options={"xatol": 1e-5 * self.tip},
         )
 
     def stop(self, u, v):
@@ -316,6 +325,22 @@ def trace_tongue_boundary(
             + ", ".join(f"{a:.4g}–{b:.4g}" for a, b in runs)
         )
     return trace
+
+
+def _edge_guess(side, c, samples):
+    """Where g = 0 on `side` (±1) of the interior point u = c, by the parabola
+    through the three lowest samples [(u, g)] (near a minimum of g, as the minimiser leaves
+    them): None where they do not bend upwards or the root would not lie on that side."""
+    low = sorted(samples, key=lambda p: p[1])[:3]
+    if len(low) < 3 or len({u for u, _ in low}) < 3:
+        return None
+    u, f = np.array(low).T
+    a, b, f0 = np.polyfit(u - c, f, 2)
+    disc = b * b - 4 * a * f0
+    if not (a > 0 and disc > 0):
+        return None
+    x = (-b + side * np.sqrt(disc)) / (2 * a)
+    return float(c + x) if x * side > 0 else None
 
 
 def _wedge(tip, left, right, top, width_exponent, lifted):
