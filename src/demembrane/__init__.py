@@ -34,6 +34,9 @@ from .errors import (
     NoEquilibriumError,
     NumericalError,
 )
+from .kernel_cache import check as _check_kernel_cache
+
+_check_kernel_cache()  # numba's cached kernels compiled against other sources are purged
 
 __version__ = "0.1.0"
 

@@ -18,7 +18,7 @@ MAX_FUNCTION_LINES = 80
 
 #: The layers, lowest first: a module may import only from its own layer or below.
 LAYERS = [
-    {"errors", "scaling"},
+    {"errors", "scaling", "kernel_cache"},
     {"materials"},
     {"membrane"},
     {"solvers", "parallel"},
