@@ -38,7 +38,8 @@ def test_import_loads_no_analysis():
         "print(sorted(m for m in sys.modules if m.startswith(('demembrane.', 'numba', 'scipy'))))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "['demembrane.errors']"
+    # kernel_cache: the numba cache check (hashlib and pathlib only, no numba)
+    assert out.stdout.strip() == "['demembrane.errors', 'demembrane.kernel_cache']"
 
 
 def test_one_calling_convention():

@@ -19,6 +19,7 @@ is in the key's schema unit, `cases.schema`).  Everything is read by the case's 
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -123,8 +124,6 @@ class Spread:
 
     def outside(self, low: float, high: float) -> float:
         """The probability that a value falls below `low` or above `high` (unit)."""
-        from scipy.special import ndtr  # the standard normal's distribution function
-
         if self.distribution == "uniform":
             w = self.high - self.low
             return float(
@@ -136,7 +135,9 @@ class Spread:
         else:
             with np.errstate(divide="ignore"):
                 z = np.log(np.maximum([low, high], 0.0) / self.nominal) / self.scale
-        return float(ndtr(z[0]) + 1.0 - ndtr(z[1]))
+        # P(Z < z0) + P(Z > z1) by erfc (the standard library's: no scipy import, ≈ 0.2 s,
+        # for a case with spreads, and no cancellation in 1 − Φ(z1) far in the tail)
+        return 0.5 * math.erfc(-z[0] / math.sqrt(2.0)) + 0.5 * math.erfc(z[1] / math.sqrt(2.0))
 
     @property
     def sd(self) -> float:
