@@ -40,12 +40,15 @@ def fields(x, lam0, r, z):
 def gauss_state(r, z, Rq, Nq, dNq, p):
     """r, r', z' and the stretches λ1, λ2 at every Gauss point.
 
-    Returns arrays of shape (elements, nq): rq, a = ∂r/∂R, b = ∂z/∂R, l1, l2.
+    Returns arrays of shape (elements, nq): rq, a = ∂r/∂R, b = ∂z/∂R, l1, l2.  (One loop,
+    no whole-array expressions: numba makes a temporary for each, slowly.)
     """
     ne, nq = Rq.shape
-    rq = np.zeros((ne, nq))
-    a = np.zeros((ne, nq))
-    b = np.zeros((ne, nq))
+    rq = np.empty((ne, nq))
+    a = np.empty((ne, nq))
+    b = np.empty((ne, nq))
+    l1 = np.empty((ne, nq))
+    l2 = np.empty((ne, nq))
     for e in range(ne):
         n0 = e * p
         for q in range(nq):
@@ -59,8 +62,8 @@ def gauss_state(r, z, Rq, Nq, dNq, p):
             rq[e, q] = sr
             a[e, q] = sa
             b[e, q] = sb
-    l1 = np.sqrt(a * a + b * b)
-    l2 = rq / Rq
+            l1[e, q] = np.sqrt(sa * sa + sb * sb)
+            l2[e, q] = sr / Rq[e, q]
     return rq, a, b, l1, l2
 
 
@@ -81,73 +84,96 @@ def assemble(hat, rq, a, b, l1, Rq, wq, Nq, dNq, p, P, dof_r, dof_z, res, band, 
     """Residual ∂Π/∂x into `res` and, if `tangent`, ∂²Π/∂x² into `band`.
 
     `dof_r[n]`, `dof_z[n]` give the free-dof index of node n's r and z, or −1
-    where a boundary condition fixes it (r(0) = 0, r(1) = λ0, z(1) = 0).
+    where a boundary condition fixes it (r(0) = 0, r(1) = λ0, z(1) = 0).  Each element's
+    entries are summed over its Gauss points in local arrays (`_point_tangent`), then
+    scattered once.
     """
     ne, nq = Rq.shape
-    res[:] = 0.0
+    m = p + 1
+    for i in range(res.size):
+        res[i] = 0.0
     if tangent:
-        band[:, :] = 0.0
-    loc_r = np.empty(p + 1, np.int64)
-    loc_z = np.empty(p + 1, np.int64)
+        for i in range(band.shape[0]):
+            for j in range(band.shape[1]):
+                band[i, j] = 0.0
+    fr = np.empty(m)
+    fz = np.empty(m)
+    k = np.empty((3, m, m))  # K_rr, K_rz (row r_i, column z_j) and K_zz of one element
     for e in range(ne):
-        n0 = e * p
-        for k in range(p + 1):
-            loc_r[k] = dof_r[n0 + k]
-            loc_z[k] = dof_z[n0 + k]
+        for i in range(m):
+            fr[i] = 0.0
+            fz[i] = 0.0
+            for j in range(m):
+                k[0, i, j] = 0.0
+                k[1, i, j] = 0.0
+                k[2, i, j] = 0.0
         for q in range(nq):
-            k = e * nq + q
+            c = e * nq + q
             w = wq[e, q]
             R = Rq[e, q]
-            W1 = hat[k, 1]
-            W2 = hat[k, 2]
+            W1 = hat[c, 1]
             L = l1[e, q]
             A = a[e, q]
             B = b[e, q]
             rr = rq[e, q]
-            # first derivatives of g
-            ga = R * W1 * A / L
-            gb = R * W1 * B / L + 0.5 * P * rr * rr
-            gr = W2 + P * rr * B
-            for i in range(p + 1):
-                Ni = Nq[q, i]
-                dNi = dNq[e, q, i]
-                if loc_r[i] >= 0:
-                    res[loc_r[i]] += w * (ga * dNi + gr * Ni)
-                if loc_z[i] >= 0:
-                    res[loc_z[i]] += w * gb * dNi
+            # w × the first derivatives of g
+            ga = w * R * W1 * A / L
+            gb = w * (R * W1 * B / L + 0.5 * P * rr * rr)
+            gr = w * (hat[c, 2] + P * rr * B)
+            for i in range(m):
+                fr[i] += ga * dNq[e, q, i] + gr * Nq[q, i]
+                fz[i] += gb * dNq[e, q, i]
+            if tangent:
+                _point_tangent(hat[c], w, R, L, A, B, rr, P, Nq[q], dNq[e, q], k)
+        n0 = e * p
+        for i in range(m):
+            ri = dof_r[n0 + i]
+            zi = dof_z[n0 + i]
+            if ri >= 0:
+                res[ri] += fr[i]
+            if zi >= 0:
+                res[zi] += fz[i]
             if not tangent:
                 continue
-            W11 = hat[k, 3]
-            W12 = hat[k, 4]
-            W22 = hat[k, 5]
-            L2 = L * L
-            L3 = L2 * L
-            gaa = R * (W11 * A * A / L2 + W1 * B * B / L3)
-            gab = R * (W11 * A * B / L2 - W1 * A * B / L3)
-            gbb = R * (W11 * B * B / L2 + W1 * A * A / L3)
-            gar = W12 * A / L
-            gbr = W12 * B / L + P * rr
-            grr = W22 / R + P * B
-            for i in range(p + 1):
-                Ni = Nq[q, i]
-                dNi = dNq[e, q, i]
-                ri = loc_r[i]
-                zi = loc_z[i]
-                for j in range(p + 1):
-                    Nj = Nq[q, j]
-                    dNj = dNq[e, q, j]
-                    rj = loc_r[j]
-                    zj = loc_z[j]
-                    if ri >= 0 and rj >= 0:
-                        band[u + ri - rj, rj] += w * (
-                            gaa * dNi * dNj + gar * (dNi * Nj + Ni * dNj) + grr * Ni * Nj
-                        )
-                    if ri >= 0 and zj >= 0:
-                        band[u + ri - zj, zj] += w * (gab * dNi * dNj + gbr * Ni * dNj)
-                    if zi >= 0 and rj >= 0:
-                        band[u + zi - rj, rj] += w * (gab * dNi * dNj + gbr * dNi * Nj)
-                    if zi >= 0 and zj >= 0:
-                        band[u + zi - zj, zj] += w * gbb * dNi * dNj
+            for j in range(m):
+                rj = dof_r[n0 + j]
+                zj = dof_z[n0 + j]
+                if ri >= 0 and rj >= 0:
+                    band[u + ri - rj, rj] += k[0, i, j]
+                if ri >= 0 and zj >= 0:
+                    band[u + ri - zj, zj] += k[1, i, j]
+                if zi >= 0 and rj >= 0:
+                    band[u + zi - rj, rj] += k[1, j, i]
+                if zi >= 0 and zj >= 0:
+                    band[u + zi - zj, zj] += k[2, i, j]
+
+
+@nb.njit(cache=True, inline="always")
+def _point_tangent(hat, w, R, L, A, B, rr, P, N, dN, k):
+    """Add one Gauss point's w·∂²g to an element's K_rr, K_rz, K_zz (`k`, `assemble`);
+    `hat` = (Ŵ, …, Ŵ22) there, N and dN the shape functions and their R-derivatives."""
+    W1 = hat[1]
+    W11 = hat[3]
+    L2 = L * L
+    L3 = L2 * L
+    gaa = w * R * (W11 * A * A / L2 + W1 * B * B / L3)
+    gab = w * R * (W11 * A * B / L2 - W1 * A * B / L3)
+    gbb = w * R * (W11 * B * B / L2 + W1 * A * A / L3)
+    gar = w * hat[4] * A / L
+    gbr = w * (hat[4] * B / L + P * rr)
+    grr = w * (hat[5] / R + P * B)
+    m = N.size
+    for i in range(m):
+        # row i of gaa dNᵢdNⱼ + gar (dNᵢNⱼ + NᵢdNⱼ) + grr NᵢNⱼ, gab dNᵢdNⱼ + gbr NᵢdNⱼ and
+        # gbb dNᵢdNⱼ, each as (its factor of row i)·(dNⱼ, Nⱼ)
+        ad = gaa * dN[i] + gar * N[i]
+        an = gar * dN[i] + grr * N[i]
+        bd = gab * dN[i] + gbr * N[i]
+        cd = gbb * dN[i]
+        for j in range(m):
+            k[0, i, j] += ad * dN[j] + an * N[j]
+            k[1, i, j] += bd * dN[j]
+            k[2, i, j] += cd * dN[j]
 
 
 @nb.njit(cache=True)

@@ -36,7 +36,9 @@ from .mass import cho_solve, mass_solve
 def band_to_dense(K, u, D):
     """D = the dense matrix of K in band form (u sub-diagonals)."""
     n = D.shape[0]
-    D[:, :] = 0.0
+    for i in range(n):  # loops, not D[:, :] = 0: numba's array expressions are slower
+        for j in range(n):
+            D[i, j] = 0.0
     for j in range(n):
         for i in range(max(0, j - u), min(n, j + u + 1)):
             D[i, j] = K[u + i - j, j]
@@ -68,11 +70,15 @@ def tangent_start(t, u, mass, damping):
 
 @nb.njit(cache=True, fastmath=FAST)
 def tangent_drift(t, dt):
-    """δv½ = δv + ½dt δa (into t.dV), δx' = δx + dt δv½."""
-    dV = t.dV
-    dX = t.dX
-    dV[:, :] = dV + (0.5 * dt) * t.dA
-    dX += dt * dV
+    """δv½ = δv + ½dt δa (into t.dV), δx' = δx + dt δv½: one pass over the rows (numba's
+    whole-array expressions make temporaries and run several times slower)."""
+    dX, dV, dA = t.dX, t.dV, t.dA
+    h = 0.5 * dt
+    for k in range(dX.shape[0]):
+        for i in range(dX.shape[1]):
+            w = dV[k, i] + h * dA[k, i]
+            dV[k, i] = w
+            dX[k, i] += dt * w
 
 
 @nb.njit(cache=True, fastmath=FAST)
@@ -86,12 +92,18 @@ def tangent_kick(t, u, dt, mass, damping):
         _banded_rows(t, u, dt, mass, damping, False)
         return
     band_to_dense(t.K, u, t.Kd)
-    dVh = t.dV
+    dVh, dA = t.dV, t.dA
     # δx'·(K B2ᵀ): the n × n product first, then one m × n × n product for the m rows
-    # (6n³ flops per step for the whole monodromy, m = 2n, against 8n³ as (δx' K) B2ᵀ)
-    dVn = (dVh @ t.B1t if t.damped else dVh) - t.dX @ (t.Kd @ t.B2t)
-    t.dA[:, :] = (2.0 / dt) * (dVn - dVh)
-    dVh[:, :] = dVn
+    # (6n³ flops per step for the whole monodromy, m = 2n, against 8n³ as (δx' K) B2ᵀ;
+    # BLAS beats a loop over K's band here)
+    H = t.dX @ (t.Kd @ t.B2t)
+    V = dVh @ t.B1t if t.damped else dVh
+    c = 2.0 / dt
+    for k in range(H.shape[0]):  # one pass: δv' = δv½ B1ᵀ − H, δa' = (2/dt)(δv' − δv½)
+        for i in range(H.shape[1]):
+            w = V[k, i] - H[k, i]
+            dA[k, i] = c * (w - dVh[k, i])
+            dVh[k, i] = w
 
 
 @nb.njit(cache=True, fastmath=FAST)
