@@ -56,6 +56,7 @@ def test_stability_critical(tmp_path):
     assert f4["critical_pressure"][0] == pytest.approx(2 / 3, rel=1e-3)  # ≈ 2/λ0
 
 
+@pytest.mark.slow
 def test_tuning_frequencies(tmp_path):
     res = load("tuning_frequencies").main(tmp_path, quick=True)
     pngs(tmp_path, ["fig08", "fig09"])
@@ -65,6 +66,7 @@ def test_tuning_frequencies(tmp_path):
     assert w3[1] < w3[0]  # λ0 = 3: it falls
 
 
+@pytest.mark.slow
 def test_response_paper_section6(tmp_path):
     res = load("response_paper_section6").main(tmp_path, quick=True)
     pngs(tmp_path, ["fig10", "fig11"])

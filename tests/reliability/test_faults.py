@@ -49,6 +49,7 @@ def _cli(*args, **kw):
     )
 
 
+@pytest.mark.slow
 def test_sigkill_midway_then_resume_is_bitwise_identical(tmp_path):
     full = tmp_path / "full.json"
     p = _cli(*SWEEP, "--out", str(full))
@@ -97,6 +98,7 @@ def test_killed_pool_worker_is_retried(tmp_path):
     assert len(list(tmp_path.glob("tried*"))) == 3  # three points lost a worker once
 
 
+@pytest.mark.slow
 def test_lost_dask_worker_does_not_lose_the_sweep(tmp_path):
     distributed = pytest.importorskip("distributed")
     items = [(k, str(tmp_path)) for k in range(9)]

@@ -152,6 +152,7 @@ def test_tune_api_numbers_and_sequences(grid):
 # -- fit: no confidence interval from a step across the edge of the admissible range -----
 
 
+@pytest.mark.slow
 def test_fit_on_edge_of_admissible_range_is_a_numerical_error(tmp_path):
     # pressures too high for the case at 1 kV: the best fit pushes the permittivity to
     # where a step of 1e-6 in the shear modulus leaves no equilibrium; the interval was
@@ -191,6 +192,7 @@ def test_case_thicker_than_its_radius_is_refused(override):
 # -- snap-through: the message names no keyword of another function -----------------------
 
 
+@pytest.mark.slow
 def test_snap_through_jump_beyond_trace_names_no_option():
     mem = dm.Membrane(1.2, dm.gent(97.2))
     with pytest.raises(NumericalError) as exc:
@@ -244,6 +246,7 @@ def test_tune_case_error_says_loads_are_normalised():
 # -- analyze: a flat membrane's zero apex motion is plotted without a log-scale warning ----
 
 
+@pytest.mark.slow
 def test_analyze_flat_case_plots_without_warning(tmp_path):
     import warnings
 

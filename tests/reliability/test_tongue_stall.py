@@ -216,6 +216,7 @@ def _independent_left_boundary(g, a):
 
 
 @pytest.mark.parametrize("a", [0.031, 0.033, 0.035, 0.036, 0.037, 0.039, 0.042])
+@pytest.mark.slow
 def test_paper_boundary_across_the_stall_is_the_floquet_boundary_or_flagged(paper, a):
     ch, t, g = paper
     (om, unsure), _ = t.cuts_at(a)
@@ -225,6 +226,7 @@ def test_paper_boundary_across_the_stall_is_the_floquet_boundary_or_flagged(pape
     assert abs(om - _independent_left_boundary(g, a)) <= 1e-4
 
 
+@pytest.mark.slow
 def test_paper_stall_is_filled_not_flagged_wholesale(paper):
     ch, t, g = paper
     # the stall is there, and it is bridged by solved levels, not by a chord ...
@@ -239,6 +241,7 @@ def test_paper_stall_is_filled_not_flagged_wholesale(paper):
         assert 0.03 < lo < hi < 0.045
 
 
+@pytest.mark.slow
 def test_paper_unflagged_points_near_the_stall_bracket_the_floquet_boundary(paper):
     ch, t, g = paper
     left = [(p, u) for p, u in zip(t.boundary, t.uncertain) if p[0] < t.tip]
@@ -249,6 +252,7 @@ def test_paper_unflagged_points_near_the_stall_bracket_the_floquet_boundary(pape
         assert g(om - 1e-4, a) > 0 > g(om + 1e-4, a), (om, a)
 
 
+@pytest.mark.slow
 def test_paper_outputs_carry_the_flags(paper, tmp_path):
     ch, t, g = paper
     d = json.loads(json.dumps(ch.to_dict()))
@@ -269,6 +273,7 @@ def test_paper_outputs_carry_the_flags(paper, tmp_path):
         assert back["uncertain"].values.tolist() == t.uncertain.tolist()
 
 
+@pytest.mark.slow
 def test_paper_figure_draws_the_unresolved_stretch_dotted(paper, tmp_path):
     import matplotlib.pyplot as plt
 

@@ -407,6 +407,7 @@ def test_periodic_omega_takes_a_quantity():
     assert code == 2 and "--ac 1.5: give a unit" in err and len(err.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_stability_chart_json(tmp_path):
     png = tmp_path / "chart.png"
     code, out, err = run(

@@ -129,6 +129,7 @@ def test_out_files_state_complete_below(tmp_path):
     assert len([k for k in m.point_data if k.startswith("mode_")]) == n
 
 
+@pytest.mark.slow
 def test_animate_gif(tmp_path):
     from PIL import Image
 

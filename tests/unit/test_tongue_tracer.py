@@ -173,6 +173,7 @@ def test_chart_takes_a_spec_and_sends_it_to_the_workers(monkeypatch, spec):
     assert ch.voltage == 0.01 and ch.to_dict()["dc"] == 0.01  # the JSON key is unchanged
 
 
+@pytest.mark.slow
 def test_chart_of_a_spec_is_the_chart_of_its_membrane(spec):
     from demembrane.analyses.stability_chart import stability_chart
 

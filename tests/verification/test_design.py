@@ -24,6 +24,7 @@ def _f1_hz(case) -> float:
     return float(case.scales.to_hz(dm.natural_modes(eq, count=1).omega[0]))
 
 
+@pytest.mark.slow
 def test_vhb4905_f1_70hz_through_the_cli(tmp_path):
     out = tmp_path / "design"
     rc, stdout, err = run(
@@ -132,6 +133,7 @@ def _flat_band_problem():
     return case, free
 
 
+@pytest.mark.slow
 def test_optimum_is_the_best_of_a_grid():
     case, free = _flat_band_problem()
     res = design(case, (), free, starts=8, tongue_modes=1)
@@ -296,6 +298,7 @@ def test_search_survives_failed_evaluations_and_says_so(bad, holds_optimum):
         assert not found.certified and "simulated" in found.notes[0]
 
 
+@pytest.mark.slow
 def test_design_that_meets_a_failing_region_is_flagged(monkeypatch):
     """The issue's vhb4905 design (f1 = 70 Hz), its best pressure, the lower bound 20 Pa,
     made unevaluable (the forward model raises a solver failure for p < 40 Pa, as the
@@ -314,7 +317,10 @@ def test_design_that_meets_a_failing_region_is_flagged(monkeypatch):
 
     monkeypatch.setattr(design_model.DesignModel, "raw", failing)
     case = dm.load_case("vhb4905")
-    res = dm.design(case, {"f1": 70.0}, {"prestretch": (2, 4), "pressure": (20, 150)}, starts=4)
+    # two starts, not four: the same design and note (measured: both end at λ0 = 3.5593,
+    # p = 41.32 Pa, not certified, after 298 failed points), at half the evaluations (680
+    # against 1335, each a critical-load search; the SLSQP runs creep along the failing edge)
+    res = dm.design(case, {"f1": 70.0}, {"prestretch": (2, 4), "pressure": (20, 150)}, starts=2)
     assert not res.certified and "simulated" in res.notes[0]
     assert res.design["pressure"] >= 40.0  # SLSQP backed off from the failing region
     record = design_result(res).to_json()

@@ -44,6 +44,7 @@ def test_damped_forced_response_matches_modal_amplitude_and_phase(case, ratio_of
     assert r.phase == pytest.approx(-np.angle(Z), abs=1e-2)
 
 
+@pytest.mark.slow
 def test_energy_balance_over_steady_periods(case):
     m, eq, w, V, g = case
     Om = 0.97 * w[0]

@@ -73,6 +73,7 @@ def test_newton_krylov_finds_the_dense_orbit(orbit):
 
 
 @pytest.mark.parametrize("sigma", [-1.0, 1.0])
+@pytest.mark.slow
 def test_arnoldi_multipliers_agree_with_the_dense_monodromy(orbit, sigma):
     pm, y, mon = orbit
     J = krylov.Monodromy(pm, y, OMEGA, AC)
@@ -90,6 +91,7 @@ def test_arnoldi_multipliers_agree_with_the_dense_monodromy(orbit, sigma):
         assert np.linalg.norm(mon @ v - m * v) <= 1e-7 * np.linalg.norm(v)
 
 
+@pytest.mark.slow
 def test_tongue_test_by_arnoldi_equals_the_dense_one(monkeypatch):
     """The Floquet test function of a tongue, with the multipliers by Arnoldi (forced on
     the 39-unknown mesh) and from the whole monodromy."""
@@ -118,6 +120,7 @@ def _left_boundary(membrane, a):
     return brentq(lambda om: g(om, a), 0.9 * tip, tip, xtol=1e-10), tip
 
 
+@pytest.mark.slow
 def test_tongue_boundary_on_a_finer_mesh_agrees_to_the_mesh_error():
     """The left boundary of the principal tongue at φac = 0.02 on 39 and 79 unknowns (the
     same time step: at Ω ≈ 4.5 the forcing, not the mesh, sets it).  Measured: the tip

@@ -153,6 +153,7 @@ def test_events_locate_folds_and_period_doubling():
     assert 1.0 < ev[0].omega < 1.1
 
 
+@pytest.mark.slow
 def test_frequency_response_matches_shooting_and_integration(mem):
     d = Damping(0.02)
     fr = frequency_response(mem, P, DC, AC, 2.0, 2.6, 25, damping=d)
@@ -230,6 +231,7 @@ def test_mathieu_tongues_match_the_analytic_expansions(k):
             assert min(abs(d - x) for x in curves) <= nxt + 1e-8
 
 
+@pytest.mark.slow
 def test_principal_membrane_tongue_against_its_single_mode_reduction(mem, principal):
     w1, t = principal
     red = single_mode_reduction(mem, P, DC, mode=1)
@@ -248,6 +250,7 @@ def test_principal_membrane_tongue_against_its_single_mode_reduction(mem, princi
     assert abs(slope - 1) < 0.05
 
 
+@pytest.mark.slow
 def test_subharmonic_region_contains_twice_the_first_frequency(mem, principal):
     w1, t = principal
     assert t.contains(2 * w1, AC)

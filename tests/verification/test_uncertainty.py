@@ -202,6 +202,7 @@ def test_warm_started_critical_loads_equal_the_full_search(sets, changes):
     assert got["voltage_margin"] == pytest.approx(vc - sample.voltage - sample.ac_voltage, rel=1e-8)
 
 
+@pytest.mark.slow
 def test_first_order_estimate_is_about_the_distributions_mean(tmp_path):
     """A uniform pressure on [20, 60] Pa beside a case value of 80 Pa: the first-order
     estimate is linearised about the mean 40 Pa, not the case value (nominal column),
