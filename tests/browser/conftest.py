@@ -1,5 +1,7 @@
 """Fixtures of the browser tests: one `demembrane explore vhb4905` server and one headless
-Debian chromium for the whole session (the tests are one xdist group, "browser").
+Debian chromium per test process (session fixtures).  The tests are two xdist groups,
+"browser" (test_explore_page.py) and "browser_resources" (test_explore_resources.py), so
+under xdist two workers may each start a server and a chromium.
 
 Without chromium, playwright or panel the tests skip with the reason; with
 DEMEMBRANE_REQUIRE_BROWSER=1 (set by .ci/run) they fail instead, so CI cannot pass them

@@ -60,12 +60,18 @@ SHADOW_TEXT = """(e) => {
     .map((c) => c.innerText).join(' ').trim();
 }"""
 
-#: JS for wait_for_function: the text of `sel` once it is non-empty and differs from `old`.
+#: The f1 the page shows while a solve slower than 250 ms runs (explore/page.py): a passing
+#: state, never the answer a test or a timing waits for.
+PENDING = "f1 = … (solving)"
+
+#: JS for wait_for_function: the text of `sel` once it is non-empty, differs from `old` and
+#: is not the pending placeholder (on a loaded machine a test read 'f1 = … (solving)', or
+#: the f1 of the inputs before the last change, as the new f1).
 _CHANGED = f"""([sel, old]) => {{
   const e = ({FIND_DEEP})(sel);
   if (!e) return null;
   const t = ({SHADOW_TEXT})(e);
-  return t && t !== old ? t : null;
+  return t && t !== old && t !== {PENDING!r} ? t : null;
 }}"""
 
 

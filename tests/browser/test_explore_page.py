@@ -20,7 +20,8 @@ import pytest
 
 from .explore_server import F1, Server, explore_command, set_control, text_of, wait_text
 
-pytestmark = pytest.mark.xdist_group("browser")
+# slow: each test drives a page of a running server (8–30 s apiece, see conftest.py)
+pytestmark = [pytest.mark.xdist_group("browser"), pytest.mark.slow]
 
 #: The page's controls (the contract's keys).
 CONTROLS = [

@@ -9,10 +9,14 @@ import time
 
 import pytest
 
-from .explore_server import Server, set_control, text_of, wait_for_text, wait_text
+from .explore_server import Server, set_control, wait_for_text, wait_text
 from .test_explore_page import cli_f1, same_digits, shown_f1
 
-pytestmark = pytest.mark.xdist_group("browser")
+# a group of its own, beside test_explore_page.py's "browser": each xdist worker that runs
+# browser tests starts its own server and chromium (session fixtures are per worker), and
+# the two halves (≈ 1.5 min each) no longer run one after the other on one worker
+# slow: each test drives a page of a running server (8–30 s apiece, see conftest.py)
+pytestmark = [pytest.mark.xdist_group("browser_resources"), pytest.mark.slow]
 
 #: The issue's bound on the growth of the server's resident memory over 100 changes.
 GROWTH_LIMIT = 50 * 2**20
@@ -31,7 +35,9 @@ def _change(page, i: int, state: dict) -> None:
 
 def _settle(page, prestretch: str, pressure: str, timeout: float = 120.0) -> str:
     """Wait until the page shows the f1 of `modes` for these inputs (to its digits)."""
-    printed = shown_f1(text_of(page, ".dm-f1") or "f1 = 0.0000 Hz")
+    # the digits the page prints, read from a shown f1 (not from 'f1 = … (solving)', which
+    # the page shows while a slow solve runs: a loaded machine)
+    printed = shown_f1(wait_for_text(page, ".dm-f1", " Hz", timeout=timeout))
     want = f"f1 = {same_digits(printed, cli_f1('vhb4905', prestretch, pressure))} Hz"
     return wait_for_text(page, ".dm-f1", want, timeout=timeout)
 
