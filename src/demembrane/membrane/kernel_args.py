@@ -45,10 +45,11 @@ TrajectoryWork = namedtuple("TrajectoryWork", ["r", "z", "Fr", "Fz", "f", "tmp",
 
 #: The tangent vectors of a period map (rows of dX, dV, with dA their accelerations),
 #: carried through the steps by the variational equations (`membrane.tangents`), and what
-#: they need: K (band) and K dense, Ŵ at the Gauss points, the residual and nodal fields of
-#: the tangent evaluation, M⁻¹ and C (dense), and the transposed kick matrices B1ᵀ, B2ᵀ of
-#: v' = B1 v½ − B2 f'; `banded` to use K, C and M in band form instead (`membrane.tangents`;
-#: the dense matrices are then empty).  A trajectory passes None instead.
+#: they need: K in band form (banded products) or dense (Kd, dense products; each assembled
+#: by `stepping.force_tangent` for its own use), Ŵ at the Gauss points, the residual and
+#: nodal fields of the tangent evaluation, M⁻¹ and C (dense), and the transposed kick
+#: matrices B1ᵀ, B2ᵀ of v' = B1 v½ − B2 f'; `banded` to use K, C and M in band form instead
+#: (`membrane.tangents`; the dense matrices are then empty).  A trajectory passes None.
 Tangents = namedtuple(
     "Tangents",
     [

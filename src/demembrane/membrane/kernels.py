@@ -81,7 +81,9 @@ def energy(hat, rq, b, Rq, wq, P):
 
 @nb.njit(cache=True)
 def assemble(hat, rq, a, b, l1, Rq, wq, Nq, dNq, p, P, dof_r, dof_z, res, band, u, tangent):
-    """Residual ∂Π/∂x into `res` and, if `tangent`, ∂²Π/∂x² into `band`.
+    """Residual ∂Π/∂x into `res` and, if `tangent`, ∂²Π/∂x² into `band`: in band form
+    (u sub-diagonals), or for u = −1 the dense n × n matrix (the time stepping's dense
+    tangent products, `membrane.tangents`).
 
     `dof_r[n]`, `dof_z[n]` give the free-dof index of node n's r and z, or −1
     where a boundary condition fixes it (r(0) = 0, r(1) = λ0, z(1) = 0).  Each element's
@@ -139,13 +141,22 @@ def assemble(hat, rq, a, b, l1, Rq, wq, Nq, dNq, p, P, dof_r, dof_z, res, band, 
                 rj = dof_r[n0 + j]
                 zj = dof_z[n0 + j]
                 if ri >= 0 and rj >= 0:
-                    band[u + ri - rj, rj] += k[0, i, j]
+                    _add(band, u, ri, rj, k[0, i, j])
                 if ri >= 0 and zj >= 0:
-                    band[u + ri - zj, zj] += k[1, i, j]
+                    _add(band, u, ri, zj, k[1, i, j])
                 if zi >= 0 and rj >= 0:
-                    band[u + zi - rj, rj] += k[1, j, i]
+                    _add(band, u, zi, rj, k[1, j, i])
                 if zi >= 0 and zj >= 0:
-                    band[u + zi - zj, zj] += k[2, i, j]
+                    _add(band, u, zi, zj, k[2, i, j])
+
+
+@nb.njit(cache=True, inline="always")
+def _add(K, u, i, j, v):
+    """K_ij += v, K in band form (u sub-diagonals) or, for u < 0, dense."""
+    if u < 0:
+        K[i, j] += v
+    else:
+        K[u + i - j, j] += v
 
 
 @nb.njit(cache=True, inline="always")

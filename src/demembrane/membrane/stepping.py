@@ -90,9 +90,10 @@ def force_branches(law, mesh, br, P, phi, dt, x, work):
 
 @nb.njit(cache=True)
 def force_tangent(law, mesh, P, phi, x, t):
-    """The tangent K = ∂²Π/∂x² at x into ``t.K`` (band form, u sub-diagonals), with the
-    residual into ``t.f`` (`Tangents`).  Returns False for an inadmissible state (a stretch
-    ≤ 0, or a point outside the material's domain)."""
+    """The tangent K = ∂²Π/∂x² at x into ``t.K`` (band form, u sub-diagonals) for banded
+    tangents, else into the dense ``t.Kd``, with the residual into ``t.f`` (`Tangents`).
+    Returns False for an inadmissible state (a stretch ≤ 0, or a point outside the
+    material's domain)."""
     fields(x, mesh.lam0, t.r, t.z)
     rq, a, b, l1, l2 = gauss_state(t.r, t.z, mesh.Rq, mesh.Nq, mesh.dNq, mesh.p)
     hat = t.hat
@@ -115,8 +116,8 @@ def force_tangent(law, mesh, P, phi, x, t):
         mesh.dof_r,
         mesh.dof_z,
         t.f,
-        t.K,
-        mesh.u,
+        t.K if t.banded else t.Kd,
+        mesh.u if t.banded else -1,
         t.on,  # a runtime True, not a literal: `assemble` compiles once for both uses
     )
     return True

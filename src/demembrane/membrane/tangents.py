@@ -61,8 +61,7 @@ def tangent_start(t, u, mass, damping):
     if t.banded:
         _banded_rows(t, u, 0.0, mass, damping, True)
         return
-    band_to_dense(t.K, u, t.Kd)
-    dF = t.dX @ t.Kd
+    dF = t.dX @ t.Kd  # K dense (`stepping.force_tangent`)
     if t.damped:
         dF += t.dV @ t.C
     t.dA[:, :] = -(dF @ t.Minv)
@@ -91,11 +90,10 @@ def tangent_kick(t, u, dt, mass, damping):
     if t.banded:
         _banded_rows(t, u, dt, mass, damping, False)
         return
-    band_to_dense(t.K, u, t.Kd)
     dVh, dA = t.dV, t.dA
-    # δx'·(K B2ᵀ): the n × n product first, then one m × n × n product for the m rows
-    # (6n³ flops per step for the whole monodromy, m = 2n, against 8n³ as (δx' K) B2ᵀ;
-    # BLAS beats a loop over K's band here)
+    # δx'·(K B2ᵀ), K dense (t.Kd, `stepping.force_tangent`): the n × n product first,
+    # then one m × n × n product for the m rows (6n³ flops per step for the whole
+    # monodromy, m = 2n, against 8n³ as (δx' K) B2ᵀ; BLAS beats a loop over K's band here)
     H = t.dX @ (t.Kd @ t.B2t)
     V = dVh @ t.B1t if t.damped else dVh
     c = 2.0 / dt
