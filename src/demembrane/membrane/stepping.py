@@ -188,8 +188,8 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
         for i in range(n):
             v[i] += 0.5 * dt * a[i]
             x[i] += dt * v[i]
-        if tangents is not None:
-            tangent_drift(tangents, dt)
+        if tangents is not None and k == 0:
+            tangent_drift(tangents, dt)  # the later steps' drifts come with the kick before
         if not force_branches(law, mesh, br, P[k + 1], phi[k + 1], dt, x, work):
             return k
         if tangents is not None and not force_tangent(law, mesh, P[k + 1], phi[k + 1], x, tangents):
@@ -211,6 +211,6 @@ def verlet(law, mesh, mass, damping, maxwell, loads, record, tangents, x, v, dt)
                 a[i] = -a[i]
                 v[i] += 0.5 * dt * a[i]
         if tangents is not None:
-            tangent_kick(tangents, u, dt, mass, damping)
+            tangent_kick(tangents, u, dt, mass, damping, k + 1 < nsteps)
     xi_from_w(br, maxwell.xi1, maxwell.xi2)
     return nsteps

@@ -81,27 +81,40 @@ def tangent_drift(t, dt):
 
 
 @nb.njit(cache=True, fastmath=FAST)
-def tangent_kick(t, u, dt, mass, damping):
-    """δv' = B1 δv½ − B2 K δx' (t.K at x'), δa' = 2(δv' − δv½)/dt.
+def tangent_kick(t, u, dt, mass, damping, drift):
+    """δv' = B1 δv½ − B2 K δx' (t.K at x'), δa' = 2(δv' − δv½)/dt; with `drift`, then the
+    next step's `tangent_drift` (in the same pass over the rows where the products are
+    dense: one pass over dX, dV a step, and δa' is not stored).
 
     Banded: without damping δa' = −M⁻¹K δx', δv' = δv½ + ½dt δa'; with damping
     (M + ½dt C) δv' = M δv½ − ½dt K δx' by the kick's factor (`damping`, a `DampedKick`).
     """
     if t.banded:
         _banded_rows(t, u, dt, mass, damping, False)
+        if drift:
+            tangent_drift(t, dt)
         return
-    dVh, dA = t.dV, t.dA
+    dX, dVh, dA = t.dX, t.dV, t.dA
     # δx'·(K B2ᵀ), K dense (t.Kd, `stepping.force_tangent`): the n × n product first,
     # then one m × n × n product for the m rows (6n³ flops per step for the whole
     # monodromy, m = 2n, against 8n³ as (δx' K) B2ᵀ; BLAS beats a loop over K's band here)
-    H = t.dX @ (t.Kd @ t.B2t)
+    H = dX @ (t.Kd @ t.B2t)
     V = dVh @ t.B1t if t.damped else dVh
     c = 2.0 / dt
-    for k in range(H.shape[0]):  # one pass: δv' = δv½ B1ᵀ − H, δa' = (2/dt)(δv' − δv½)
-        for i in range(H.shape[1]):
-            w = V[k, i] - H[k, i]
-            dA[k, i] = c * (w - dVh[k, i])
-            dVh[k, i] = w
+    h = 0.5 * dt
+    # one pass: δv' = δv½ B1ᵀ − H, δa' = (2/dt)(δv' − δv½), then δv½ and δx' of the next step
+    for k in range(H.shape[0]):
+        if drift:
+            for i in range(H.shape[1]):
+                w = V[k, i] - H[k, i]
+                w += h * (c * (w - dVh[k, i]))
+                dVh[k, i] = w
+                dX[k, i] += dt * w
+        else:
+            for i in range(H.shape[1]):
+                w = V[k, i] - H[k, i]
+                dA[k, i] = c * (w - dVh[k, i])
+                dVh[k, i] = w
 
 
 @nb.njit(cache=True, fastmath=FAST)
