@@ -144,6 +144,27 @@ def main(quick=False):
     )
 
 
+def period_map_cost(repeats=7):
+    """µs per step of one period-map pass on the dynamics mesh at the paper's §6 loads
+    (Ω = 4.3, φac = 0.02, from the static state plus 0.01 of the first mode): carrying the
+    2n tangent vectors of the monodromy (dense products) and carrying none."""
+    from demembrane.analyses.period_map import PeriodMap
+
+    P, phi, ac, om = CASE[0], CASE[1], 0.02, 4.3
+    pm = PeriodMap(dm.MembraneSpec(3.0, mesh="dynamics"), P, phi, omega_min=om)
+    y = pm.static_state()
+    y[: pm.n] += 0.01 * pm.modes[:, 0]
+    for tangent in (True, False):
+        pm(y, om, ac, tangent=tangent)
+        best = np.inf
+        for _ in range(repeats):
+            t = time.perf_counter()
+            pm(y, om, ac, tangent=tangent)
+            best = min(best, time.perf_counter() - t)
+        what = f"{2 * pm.n} tangent vectors" if tangent else "no tangents"
+        print(f"   {what:18s} {best / pm.steps * 1e6:6.2f} us/step ({pm.steps} steps a pass)")
+
+
 def dissipative_cost():
     """Viscoelastic (three branches) and damped steps against the elastic step, same mesh."""
     from demembrane.membrane.dissipation import Damping, Viscoelastic
@@ -171,3 +192,5 @@ if __name__ == "__main__":
     main("--quick" in sys.argv)
     print("\n5. dissipative steps (best of 5, same dt = 0.005)")
     dissipative_cost()
+    print("\n6. one period-map pass, dynamics mesh (best of 7)")
+    period_map_cost()
