@@ -25,6 +25,10 @@ def apex_order(p):
     return 2 * (p // 2) + 2
 
 
+#: Relative errors below this are round-off, not discretisation error (the volume, a sum
+#: over the elements, carries a few ulps: 1e-16 … 2e-15 measured against two references).
+ROUND_OFF = 1e-14
+
 # Meshes start where each quantity is asymptotic and stop before round-off (1e-13);
 # the volume at p = 4 is already at round-off on 6 elements, so it is not fitted there.
 CASES = [
@@ -47,9 +51,15 @@ def test_observed_orders(p, meshes, quantities, paper_reference):
     h = 1 / np.array(meshes)
     design = {"omega": 2 * p, "volume": 2 * p, "apex": apex_order(p)}
     for q in quantities:
+        # errors at round-off (`ROUND_OFF`: the volume at p = 3 on 32 elements is 2e-15,
+        # and its rounding moved the fitted slope from 6.3 to 6.6 when the assembly's
+        # summation order changed) are left out of the fit; at least three points remain
+        e = np.array(errs[q])
+        keep = e > ROUND_OFF
+        assert keep.sum() >= 3, (q, e)
         # a slope fitted over a factor ≥ 2.7 in h lies within ±0.4 of its asymptote here;
         # the neighbouring orders are ≥ 1 away, so a wrong order cannot pass
-        assert fitted_order(h, errs[q]) == pytest.approx(design[q], abs=0.4), q
+        assert fitted_order(h[keep], e[keep]) == pytest.approx(design[q], abs=0.4), q
 
 
 def test_default_discretisation_accuracy(paper_case, paper_reference):

@@ -151,9 +151,20 @@ def _predict(pts, scale, t, h):
     return w @ q, ahead / norm
 
 
+#: The corrector's first step uses the normal derivative of g carried from the last
+#: point, which can be far off where g flattens along the curve (towards the cusp of a
+#: tongue whose width grows as φac², where the normal derivative vanishes): a step from
+#: it converges the corrector only below this (100 times below the later steps' 1e-7,
+#: which use a fresh secant).  With the parabolic predictor a first step below 1e-7 is
+#: common near such a tip; accepted at 1e-7, the Mathieu k = 2 tongue's last point was
+#: 2e-7 off in δ (tests/verification/test_periodic.py).
+FIRST_STEP = 1e-9
+
+
 def _correct(g, q_pred, nrm, dg, scale, failures):
     """(s, dg): the offset s along the normal `nrm` from the scaled prediction `q_pred` to
-    g = 0, by secant Newton (at most 8 steps, converged when a step is below 1e-7), and the
+    g = 0, by secant Newton (at most 8 steps, converged when a step is below 1e-7, the
+    first one below `FIRST_STEP`), and the
     secant-refined normal derivative dg; s is None where it did not converge or g raised
     one of `failures`.  (No test of the secants' slopes for a jump of g: close to the root
     they are rounding noise, and going round the bottom of a lifted tongue their sign
@@ -161,10 +172,10 @@ def _correct(g, q_pred, nrm, dg, scale, failures):
     s = 0.0
     try:
         val = g(*(q_pred * scale))
-        for _ in range(8):
+        for i in range(8):
             ds = -val / dg
             s += ds
-            if abs(ds) < 1e-7:
+            if abs(ds) < (1e-7 if i else FIRST_STEP):
                 return s, dg
             new = g(*((q_pred + s * nrm) * scale))
             if new != val:
