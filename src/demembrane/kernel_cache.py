@@ -9,12 +9,13 @@ load a stale kernel and run the old helper, with no error.
 
 `check` hashes the sources of every module with compiled kernels (`KERNEL_PACKAGES`,
 files that use ``cache=True``) and compares the hash with a stamp file in each folder
-where numba caches them: beside the modules (``__pycache__``), and under
-``NUMBA_CACHE_DIR`` when that is set.  Where the stamp differs, the package's cached
-kernels there (``*.nbi``, ``*.nbc``) are deleted, so they are compiled anew, and the new
-stamp is written.  It runs once per process, on ``import demembrane``; reading and
-hashing the sources takes about a millisecond.  (numba's user-wide fallback folder, used
-where the package folder is not writable, is not covered.)
+where numba caches them (`cache_folders`: beside the modules in ``__pycache__``, under
+``NUMBA_CACHE_DIR``, and numba's user-wide folder).  Where the stamp differs, the
+package's cached kernels there (``*.nbi``, ``*.nbc``) are deleted, so they are compiled
+anew, and the new stamp is written.  It runs once per process, on ``import demembrane``;
+reading and hashing the sources takes about a millisecond.  A process that keeps running
+on older sources (edited after it started) can still write a kernel of those sources
+under the new stamp; the next change of a kernel source purges it.
 """
 
 from __future__ import annotations
@@ -41,25 +42,41 @@ def sources_digest(root: Path) -> str:
     return h.hexdigest()[:24]
 
 
+def numba_subpath(package: Path) -> str:
+    """The folder numba caches the kernels of the modules in `package` under, inside
+    ``NUMBA_CACHE_DIR`` or its user-wide cache: ``<name>_<sha1 of the absolute path>``
+    (numba's ``_CacheLocator.get_suitable_cache_subpath``, restated so that numba need
+    not be imported; tests/unit/test_kernel_cache.py checks it against numba's own)."""
+    folder = os.path.dirname(os.path.abspath(package / "any.py"))
+    return f"{os.path.split(folder)[-1]}_{hashlib.sha1(folder.encode()).hexdigest()}"
+
+
 def cache_folders(root: Path) -> list[Path]:
-    """Where numba caches the kernels of the packages under `root`: each package's
-    ``__pycache__``, and its mirror under ``NUMBA_CACHE_DIR`` when that is set."""
+    """Where numba may cache the kernels of the packages under `root`: each package's
+    ``__pycache__``; its folder under ``NUMBA_CACHE_DIR`` when that is set; and its
+    folder in numba's user-wide cache (``$XDG_CACHE_HOME/numba``, default
+    ``~/.cache/numba``), which numba uses where ``__pycache__`` is not writable."""
     folders = [root / pkg / "__pycache__" for pkg in KERNEL_PACKAGES]
     user = os.environ.get("NUMBA_CACHE_DIR")
-    if user:
-        for pkg in KERNEL_PACKAGES:
-            src = (root / pkg).resolve()
-            folders.append(Path(user) / src.relative_to(src.anchor))
+    wide = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "numba"
+    for base in ([Path(user)] if user else []) + [wide]:
+        folders += [base / numba_subpath(root / pkg) for pkg in KERNEL_PACKAGES]
     return folders
 
 
-def purge_stale(folder: Path, digest: str) -> bool:
+def purge_stale(folder: Path, digest: str, create: bool = False) -> bool:
     """Delete the cached kernels in `folder` unless its stamp is `digest`, then write
-    the stamp; True if anything was deleted.  A folder that does not exist, or cannot be
-    written, is left alone (numba then compiles, or caches elsewhere)."""
+    the stamp; True if anything was deleted.  A folder that does not exist is made and
+    stamped with `create` (else left alone: nothing is cached there); one that cannot be
+    written is left alone (numba then compiles, or caches elsewhere)."""
     stamp = folder / STAMP
     try:
-        if not folder.is_dir() or (stamp.is_file() and stamp.read_text() == digest):
+        if not folder.is_dir():
+            if create:  # numba would make it on its first compile: stamped now, current
+                folder.mkdir(parents=True, exist_ok=True)
+                stamp.write_text(digest)
+            return False
+        if stamp.is_file() and stamp.read_text() == digest:
             return False
         stale = [p for pattern in ("*.nbi", "*.nbc") for p in folder.glob(pattern)]
         for p in stale:
@@ -77,4 +94,7 @@ def check(root: Path | None = None) -> list[Path]:
         digest = sources_digest(root)
     except OSError:
         return []
-    return [f for f in cache_folders(root) if purge_stale(f, digest)]
+    own = len(KERNEL_PACKAGES) * (2 if os.environ.get("NUMBA_CACHE_DIR") else 1)
+    folders = cache_folders(root)
+    # made where missing: the package's own and NUMBA_CACHE_DIR's, not the user-wide ones
+    return [f for i, f in enumerate(folders) if purge_stale(f, digest, i < own)]

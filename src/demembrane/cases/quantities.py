@@ -6,7 +6,6 @@ pint is imported on first use only.  Every error is an `InputError` naming the k
 from __future__ import annotations
 
 import re
-import sys
 
 from ..errors import InputError
 
@@ -14,24 +13,16 @@ _UREG = None
 
 
 def _ureg():
-    """pint's unit registry, built once per process.
-
-    Two measured costs of a case-reading command's start are avoided: pint probes for
-    dask on import (`pint.compat`: ≈ 0.25 s of dask's imports; demembrane never hands
-    pint a dask array), so dask is hidden from that one import unless it is already
-    loaded; and the registry parses its definitions file (≈ 0.3 s), which pint caches
-    in the user's cache folder (``cache_folder=":auto:"``; 0.04 s once cached).  Where
-    that folder cannot be used the registry is parsed as before."""
+    """pint's unit registry, built once per process.  The registry parses its
+    definitions file (≈ 0.3 s of a case-reading command's start), which pint caches in
+    the user's cache folder (``cache_folder=":auto:"``: 0.04 s once cached); where that
+    folder cannot be used the registry is parsed as before.  (pint's import also probes
+    for dask, ≈ 0.25 s where dask is installed; hiding dask from it would switch off
+    pint's dask support for the whole process, so it is left alone.)"""
     global _UREG
     if _UREG is None:
-        hide = "dask" not in sys.modules
-        if hide:
-            sys.modules["dask"] = None  # an import of it raises ImportError
-        try:
-            import pint
-        finally:
-            if hide and sys.modules.get("dask", 0) is None:
-                del sys.modules["dask"]
+        import pint
+
         try:
             _UREG = pint.UnitRegistry(cache_folder=":auto:")
         except Exception:  # an unwritable or unreadable cache: parse the definitions
