@@ -124,6 +124,8 @@ class _Tracer:
         root (`_edge_guess`), g there is sampled first: it narrows the bracket, or starts
         the search near the root."""
         guess = _edge_guess(side, c, samples)
+        if guess is not None and not self.bounds[0] <= guess <= self.bounds[1]:
+            guess = None  # the parabola reaches out of the search interval: not trusted
         step = 1e-5 * self.tip
         if guess is not None:
             fg = self.g(guess, lv)
