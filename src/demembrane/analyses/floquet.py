@@ -92,6 +92,11 @@ class MembraneFloquetTest:
         self.evaluations = 0
         self.clear = True
 
+    @property
+    def dense_multipliers(self) -> bool:
+        """Whether the multipliers come from the whole monodromy (not Arnoldi)."""
+        return ARNOLDI_LIMIT is None or self.pm.n <= ARNOLDI_LIMIT
+
     def orbit(self, omega, a):
         """The harmonic orbit's state at t = 0 and its monodromy at (Ω, φac), from the
         last orbit found; the state is kept for the next call."""

@@ -87,7 +87,7 @@ class PredictedOrbits:
     """
 
     def orbit(self, omega, a):
-        from .krylov import LinearMap
+        from .krylov import LinearMap, Monodromy, dense_monodromy
         from .shooting import shoot
 
         history = getattr(self, "history", [])
@@ -107,6 +107,12 @@ class PredictedOrbits:
         if found is None:
             found = super().orbit(omega, a)
         y, mon = found
+        if isinstance(mon, Monodromy) and getattr(self, "dense_multipliers", True):
+            # matrix-free shooting (above 60 unknowns) returns products only; the test
+            # forms the whole monodromy for its multipliers anyway: formed once here, it
+            # also factorises for the next orbit's chord steps (else every later orbit
+            # fell back to Newton–Krylov)
+            mon = dense_monodromy(mon)
         self.y, self.a = y, a
         self.history = [*history[-2:], (float(omega), float(a), y)]
         self.chord = _factor(mon)
