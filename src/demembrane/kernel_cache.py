@@ -51,16 +51,17 @@ def numba_subpath(package: Path) -> str:
     return f"{os.path.split(folder)[-1]}_{hashlib.sha1(folder.encode()).hexdigest()}"
 
 
-def cache_folders(root: Path) -> list[Path]:
-    """Where numba may cache the kernels of the packages under `root`: each package's
-    ``__pycache__``; its folder under ``NUMBA_CACHE_DIR`` when that is set; and its
-    folder in numba's user-wide cache (``$XDG_CACHE_HOME/numba``, default
-    ``~/.cache/numba``), which numba uses where ``__pycache__`` is not writable."""
-    folders = [root / pkg / "__pycache__" for pkg in KERNEL_PACKAGES]
+def cache_folders(root: Path) -> list[tuple[Path, bool]]:
+    """Where numba may cache the kernels of the packages under `root`, each with whether
+    to make it where it is missing: each package's ``__pycache__`` and its folder under
+    ``NUMBA_CACHE_DIR`` when that is set (made: numba writes there); its folder in
+    numba's user-wide cache (``$XDG_CACHE_HOME/numba``, default ``~/.cache/numba``),
+    which numba uses where ``__pycache__`` is not writable (not made)."""
+    folders = [(root / pkg / "__pycache__", True) for pkg in KERNEL_PACKAGES]
     user = os.environ.get("NUMBA_CACHE_DIR")
     wide = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "numba"
-    for base in ([Path(user)] if user else []) + [wide]:
-        folders += [base / numba_subpath(root / pkg) for pkg in KERNEL_PACKAGES]
+    for base, make in ([(Path(user), True)] if user else []) + [(wide, False)]:
+        folders += [(base / numba_subpath(root / pkg), make) for pkg in KERNEL_PACKAGES]
     return folders
 
 
@@ -94,7 +95,4 @@ def check(root: Path | None = None) -> list[Path]:
         digest = sources_digest(root)
     except OSError:
         return []
-    own = len(KERNEL_PACKAGES) * (2 if os.environ.get("NUMBA_CACHE_DIR") else 1)
-    folders = cache_folders(root)
-    # made where missing: the package's own and NUMBA_CACHE_DIR's, not the user-wide ones
-    return [f for i, f in enumerate(folders) if purge_stale(f, digest, i < own)]
+    return [f for f, make in cache_folders(root) if purge_stale(f, digest, make)]
