@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import DemembraneError, InadmissibleStateError, InputError
+from ..errors import DemembraneError, InadmissibleStateError, InputError, NoEquilibriumError
 from ..membrane import Membrane, MembraneSpec, as_spec
 from ..membrane.harmonics import FULL, MAX_HARMONIC, harmonic_system, layout
 from ..solvers.eigen import lowest_eigenpairs_compiled, signed_sqrt
@@ -30,6 +30,7 @@ from .display import SummaryHTML
 from .equilibrium import span
 from .harmonic_stability import DEFAULT_HARMONICS
 from .modes import natural_modes
+from .pressure_ceiling import pressure_ceiling
 from .solve import solve_equilibrium
 
 
@@ -230,10 +231,16 @@ def harmonic_omega(eq, n: int, count: int) -> np.ndarray:
     return signed_sqrt(lowest_eigenpairs_compiled(K, M, lay.bandwidth, count)[0])
 
 
-def _tune_at(spec: MembraneSpec, pressures, voltages, options) -> list:
+def _tune_at(spec: MembraneSpec, pressures, voltages, options, columns: bool = True) -> list:
     """The points at one prestretch, each from the last point's state; `options` are
-    (count, breakdown field, harmonic tuned, harmonics checked)."""
-    count, breakdown_field, harmonic, ns = options
+    (count, breakdown field, harmonic tuned, harmonics checked).
+
+    Once a point of a voltage's column has no equilibrium (refused by its own loading
+    ray), the pressure path at that voltage is followed once (`pressure_ceiling`), and
+    every later point of the column above its highest pressure is refused from it
+    without a ray of its own (the proof is in `pressure_ceiling`); `columns=False`
+    solves every point on its own (the reference the tests compare with).
+    """
     lam = spec.prestretch
     try:
         mem = spec.build()
@@ -244,23 +251,39 @@ def _tune_at(spec: MembraneSpec, pressures, voltages, options) -> list:
         ]
     points = []
     guess = None
+    ceilings = {}  # voltage -> its column's Ceiling (or None), once a point there failed
     for P, phi in itertools.product(pressures, voltages):
-        try:
-            eq = solve_equilibrium(mem, P, phi, initial=guess, harmonics=ns)
-            omega = harmonic_omega(eq, harmonic, count)
-            guess = eq.x
-            points.append(
-                TuningPoint(
-                    float(lam),
-                    float(P),
-                    float(phi),
-                    omega.tolist(),
-                    eq.stable,
-                    flags=tuple(eq.flags(breakdown_field)),
-                    branch=eq.branch,
-                    unstable_harmonics=eq.unstable_harmonics,
-                )
-            )
-        except DemembraneError as exc:
-            points.append(TuningPoint(float(lam), float(P), float(phi), None, False, str(exc)))
+        ceiling = ceilings.get(phi)
+        if ceiling is not None and ceiling.refuses(P):
+            error = ceiling.refusal(mem, P)
+            points.append(TuningPoint(float(lam), float(P), float(phi), None, False, error))
+            continue
+        point, x, error = tune_point(mem, P, phi, guess, options)
+        points.append(point)
+        guess = guess if x is None else x
+        if columns and isinstance(error, NoEquilibriumError) and phi not in ceilings:
+            ceilings[phi] = pressure_ceiling(mem, phi)
     return points
+
+
+def tune_point(mem: Membrane, P: float, phi: float, guess, options) -> tuple:
+    """(TuningPoint, its state or None, the error or None) at (P, φ), solved from `guess`
+    (`solve_equilibrium`); `options` as in `_tune_at`."""
+    count, breakdown_field, harmonic, ns = options
+    lam = mem.prestretch
+    try:
+        eq = solve_equilibrium(mem, P, phi, initial=guess, harmonics=ns)
+        omega = harmonic_omega(eq, harmonic, count)
+        point = TuningPoint(
+            float(lam),
+            float(P),
+            float(phi),
+            omega.tolist(),
+            eq.stable,
+            flags=tuple(eq.flags(breakdown_field)),
+            branch=eq.branch,
+            unstable_harmonics=eq.unstable_harmonics,
+        )
+        return point, eq.x, None
+    except DemembraneError as exc:
+        return TuningPoint(float(lam), float(P), float(phi), None, False, str(exc)), None, exc
