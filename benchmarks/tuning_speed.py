@@ -7,9 +7,10 @@ it, timed two ways in one process:
 * now — `tune` as it is: once a point of a voltage's column is refused, one pressure
   path at that voltage refuses the column's loads above it (`analyses.pressure_ceiling`).
 
-Prints wall and CPU seconds (best of --repeat, default 3; 5 with --quick, Fig. 9's quick
-grid of 10 pressures), the core count, and how far the two agree (ω relative, the
-refusals' critical state).  Asserts nothing.
+BLAS on one thread, as the CLI runs it.  Prints wall and CPU seconds (best of --repeat,
+default 3; 5 with --quick, Fig. 9's quick grid of 10 pressures), the core count, and how
+far the two agree (ω relative; stability, branch, flags; the refusals' critical state).
+Asserts nothing.
 
 Run: python benchmarks/tuning_speed.py [--quick] [--repeat N]
 """
@@ -23,10 +24,12 @@ import time
 from contextlib import nullcontext as _as_is
 from unittest import mock
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI does, before numpy loads
 
-from demembrane.analyses import tuning
-from demembrane.membrane import MembraneSpec
+import numpy as np  # noqa: E402
+
+from demembrane.analyses import tuning  # noqa: E402
+from demembrane.membrane import MembraneSpec  # noqa: E402
 
 
 def fig09_grid(n: int) -> list:

@@ -9,7 +9,10 @@ voltages.  Consecutive points reuse the neighbouring solution as the initial
 guess (its r scaled to the new ring radius), so a sweep follows the branch it
 is on (each point's `branch` says how its state was reached, see
 `Equilibrium.branch`); a point with no stable equilibrium gets no frequencies
-and an error message instead of aborting the sweep.
+and an error message instead of aborting the sweep.  Once a load of one voltage is
+refused, the pressure path at that voltage, followed once, refuses the later loads of
+that column above it (`pressure_ceiling`, where the proof is) instead of each
+following its own loading ray.
 """
 
 from __future__ import annotations
@@ -252,17 +255,22 @@ def _tune_at(spec: MembraneSpec, pressures, voltages, options, columns: bool = T
     points = []
     guess = None
     ceilings = {}  # voltage -> its column's Ceiling (or None), once a point there failed
-    for P, phi in itertools.product(pressures, voltages):
-        ceiling = ceilings.get(phi)
-        if ceiling is not None and ceiling.refuses(P):
-            error = ceiling.refusal(mem, P)
-            points.append(TuningPoint(float(lam), float(P), float(phi), None, False, error))
-            continue
-        point, x, error = tune_point(mem, P, phi, guess, options)
-        points.append(point)
-        guess = guess if x is None else x
-        if columns and isinstance(error, NoEquilibriumError) and phi not in ceilings:
-            ceilings[phi] = pressure_ceiling(mem, phi)
+    for i, P in enumerate(pressures):
+        for phi in voltages:  # the order of itertools.product(pressures, voltages)
+            ceiling = ceilings.get(phi)
+            if ceiling is not None and ceiling.refuses(P):
+                error = ceiling.refusal(mem, P)
+                points.append(TuningPoint(float(lam), float(P), float(phi), None, False, error))
+                continue
+            point, x, error = tune_point(mem, P, phi, guess, options)
+            points.append(point)
+            guess = guess if x is None else x
+            if columns and isinstance(error, NoEquilibriumError) and phi not in ceilings:
+                pc = error.critical_pressure
+                # the column's path costs about one refusal: followed only where a later
+                # pressure of the column lies beyond the critical pressure just named
+                if pc is not None and any(p > pc for p in pressures[i + 1 :]):
+                    ceilings[phi] = pressure_ceiling(mem, phi)
     return points
 
 
