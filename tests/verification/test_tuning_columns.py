@@ -77,3 +77,19 @@ def test_no_ceiling_for_a_stiffening_material():
     # its column proves nothing, and each of its points is solved on its own
     m = dm.Membrane(3.0, material=dm.gent(jm=97.2))
     assert pressure_ceiling(m, 0.1) is None
+
+
+def test_a_column_is_followed_only_where_a_later_load_lies_beyond(monkeypatch):
+    from demembrane.analyses import tuning
+
+    calls = []
+    monkeypatch.setattr(
+        tuning, "pressure_ceiling", lambda m, phi: calls.append(phi) or pressure_ceiling(m, phi)
+    )
+    spec = MembraneSpec(3.0)
+    # one refused load a column (as in Fig. 8): no path, the refusal is the ray's own
+    [p] = _tune_at(spec, [0.6], [0.1], OPTIONS)
+    assert p.omega is None and "followed to apex stretch" in p.error and calls == []
+    # below the critical pressure 0.5207 after the refusal: nothing to refuse either
+    _tune_at(spec, [0.6, 0.5], [0.1], OPTIONS)
+    assert calls == []
