@@ -115,6 +115,35 @@ def test_no_region_and_a_failing_test_function_are_noted():
     assert len(t.notes) == 3 and t.notes[0] == f"no orbit at v = {TOP:g}: nothing here"
 
 
+def test_a_wedge_from_unclear_top_points_is_uncertain():
+    class Narrow:  # the narrow tongue above, with g not clear (another orbit) at the top
+        clear = True
+
+        def __call__(self, u, v):
+            self.clear = v < 0.9 * TOP
+            return (u - TIP) ** 2 - (1e-4 * v) ** 2
+
+    t = trace_tongue_boundary(Narrow(), TIP, 1.0, 3.0, TOP, width_exponent=3)
+    assert "not traced" in t.notes[-1] and t.uncertain.all()
+
+
+def test_a_top_level_where_g_jumps_across_zero_is_noted_and_the_rest_flagged():
+    # the wedge of the first test, whose right boundary at v > 0.8·TOP is a jump of g
+    # across zero (two coexisting orbits): Brent's method cannot converge on it there
+    def g(u, v):
+        lo, hi = Wedge.edges(v)
+        if v > 0.8 * TOP and u > TIP:
+            return -1.0 if u < hi else 1.0
+        return (u - lo) * (u - hi)
+
+    t = trace_tongue_boundary(g, TIP, 1.0, 3.0, TOP, width=0.3, min_width=0.0)
+    assert t.notes[0].startswith(f"the boundary at v = {TOP:g} is not resolved: no root")
+    top = t.boundary[:, 1].max()
+    assert top == pytest.approx(0.7 * TOP)  # traced from the next level down
+    # the region above the level it was traced from is not resolved: its corners say so
+    assert np.array_equal(t.uncertain, t.boundary[:, 1] >= top) and t.uncertain.sum() == 2
+
+
 def test_polygon_geometry():
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     flags = np.array([False, False, True, False])

@@ -64,8 +64,9 @@ class MembraneFloquetTest:
     two multipliers (of all of them; of the `NEAREST` to ∓1 if Arnoldi is switched on,
     `ARNOLDI_LIMIT`).  Where another mode's multipliers collide with
     the pair (a Krein collision: a combination resonance crossing the tongue) the
-    eigenvectors mix, the pair is not defined, and neither is the boundary g = 0.
-    `evaluations` counts the calls.
+    eigenvectors mix, the pair is not defined, and neither is the boundary g = 0.  `clear`
+    is also False where the orbit's provider sets `unique` False: another harmonic orbit
+    coexists with the one from rest (`tongue_orbits`).  `evaluations` counts the calls.
     """
 
     def __init__(
@@ -119,7 +120,9 @@ class MembraneFloquetTest:
         energy = (self.omega_n[:, None] ** 2) * np.abs(q) ** 2 + np.abs(qd) ** 2
         share = energy[self.mode - 1] / energy.sum(axis=0)
         s = np.sort(share)[::-1]
-        self.clear = bool(s[1] > 0.5 > s[2])
+        # and the orbit is the one from rest (False where `tongue_orbits.PredictedOrbits`
+        # found another harmonic orbit coexisting with it)
+        self.clear = bool(s[1] > 0.5 > s[2]) and getattr(self, "unique", True)
         return pair_test(mu, share, self.target)
 
 

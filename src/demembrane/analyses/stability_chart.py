@@ -35,7 +35,8 @@ from .display import SummaryHTML
 from .floquet import MembraneFloquetTest
 from .mathieu import single_mode_reduction
 from .period_map import PeriodMap, excitation_period
-from .tongue import PredictedOrbits, Tongue, trace_tongue
+from .tongue import Tongue, trace_tongue
+from .tongue_orbits import PredictedOrbits
 
 
 @dataclass(frozen=True, eq=False)
@@ -158,7 +159,7 @@ class StabilityChart(SummaryHTML):
 
 class _Test(PredictedOrbits, MembraneFloquetTest):
     """The Floquet test function of a tongue, each orbit shot from the extrapolation of
-    the last ones found (`tongue.PredictedOrbits`)."""
+    the last ones found (`tongue_orbits.PredictedOrbits`)."""
 
 
 @dataclass(frozen=True)

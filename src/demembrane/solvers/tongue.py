@@ -109,6 +109,7 @@ class _Tracer:
     top: float = 0.0
     floor: float = 0.0
     scale: tuple = (1.0, 1.0)
+    top_clear: bool = True  # g was clear at both boundary points found at the top
 
     def evaluations(self) -> int:
         return getattr(self.g, "evaluations", 0)
@@ -234,10 +235,15 @@ class _Tracer:
                     )
                     return None
                 center = r.x
-                left, right = (self.root(s, center, level, r.fun, samples) for s in (-1, +1))
+                left = self.root(-1, center, level, r.fun, samples)
+                clear = self.clear()  # of g at the last evaluation, near the root
+                right = self.root(+1, center, level, r.fun, samples)
+                self.top_clear = clear and self.clear()
                 break
             except NumericalError as e:
                 self.notes.append(f"{self.wording.failed} at {lvl} = {level:g}: {e}")
+            except ArithmeticError as e:  # g jumps across zero (`curve.brent_between`)
+                self.notes.append(f"the boundary at {lvl} = {level:g} is not resolved: {e}")
         else:
             return None
         if left is None or right is None:
@@ -295,7 +301,7 @@ def trace_tongue_boundary(
     start = tr.find_interior(top, width)
     if start is None:
         return tr.result(np.zeros((0, 2)), None, t0)
-    top, center, left, right = start
+    asked, (top, center, left, right) = top, start
     tr.top = top
     if right - left < min_width * tip:
         wedge = _wedge(tip, left, right, top, width_exponent, lifted)
@@ -305,7 +311,9 @@ def trace_tongue_boundary(
             f"{width_exponent} and lean ∝ {wording.level}²"
             + (f" (top tenth only: {wording.lifted})" if lifted else "")
         )
-        return tr.result(wedge, None if lifted else 0.0, t0)
+        # drawn from its top points alone: all uncertain where g was not clear at them
+        flags = None if tr.top_clear else np.ones(len(wedge), bool)
+        return tr.result(wedge, None if lifted else 0.0, t0, flags)
     # u scaled by the larger of the width at the top and the lean of the tongue from its
     # tip, so that both directions count alike
     tr.scale = (max(right - left, abs(center - tip)), top)
@@ -319,6 +327,8 @@ def trace_tongue_boundary(
         tr.notes.append(f"right boundary: {right_side.end}")
         boundary, flags = _join(tr, left_side, right_side)
     boundary, flags = clip_top(boundary, np.asarray(flags, bool), top)
+    if top < asked:  # traced from a lower level: the region above it is not resolved
+        flags = flags | (boundary[:, 1] >= top)
     trace = tr.result(boundary, lowest_level(boundary, tr.floor), t0, flags)
     runs = uncertain_ranges(boundary, flags)
     if runs:

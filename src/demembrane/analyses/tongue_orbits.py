@@ -1,0 +1,335 @@
+"""The harmonic orbits along a traced tongue boundary: each from the extrapolation of the
+last ones found, corrected by chord steps (`PredictedOrbits`), and checked to be the orbit
+continued from rest.
+
+The harmonic orbit at (Ω, φac) is the periodic response reached from rest by raising the
+AC amplitude from 0 to φac at fixed Ω (as `shooting.shoot_or_ramp` does).  Where the
+response is strongly nonlinear — near a primary resonance of another mode, say — more than
+one harmonic orbit coexists, and the orbit carried along the boundary can land on another
+one (a Newton jump across a fold).  Its multipliers then give a boundary for an orbit the
+membrane does not follow from rest.  Seen (issue 17's review): Gent (Jm = 97.2), λ0 = 3,
+P = φdc = 0.1, the mode-2 principal tongue near ω5 = 9.04; the traced right boundary there
+was 2–3e-3 in φac off the one of the orbit from rest, unflagged.  So each orbit is checked
+(`PredictedOrbits.unique`): it is accepted as the orbit from rest where it is close to its
+linear response, or a smooth continuation of orbits so accepted; otherwise the
+continuation in φac from rest at its Ω is computed and compared.  Where they differ the
+orbit from rest is taken, and the point is not `clear`: the tracer flags it.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from ..errors import NumericalError
+
+
+def predicted_orbit(history, omega: float, a: float):
+    """The harmonic orbit's state y at (Ω, φac) extrapolated from `history`, the last
+    orbits found as [(Ω, φac, y)], most recent last: affine in (Ω, φac) through the last
+    three where they span the plane, else linear along the last step.  None with fewer
+    than two orbits, or where it would extrapolate beyond `MAX_EXTRAPOLATION` steps: the
+    caller then starts from the last orbit."""
+    if len(history) < 2:
+        return None
+    w1, a1, y1 = history[-1]
+    steps = [(np.array([w - w1, b - a1]), y - y1) for w, b, y in history[-3:-1]][::-1]
+    d, p = np.array([s for s, _ in steps]), np.array([omega - w1, a - a1])
+    scale = np.abs(np.vstack([d, p])).max(axis=0)
+    scale[scale == 0] = 1.0
+    d, p = d / scale, p / scale
+    norms = np.linalg.norm(d, axis=1)
+    if len(steps) == 2 and abs(np.linalg.det(d)) > 0.1 * norms.prod():
+        c = np.linalg.solve(d.T, p)
+    elif norms[0] > 0:
+        c, steps = np.array([p @ d[0] / norms[0] ** 2]), steps[:1]
+    else:
+        return None
+    if np.abs(c).max() > MAX_EXTRAPOLATION:
+        return None
+    return y1 + sum(ci * dy for ci, (_, dy) in zip(c, steps))
+
+
+#: How far (in multiples of the spacing of the orbits it uses) `predicted_orbit` may
+#: extrapolate.
+MAX_EXTRAPOLATION = 4.0
+
+
+#: ‖Φ(y) − y‖/(1 + ‖y‖) of an orbit found (as `shooting.shoot`'s default tolerance).
+ORBIT_TOL = 1e-10
+#: The most chord steps with one factorised matrix before it is refreshed.
+CHORD_STEPS = 6
+#: How often the chord matrix may be refreshed (a monodromy at the current iterate: one
+#: Newton step) before Newton (`shooting.shoot`) takes over.
+REFRESHES = 2
+
+
+#: An orbit y is taken as the one continued from rest where ‖y − y_lin‖ ≤ LINEAR_SHARE ·
+#: ‖y_lin − y_s‖, y_lin its linear response (`linear_response`) and y_s the static state:
+#: the nonlinear part is then a perturbation of the unique linear orbit.  Measured on the
+#: paper's chart (λ0 = 3, P = φdc = 0.1, φac ≤ 0.05): the share is ≤ 0.07 on mode 1's
+#: principal tongue and up to 1.0 on mode 2's (near the primary resonance of mode 4); on
+#: the Gent case of the module doc 1.8.
+LINEAR_SHARE = 0.5
+#: An orbit found from the extrapolation of accepted orbits inherits their acceptance where
+#: its correction ‖y − guess‖ is below SMOOTH_SHARE · ‖y − y_s‖: a smooth continuation
+#: (a Newton jump to another orbit moves it by the order of ‖y − y_s‖; 0.8–2.2 in the Gent
+#: case, against ≤ 0.25 of it on the paper's chart).
+SMOOTH_SHARE = 0.05
+#: The continuation in φac from rest that checks an orbit: at least RAMP_STEPS steps (as
+#: `shoot_or_ramp`), none shorter than RAMP_MIN_STEP of the way.
+RAMP_STEPS = 8
+RAMP_MIN_STEP = 1.0 / 64
+#: The most jumps the ramp makes past folds or narrow resonances (`PredictedOrbits._follow`).
+RAMP_JUMPS = 4
+#: The checks kept (`PredictedOrbits._verdict`), and how close in Ω and φac (relative) a
+#: kept check must be to speak for an orbit: the minimiser's samples at the top lie
+#: 1e-4…1e-2 of Ω apart.
+VERDICTS = 8
+NEARBY = 2e-2
+#: Two orbits are the same where ‖y1 − y2‖ ≤ SAME_ORBIT · (1 + ‖y1‖): far above the
+#: shooting tolerance (`ORBIT_TOL`), far below the distance between coexisting orbits.
+SAME_ORBIT = 1e-6
+
+
+def linear_response(pm, omega: float, a: float) -> np.ndarray:
+    """y_lin = y_s − (Φ_lin − I)⁻¹(Φ(y_s) − y_s): the fixed point of the period map
+    linearised about the static state y_s, forced as at (Ω, φac) (one period map and a
+    modal solve, `krylov.LinearMap`)."""
+    from .krylov import LinearMap
+
+    ys = pm.static_state()
+    r = pm(ys, omega, a, tangent=False)[0] - ys
+    return ys - LinearMap(pm, omega).solve(r, sigma=1.0)
+
+
+class PredictedOrbits:
+    """Mix-in for a Floquet test function (`floquet.MembraneFloquetTest`): cheaper orbits
+    along a traced boundary, the same to the shooting tolerance.
+
+    Each orbit starts from `predicted_orbit` of the last three found (or the last one,
+    where that does not extrapolate), and is corrected by chord steps: Newton's steps
+    with the matrix M − I of the last orbit's monodromy M (factorised once), each costing
+    one period map without its tangent vectors.  The monodromy at the orbit found — the
+    one tangent pass an evaluation needs, for its multipliers — is then the only one
+    computed, and the orbit meets `shooting.shoot`'s test ‖Φ(y) − y‖ ≤ `ORBIT_TOL`·(1 +
+    ‖y‖) there.  Where the chord steps stall (they contract less than twofold, or
+    `CHORD_STEPS` are not enough) the matrix is refreshed: the monodromy at the last
+    iterate makes one Newton step and the chord steps go on with it, at most
+    `REFRESHES` times (a refresh costs one tangent pass, where Newton takes one per
+    step).  Past that Newton (`shooting.shoot`) goes on from the last iterate; for the
+    first orbit, or where Newton fails, the test's own start (the last orbit, else the
+    ramp in φac) is taken.
+    """
+
+    def orbit(self, omega, a):
+        from .krylov import LinearMap, Monodromy, dense_monodromy
+        from .shooting import shoot
+
+        history = getattr(self, "history", [])
+        predicted = predicted_orbit(history, omega, a)
+        solve = getattr(self, "chord", None)
+        guess = self.y if predicted is None else predicted
+        if not history:  # the first orbit: chord steps with the linear map, from rest
+            solve = functools.partial(LinearMap(self.pm, omega).solve, sigma=1.0)
+        found = None
+        if solve is not None:
+            try:
+                y, mon, done, _ = self._chord(omega, a, guess, solve)
+                found = (y, mon) if done else shoot(self.pm, omega, a, y)[:2]
+            except NumericalError:
+                found = None
+        if found is None:
+            found = super().orbit(omega, a)
+        y, mon = found
+        if isinstance(mon, Monodromy) and getattr(self, "dense_multipliers", True):
+            # matrix-free shooting (above 60 unknowns) returns products only; the test
+            # forms the whole monodromy for its multipliers anyway: formed once here, it
+            # also factorises for the next orbit's chord steps (else every later orbit
+            # fell back to Newton–Krylov)
+            mon = dense_monodromy(mon)
+        accepted = getattr(self, "accepted", [])
+        y2, mon, ok = self._from_rest(omega, a, y, mon, predicted, accepted)
+        if y2 is not y:  # the orbit from rest replaces it: extrapolate from that one on
+            history, accepted = [], []
+        y = y2
+        self.y, self.a = y, a
+        self.history = [*history[-2:], (float(omega), float(a), y)]
+        self.accepted = [*accepted[-2:], ok]
+        self.chord = _factor(mon)
+        return y, mon
+
+    def _from_rest(self, omega, a, y, mon, predicted, accepted):
+        """(y, monodromy, whether y is the orbit from rest) for the orbit y found at
+        (Ω, φac) from `predicted` (the extrapolation of the last orbits, or None; their
+        flags `accepted`), and `unique` set.
+
+        y is the orbit from rest where it continues such orbits smoothly (its correction
+        from `predicted` below `SMOOTH_SHARE` of its distance from rest) or lies near its
+        linear response (`LINEAR_SHARE`).  A smooth continuation of an orbit that is not
+        the one from rest is not either (not `unique`).  Else the continuation in φac from
+        rest at Ω decides (`checked` counts them): the same orbit; another one, which
+        replaces y (not `unique`: two orbits coexist); or none (a fold on the way: the
+        orbit from rest jumps, not `unique`)."""
+        self.unique = True
+        ys = self.pm.static_state()
+        away = float(np.linalg.norm(y - ys))
+        smooth = predicted is not None and np.linalg.norm(y - predicted) <= SMOOTH_SHARE * away
+        if smooth and accepted and all(accepted):
+            return y, mon, True
+        lin = linear_response(self.pm, omega, a)
+        if np.linalg.norm(y - lin) <= LINEAR_SHARE * np.linalg.norm(lin - ys):
+            return y, mon, True
+        ramp, known = None, self._verdict(omega, a, y, away)
+        if known is None and smooth and accepted and not accepted[-1]:
+            known = False
+        if known is None:
+            self.checked = getattr(self, "checked", 0) + 1
+            ramp = self._check(omega, a, mon, lin)
+            known = ramp is not None and np.linalg.norm(ramp[0] - y) <= SAME_ORBIT * (1 + away)
+            kept = [(omega, a, y, known)]
+            if ramp is not None and not known:
+                kept.append((omega, a, ramp[0], True))
+            self.verdicts = [*getattr(self, "verdicts", []), *kept][-VERDICTS:]
+        if known:
+            return y, mon, True
+        self.unique = False
+        self.not_unique = [*getattr(self, "not_unique", []), (float(omega), float(a))]
+        return (y, mon, False) if ramp is None else (*ramp, True)
+
+    def _verdict(self, omega, a, y, away):
+        """Whether y is the orbit from rest, as a recent check at nearby (Ω', φac') said of
+        an orbit y' near y (`VERDICTS`, `NEARBY`, ‖y − y'‖ ≤ `SMOOTH_SHARE`·‖y − y_s‖): the
+        minimiser of the tracer's top evaluates many Ω close together; None if none."""
+        for w, b, y1, ok in getattr(self, "verdicts", [])[::-1]:
+            if self._near(w, b, omega, a) and np.linalg.norm(y - y1) <= SMOOTH_SHARE * away:
+                return ok
+        return None
+
+    @staticmethod
+    def _near(w, b, omega, a) -> bool:
+        return abs(w - omega) <= NEARBY * omega and abs(b - a) <= NEARBY * max(a, b)
+
+    def _check(self, omega, a, mon, lin):
+        """(y, monodromy) of the orbit from rest at (Ω, φac), or None where it cannot be
+        followed: continued from the latest orbit from rest checked nearby (`NEARBY`; in
+        at most two steps, with no jump, chord steps with `mon`), else raised from rest in
+        φac at Ω (`_follow` from `lin`, the linear response)."""
+        from .krylov import LinearMap
+
+        for w, b, y1, ok in getattr(self, "verdicts", [])[::-1]:
+            if ok and self._near(w, b, omega, a):
+                found = self._follow((w, b, y1), omega, a, _factor(mon), steps=2, jumps=0)
+                if found is not None:
+                    return found
+                break
+        rest = (omega, 0.0, self.pm.static_state())
+        solve = functools.partial(LinearMap(self.pm, omega).solve, sigma=1.0)
+        return self._follow(rest, omega, a, solve, start=lin)
+
+    def _follow(self, anchor, omega, a, solve, *, start=None, steps=RAMP_STEPS, jumps=RAMP_JUMPS):
+        """(y, monodromy) at (Ω, φac) continued from the orbit `anchor` = (Ω0, φac0, y0)
+        along the straight path between them, or None where it cannot be followed.
+
+        Steps of at most 1/`steps` of the way (`_step`; the first from `start`, scaled,
+        if given), chord steps with `solve`; a step that fails is halved.  Below
+        `RAMP_MIN_STEP` of the way the orbit has met a fold or a narrow resonance (an
+        undamped high mode's multipliers passing +1): the path jumps past it, as the
+        membrane would, from the last orbit (chord steps, else Newton), at most `jumps`
+        times.  Seen from rest: the paper's chart, mode 2 at Ω = 7.075, a fold at
+        φac ≈ 0.0429; VHB 4905, mode 1 at Ω = 0.969, a resonance at φac ≈ 0.132."""
+        from .krylov import Monodromy, dense_monodromy
+        from .shooting import shoot
+
+        w0, a0, y0 = anchor
+
+        def at(t):
+            return (omega, a) if t == 1.0 else (w0 + t * (omega - w0), a0 + t * (a - a0))
+
+        path, h, jumped = [(0.0, y0)], 1.0 / steps, 0
+        while path[-1][0] < 1.0:
+            t0, y0 = path[-1]
+            t = 1.0 if t0 + h >= 1.0 - 1e-12 else t0 + h
+            found = self._step(at(t), t, path, start, solve)
+            if found is not None:
+                y, mon, solve = found
+                path.append((t, y))
+                h = min(2 * (t - t0), 1.0 / steps)
+                continue
+            h = 0.5 * (t - t0)
+            if h >= RAMP_MIN_STEP:
+                continue
+            jumped += 1
+            if jumped > jumps:
+                return None
+            t = min(1.0, t0 + 2 * RAMP_MIN_STEP)
+            try:  # chord steps from the last orbit, else Newton
+                y, mon, done, solve = self._chord(*at(t), y0, solve, monodromy=t == 1.0)
+                if not done:
+                    y, mon = shoot(self.pm, *at(t), y0)[:2]
+                    mon = dense_monodromy(mon) if isinstance(mon, Monodromy) else mon
+                    solve = _factor(mon) or solve
+            except NumericalError:
+                return None
+            path, h, start = [(t, y)], 1.0 / steps, None  # extrapolate afresh past it
+        return y, mon
+
+    def _step(self, point, t, path, start, solve):
+        """(y, monodromy or None, chord solve) of the orbit at `point` = (Ω, φac), t of
+        the way along a path, from the extrapolation of the last two of `path` [(t, y)]
+        (from `start` scaled by t, or the last orbit, where there is one), by chord steps;
+        the monodromy only at t = 1.  None where the chord steps do not converge, or their
+        correction exceeds half the step (a jump to another orbit)."""
+        t0, y0 = path[-1]
+        if len(path) > 1:
+            tp, yp = path[-2]
+            guess = y0 + (y0 - yp) * ((t - t0) / (t0 - tp))
+        else:
+            guess = y0 + (start - y0) * t if start is not None else y0
+        try:
+            y, mon, done, solve = self._chord(*point, guess, solve, monodromy=t == 1.0, refreshes=1)
+        except NumericalError:
+            return None
+        if not done or (len(path) > 1 and np.linalg.norm(y - guess) > 0.5 * np.linalg.norm(y - y0)):
+            return None
+        return y, mon, solve
+
+    def _chord(self, omega, a, y, solve, monodromy=True, refreshes=REFRESHES):
+        """(y, monodromy, converged, solve) by chord steps y ← y − solve(Φ(y) − y) from
+        y, `solve` refreshed with the monodromy at the last iterate where they stall (at
+        most `refreshes` times).  Not converged: y is the last iterate.  The monodromy is None
+        where not converged, or not asked for (`monodromy` False) and not computed."""
+        for refresh in range(refreshes + 1):
+            last = np.inf
+            for _ in range(CHORD_STEPS):
+                g = self.pm(y, omega, a, tangent=False)[0] - y
+                res = _residual(g, y)
+                if not res < 0.5 * last:
+                    break
+                if res <= ORBIT_TOL:
+                    return y, (self.pm(y, omega, a)[1] if monodromy else None), True, solve
+                y, last = y - solve(g), res
+            if refresh == refreshes:
+                break
+            yT, mon = self.pm(y, omega, a)  # a fresh matrix: one Newton step
+            if _residual(yT - y, y) <= ORBIT_TOL:
+                return y, mon, True, solve
+            solve = _factor(mon)
+            y = y - solve(yT - y)
+        return y, None, False, solve
+
+
+def _residual(g, y) -> float:
+    """‖Φ(y) − y‖/(1 + ‖y‖), as `shooting.shoot` measures it."""
+    return float(np.linalg.norm(g)) / (1.0 + float(np.linalg.norm(y)))
+
+
+def _factor(mon):
+    """r ↦ (M − I)⁻¹r by the LU factors of M − I, for the chord steps; None where M is not
+    a dense matrix."""
+    if not isinstance(mon, np.ndarray):
+        return None
+    from scipy.linalg import lu_factor, lu_solve
+
+    return functools.partial(lu_solve, lu_factor(mon - np.eye(len(mon))))
