@@ -17,17 +17,20 @@ Why a refusal is proven (not guessed):
   followed to an apex stretch of max(10, 3λ0) — the end of the search of the loading
   ray — or until the pressure falls back below zero (where the ray's search ends too);
 * `Ceiling.top` is the largest pressure anywhere on it (steps and refined maxima, so the
-  fold P_c and any later maximum), and a pressure is refused only above
+  fold P_c and any later maximum; a path with a peak of its steps' pressures and no
+  refined maximum beside it gets no ceiling), and a pressure is refused only above
   top·(1 + `MARGIN`), a margin 100 times the fold's tolerance: the path holds no
   equilibrium at all at such a (P, φ), stable or not;
 * a stable state the loading ray reached at s = 1 would be an axisymmetric equilibrium
-  at voltage φ within the searched stretch.  For a material that does not stiffen (no
-  locking stretch: neo-Hookean, Mooney–Rivlin) the axisymmetric states at fixed φ form
-  that one pressure path — the premise on which `through_limit` already refuses a stalled
-  load beyond P_c(φ) — so there is none: the ray fails too, with the same meaning
-  ("beyond the critical state; the critical pressure at voltage=φ is P_c").  A
-  stiffening material, whose path may turn back up past its fold and hold the load on an
-  upper branch, gets no ceiling (every point is solved on its own).
+  at voltage φ within the searched stretch.  For a material without a locking stretch
+  (neo-Hookean, Mooney–Rivlin) the axisymmetric states at fixed φ form that one pressure
+  path — the premise on which `through_limit` already refuses a stalled load beyond
+  P_c(φ) — so there is none: the ray fails too, with the same meaning ("beyond the
+  critical state; the critical pressure at voltage=φ is P_c").  A path that turns back
+  up past its fold within the searched stretch (an N-shaped p–v curve) raises `top`
+  with it, so a load it holds again is never refused.  A material with a locking
+  stretch (Gent, Arruda–Boyce), whose loading stalls at the material's limit rather
+  than past a fold, gets no ceiling: every point is solved on its own.
 
 Where the path cannot be followed to the end of the search (a stall, the step budget, no
 fold, a start that fails), there is no ceiling either: the column's points are solved one
@@ -102,6 +105,12 @@ def pressure_ceiling(m: Membrane, voltage: float) -> Ceiling | None:
     maxima = [lp.value for lp in path.limit_points if lp.kind == "maximum"]
     if not maxima or path.limit_points[0].kind != "maximum":
         return None
+    P = np.asarray(path.pressure)
+    # each peak of the steps' pressures has a maximum of the path beside it: one whose
+    # refinement failed would be missing from `top`, and then nothing is proven
+    peaks = int(np.count_nonzero((P[1:-1] >= P[:-2]) & (P[1:-1] > P[2:])))
+    if len(maxima) < peaks:
+        return None
     if path.end == PathEnd.STRETCH_LIMIT:
         lam = float(path.apex_stretch[-1])
         end = (
@@ -116,5 +125,5 @@ def pressure_ceiling(m: Membrane, voltage: float) -> Ceiling | None:
         )
     else:
         return None
-    top = max(float(np.max(path.pressure)), *maxima)
+    top = max(float(np.max(P)), *maxima)
     return Ceiling(float(voltage), float(maxima[0]), top, end)
