@@ -2,10 +2,11 @@
 
 Gent (Jm = 97.2), λ0 = 3, P = φdc = 0.1, mode 2, φac = 0.05: raising φac from rest at
 Ω ≥ 9.05 the orbit jumps (a fold near φac ≈ 0.01) to another orbit than the one met at
-Ω ≤ 9.045.  `PredictedOrbits` accepts an orbit that continues accepted orbits smoothly
-without a check, so an Ω sweep from 9.03 carries the first orbit on past 9.05, `unique`
+Ω ≤ 9.045.  `PredictedOrbits` accepted an orbit that continues accepted orbits smoothly
+without a check, so an Ω sweep from 9.03 carried the first orbit on past 9.05, `unique`
 and `clear` True, with g of the wrong sign (−1.18e-3 at Ω = 9.07, against +1.40e-3 of the
-orbit from rest, which a fresh test function finds there)."""
+orbit from rest, which a fresh test function finds there).  Now every orbit outside its
+linear response's range is checked."""
 
 import numpy as np
 import pytest
@@ -16,7 +17,6 @@ from demembrane.membrane import MembraneSpec
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="smooth continuation accepted without a check (5b07511)")
 def test_a_swept_orbit_is_checked_where_the_orbit_from_rest_switches():
     m = MembraneSpec(3.0, gent(97.2), mesh="dynamics").build()
 

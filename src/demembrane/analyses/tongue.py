@@ -134,8 +134,9 @@ def trace_tongue(
     modulation h ∝ φac^`power` (1, or 2 when Φdc = 0), centre shift ∝ φac² (the mean of Φ²
     and the orbit's mean both grow as φac²); with `damped` its threshold is unknown, and
     only its top tenth is drawn.  g may carry `clear` (`MembraneFloquetTest.clear`) and
-    `evaluations`, and `not_unique`: the (Ω, φac) where another harmonic orbit coexists
-    with the one from rest (`tongue_orbits.PredictedOrbits`), which the notes then name.
+    `evaluations`, and `not_unique` and `unfollowed`: the (Ω, φac) where another harmonic
+    orbit coexists with the one from rest, or the orbit from rest could not be followed
+    (`tongue_orbits.PredictedOrbits`), which the notes then name.
     """
     trace = trace_tongue_boundary(
         g,
@@ -152,13 +153,16 @@ def trace_tongue(
         wording=WORDING,
     )
     notes = list(trace.notes)
-    if getattr(g, "not_unique", None):
-        w, a = np.array(g.not_unique).T
-        notes.append(
-            f"another harmonic orbit coexists with the one from rest at {len(w)} evaluated "
-            f"points (Ω {w.min():.5g}–{w.max():.5g}, φac {a.min():.4g}–{a.max():.4g}): the "
-            "orbit from rest is taken there, and the points are not clear"
-        )
+    for name, what in (
+        ("not_unique", "another harmonic orbit coexists with the one from rest (which is taken)"),
+        ("unfollowed", "the orbit from rest could not be followed to the orbit found"),
+    ):
+        if getattr(g, name, None):
+            w = np.array(getattr(g, name))[:, 0]
+            notes.append(
+                f"{what} at {len(w)} evaluations of g near Ω = {w.min():.5g}, {w.max():.5g}; "
+                "a boundary point found there is flagged"
+            )
     return Tongue(
         mode,
         k,

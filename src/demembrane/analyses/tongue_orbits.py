@@ -11,9 +11,11 @@ membrane does not follow from rest.  Seen (issue 17's review): Gent (Jm = 97.2),
 P = φdc = 0.1, the mode-2 principal tongue near ω5 = 9.04; the traced right boundary there
 was 2–3e-3 in φac off the one of the orbit from rest, unflagged.  So each orbit is checked
 (`PredictedOrbits.unique`): it is accepted as the orbit from rest where it is close to its
-linear response, or a smooth continuation of orbits so accepted; otherwise the
-continuation in φac from rest at its Ω is computed and compared.  Where they differ the
-orbit from rest is taken, and the point is not `clear`: the tracer flags it.
+linear response; otherwise the continuation in φac from rest at its Ω is computed and
+compared (a smooth continuation of checked orbits is not trusted: it can cross the line
+where the orbit from rest jumps).  Where they differ the orbit from rest is taken; where
+that continuation cannot be followed the orbit is kept; either way the point is not
+`clear`, and the tracer flags it.
 """
 
 from __future__ import annotations
@@ -72,22 +74,21 @@ REFRESHES = 2
 #: principal tongue and up to 1.0 on mode 2's (near the primary resonance of mode 4); on
 #: the Gent case of the module doc 1.8.
 LINEAR_SHARE = 0.5
-#: An orbit found from the extrapolation of accepted orbits inherits their acceptance where
-#: its correction ‖y − guess‖ is below SMOOTH_SHARE · ‖y − y_s‖: a smooth continuation
-#: (a Newton jump to another orbit moves it by the order of ‖y − y_s‖; 0.8–2.2 in the Gent
-#: case, against ≤ 0.25 of it on the paper's chart).
+#: A check speaks for an orbit within SMOOTH_SHARE · ‖y − y_s‖ of the one it checked (two
+#: coexisting orbits lay 0.8–2.2 of it apart in the Gent case).
 SMOOTH_SHARE = 0.05
 #: The continuation in φac from rest that checks an orbit: at least RAMP_STEPS steps (as
 #: `shoot_or_ramp`), none shorter than RAMP_MIN_STEP of the way.
 RAMP_STEPS = 8
 RAMP_MIN_STEP = 1.0 / 64
-#: The most jumps the ramp makes past folds or narrow resonances (`PredictedOrbits._follow`).
+#: The most jumps the ramp makes past folds or narrow resonances (`PredictedOrbits._ramp`).
 RAMP_JUMPS = 4
 #: The checks kept (`PredictedOrbits._verdict`), and how close in Ω and φac (relative) a
-#: kept check must be to speak for an orbit: the minimiser's samples at the top lie
-#: 1e-4…1e-2 of Ω apart.
+#: kept check must be to speak for an orbit: the evaluations of one boundary point lie
+#: closer (its corrector's steps, ≤ 1e-5 of Ω), the minimiser's samples at the top and
+#: the boundary's points mostly farther (1e-4…1e-2).
 VERDICTS = 8
-NEARBY = 2e-2
+NEARBY = 1e-4
 #: Two orbits are the same where ‖y1 − y2‖ ≤ SAME_ORBIT · (1 + ‖y1‖): far above the
 #: shooting tolerance (`ORBIT_TOL`), far below the distance between coexisting orbits.
 SAME_ORBIT = 1e-6
@@ -149,149 +150,128 @@ class PredictedOrbits:
             # also factorises for the next orbit's chord steps (else every later orbit
             # fell back to Newton–Krylov)
             mon = dense_monodromy(mon)
-        accepted = getattr(self, "accepted", [])
-        y2, mon, ok = self._from_rest(omega, a, y, mon, predicted, accepted)
+        y2, mon = self._from_rest(omega, a, y, mon)
         if y2 is not y:  # the orbit from rest replaces it: extrapolate from that one on
-            history, accepted = [], []
-        y = y2
-        self.y, self.a = y, a
-        self.history = [*history[-2:], (float(omega), float(a), y)]
-        self.accepted = [*accepted[-2:], ok]
+            history = []
+        self.y, self.a = y2, a
+        self.history = [*history[-2:], (float(omega), float(a), y2)]
         self.chord = _factor(mon)
-        return y, mon
+        return y2, mon
 
-    def _from_rest(self, omega, a, y, mon, predicted, accepted):
-        """(y, monodromy, whether y is the orbit from rest) for the orbit y found at
-        (Ω, φac) from `predicted` (the extrapolation of the last orbits, or None; their
-        flags `accepted`), and `unique` set.
+    def _from_rest(self, omega, a, y, mon):
+        """(y, monodromy) of the orbit to use at (Ω, φac), given the orbit y found there,
+        and `unique` set: whether y is known to be the orbit from rest.
 
-        y is the orbit from rest where it continues such orbits smoothly (its correction
-        from `predicted` below `SMOOTH_SHARE` of its distance from rest) or lies near its
-        linear response (`LINEAR_SHARE`).  A smooth continuation of an orbit that is not
-        the one from rest is not either (not `unique`).  Else the continuation in φac from
-        rest at Ω decides (`checked` counts them): the same orbit; another one, which
-        replaces y (not `unique`: two orbits coexist); or none (a fold on the way: the
-        orbit from rest jumps, not `unique`)."""
+        It is where it lies near its linear response (`LINEAR_SHARE`).  Else a recent
+        check at the same point decides (`_verdict`), or the continuation in φac from rest
+        at Ω (`_ramp`; `checked` counts them): the same orbit (unique); another one, which
+        replaces y (not unique: two orbits coexist, noted in `not_unique`); or none
+        followed to φac (not unique: unknown, noted in `unfollowed`).  A smooth
+        continuation of checked orbits is not trusted: it can cross the line in (Ω, φac)
+        where the orbit from rest jumps at a fold (the review of this check: Gent, mode 2,
+        φac = 0.05, swept in Ω past 9.05)."""
         self.unique = True
         ys = self.pm.static_state()
-        away = float(np.linalg.norm(y - ys))
-        smooth = predicted is not None and np.linalg.norm(y - predicted) <= SMOOTH_SHARE * away
-        if smooth and accepted and all(accepted):
-            return y, mon, True
         lin = linear_response(self.pm, omega, a)
         if np.linalg.norm(y - lin) <= LINEAR_SHARE * np.linalg.norm(lin - ys):
-            return y, mon, True
-        ramp, known = None, self._verdict(omega, a, y, away)
-        if known is None and smooth and accepted and not accepted[-1]:
-            known = False
-        if known is None:
+            return y, mon
+        away = float(np.linalg.norm(y - ys))
+        ramp, said = None, self._verdict(omega, a, y, away)
+        known = said[0] if said else None
+        if not said:
             self.checked = getattr(self, "checked", 0) + 1
-            ramp = self._check(omega, a, mon, lin)
-            known = ramp is not None and np.linalg.norm(ramp[0] - y) <= SAME_ORBIT * (1 + away)
-            kept = [(omega, a, y, known)]
-            if ramp is not None and not known:
-                kept.append((omega, a, ramp[0], True))
+            ramp = self._ramp(omega, a)
+            if ramp is not None:
+                known = bool(np.linalg.norm(ramp[0] - y) <= SAME_ORBIT * (1 + away))
+            kept = [(omega, a, y, known)] + (
+                [] if known or ramp is None else [(omega, a, ramp[0], True)]
+            )
             self.verdicts = [*getattr(self, "verdicts", []), *kept][-VERDICTS:]
         if known:
-            return y, mon, True
+            return y, mon
         self.unique = False
-        self.not_unique = [*getattr(self, "not_unique", []), (float(omega), float(a))]
-        return (y, mon, False) if ramp is None else (*ramp, True)
+        where = "unfollowed" if known is None else "not_unique"
+        setattr(self, where, [*getattr(self, where, []), (float(omega), float(a))])
+        return (y, mon) if ramp is None or known is None else ramp
 
     def _verdict(self, omega, a, y, away):
-        """Whether y is the orbit from rest, as a recent check at nearby (Ω', φac') said of
-        an orbit y' near y (`VERDICTS`, `NEARBY`, ‖y − y'‖ ≤ `SMOOTH_SHARE`·‖y − y_s‖): the
-        minimiser of the tracer's top evaluates many Ω close together; None if none."""
+        """(what,) a recent check at (Ω', φac') within `NEARBY` of (Ω, φac) said of an
+        orbit y' near y (‖y − y'‖ ≤ `SMOOTH_SHARE`·‖y − y_s‖): True (the orbit from rest),
+        False (another one) or None (not followed); () where there is no such check.  The
+        tracer evaluates g several times per boundary point, at points closer than that."""
         for w, b, y1, ok in getattr(self, "verdicts", [])[::-1]:
-            if self._near(w, b, omega, a) and np.linalg.norm(y - y1) <= SMOOTH_SHARE * away:
-                return ok
-        return None
+            near = abs(w - omega) <= NEARBY * omega and abs(b - a) <= NEARBY * max(a, b)
+            if near and np.linalg.norm(y - y1) <= SMOOTH_SHARE * away:
+                return (ok,)
+        return ()
 
-    @staticmethod
-    def _near(w, b, omega, a) -> bool:
-        return abs(w - omega) <= NEARBY * omega and abs(b - a) <= NEARBY * max(a, b)
+    def _ramp(self, omega, a):
+        """(y, monodromy) of the orbit reached from rest by raising φac to `a` at Ω, or
+        None where it cannot be followed.
 
-    def _check(self, omega, a, mon, lin):
-        """(y, monodromy) of the orbit from rest at (Ω, φac), or None where it cannot be
-        followed: continued from the latest orbit from rest checked nearby (`NEARBY`; in
-        at most two steps, with no jump, chord steps with `mon`), else raised from rest in
-        φac at Ω (`_follow` from `lin`, the linear response)."""
-        from .krylov import LinearMap
-
-        for w, b, y1, ok in getattr(self, "verdicts", [])[::-1]:
-            if ok and self._near(w, b, omega, a):
-                found = self._follow((w, b, y1), omega, a, _factor(mon), steps=2, jumps=0)
-                if found is not None:
-                    return found
-                break
-        rest = (omega, 0.0, self.pm.static_state())
-        solve = functools.partial(LinearMap(self.pm, omega).solve, sigma=1.0)
-        return self._follow(rest, omega, a, solve, start=lin)
-
-    def _follow(self, anchor, omega, a, solve, *, start=None, steps=RAMP_STEPS, jumps=RAMP_JUMPS):
-        """(y, monodromy) at (Ω, φac) continued from the orbit `anchor` = (Ω0, φac0, y0)
-        along the straight path between them, or None where it cannot be followed.
-
-        Steps of at most 1/`steps` of the way (`_step`; the first from `start`, scaled,
-        if given), chord steps with `solve`; a step that fails is halved.  Below
-        `RAMP_MIN_STEP` of the way the orbit has met a fold or a narrow resonance (an
-        undamped high mode's multipliers passing +1): the path jumps past it, as the
-        membrane would, from the last orbit (chord steps, else Newton), at most `jumps`
-        times.  Seen from rest: the paper's chart, mode 2 at Ω = 7.075, a fold at
-        φac ≈ 0.0429; VHB 4905, mode 1 at Ω = 0.969, a resonance at φac ≈ 0.132."""
-        from .krylov import Monodromy, dense_monodromy
+        Steps of at most φac/`RAMP_STEPS` (`_step`); a step that fails is halved.  Below
+        φac·`RAMP_MIN_STEP` the orbit has met a fold or a narrow resonance (an undamped
+        high mode's multipliers passing +1): the ramp jumps past it, as the membrane would,
+        from the last orbit (chord steps, else Newton), at most `RAMP_JUMPS` times.  Seen:
+        the paper's chart, mode 2 at Ω = 7.075, a fold at φac ≈ 0.0429; VHB 4905, mode 1
+        at Ω = 0.969, a resonance at φac ≈ 0.132."""
+        from .krylov import LinearMap, Monodromy, dense_monodromy
         from .shooting import shoot
 
-        w0, a0, y0 = anchor
-
-        def at(t):
-            return (omega, a) if t == 1.0 else (w0 + t * (omega - w0), a0 + t * (a - a0))
-
-        path, h, jumped = [(0.0, y0)], 1.0 / steps, 0
-        while path[-1][0] < 1.0:
-            t0, y0 = path[-1]
-            t = 1.0 if t0 + h >= 1.0 - 1e-12 else t0 + h
-            found = self._step(at(t), t, path, start, solve)
+        solve = functools.partial(LinearMap(self.pm, omega).solve, sigma=1.0)
+        path, h, jumps = [(0.0, self.pm.static_state())], a / RAMP_STEPS, 0
+        while path[-1][0] < a:
+            b0, y0 = path[-1]
+            b = a if b0 + h >= a * (1 - 1e-12) else b0 + h
+            found = self._step(omega, b, path, solve, monodromy=b == a)
             if found is not None:
                 y, mon, solve = found
-                path.append((t, y))
-                h = min(2 * (t - t0), 1.0 / steps)
+                path.append((b, y))
+                h = min(2 * (b - b0), a / RAMP_STEPS)
                 continue
-            h = 0.5 * (t - t0)
-            if h >= RAMP_MIN_STEP:
+            h = 0.5 * (b - b0)
+            if h >= RAMP_MIN_STEP * a:
                 continue
-            jumped += 1
-            if jumped > jumps:
+            jumps += 1
+            if jumps > RAMP_JUMPS:
                 return None
-            t = min(1.0, t0 + 2 * RAMP_MIN_STEP)
+            b = min(a, b0 + 2 * RAMP_MIN_STEP * a)
             try:  # chord steps from the last orbit, else Newton
-                y, mon, done, solve = self._chord(*at(t), y0, solve, monodromy=t == 1.0)
+                y, mon, done, solve = self._chord(omega, b, y0, solve, monodromy=b == a)
                 if not done:
-                    y, mon = shoot(self.pm, *at(t), y0)[:2]
+                    y, mon = shoot(self.pm, omega, b, y0)[:2]
                     mon = dense_monodromy(mon) if isinstance(mon, Monodromy) else mon
                     solve = _factor(mon) or solve
             except NumericalError:
                 return None
-            path, h, start = [(t, y)], 1.0 / steps, None  # extrapolate afresh past it
+            path, h = [(b, y)], a / RAMP_STEPS  # extrapolate afresh past the jump
         return y, mon
 
-    def _step(self, point, t, path, start, solve):
-        """(y, monodromy or None, chord solve) of the orbit at `point` = (Ω, φac), t of
-        the way along a path, from the extrapolation of the last two of `path` [(t, y)]
-        (from `start` scaled by t, or the last orbit, where there is one), by chord steps;
-        the monodromy only at t = 1.  None where the chord steps do not converge, or their
-        correction exceeds half the step (a jump to another orbit)."""
-        t0, y0 = path[-1]
-        if len(path) > 1:
-            tp, yp = path[-2]
-            guess = y0 + (y0 - yp) * ((t - t0) / (t0 - tp))
+    def _step(self, omega, b, path, solve, monodromy):
+        """(y, monodromy or None, chord solve) of the ramp's orbit at φac = b by chord
+        steps from a prediction: the parabola through the last three of `path` [(φac, y)]
+        (exact where y grows as φac², as without Φdc), else the line through the last two;
+        from rest, the linear response.  None where the chord steps do not converge, or
+        (from a parabola) their correction exceeds half the step: a jump to another
+        orbit."""
+        b0, y0 = path[-1]
+        if len(path) >= 3:
+            (b2, y2), (b1, y1) = path[-3], path[-2]
+            l2 = (b - b1) * (b - b0) / ((b2 - b1) * (b2 - b0))
+            l1 = (b - b2) * (b - b0) / ((b1 - b2) * (b1 - b0))
+            guess = l2 * y2 + l1 * y1 + (1 - l2 - l1) * y0
+        elif len(path) == 2:
+            (b1, y1) = path[0]
+            guess = y0 + (y0 - y1) * ((b - b0) / (b0 - b1))
         else:
-            guess = y0 + (start - y0) * t if start is not None else y0
+            guess = linear_response(self.pm, omega, b) if b0 == 0.0 else y0
         try:
-            y, mon, done, solve = self._chord(*point, guess, solve, monodromy=t == 1.0, refreshes=1)
+            y, mon, done, solve = self._chord(omega, b, guess, solve, monodromy, refreshes=1)
         except NumericalError:
             return None
-        if not done or (len(path) > 1 and np.linalg.norm(y - guess) > 0.5 * np.linalg.norm(y - y0)):
+        if not done or (
+            len(path) >= 3 and np.linalg.norm(y - guess) > 0.5 * np.linalg.norm(y - y0)
+        ):
             return None
         return y, mon, solve
 

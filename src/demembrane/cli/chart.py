@@ -210,7 +210,8 @@ def _chart_result(given, setup, ch, lo, hi):
     if unsure:  # an uncertain result says so in every format (the flags)
         result.flags.append(
             f"{unsure} boundary point(s) in {len(runs)} range(s) not "
-            "resolved (uncertain: another mode's multipliers collide with the tracked pair); "
+            "resolved (uncertain: another mode's multipliers collide with the tracked pair, "
+            "or another harmonic orbit than the one from rest may be followed, see the notes); "
             "see the table uncertain_ranges and the column uncertain"
         )
     result.stats = dict(ch.stats)
