@@ -38,13 +38,15 @@ def test_each_unflagged_boundary_point_is_one_of_the_orbit_from_rest():
     m = spec.build()
     checked = 0
     for (omega, ac), uncertain in zip(t.boundary, t.uncertain):
-        if uncertain or not 0.0 < ac < TOP:
+        # the upper half, where the orbits are far from linear (the wrong points were at
+        # φac = 0.040–0.049); below, each is near its linear response, which is unique
+        if uncertain or not 0.5 * TOP < ac < TOP:
             continue
         # on the boundary g ≈ 0: its points are solved to 1e-10·tip in Ω, where g changes
         # by ~1e-8; the other orbit's g was ≥ 4.7e-4 in size
         assert abs(g_from_rest(m, omega, ac)) < 1e-6, (omega, ac)
         checked += 1
-    assert checked >= 20  # most of the boundary is resolved
+    assert checked >= 10  # most of the upper half is resolved
 
 
 def test_the_linear_response_is_the_small_amplitude_orbit():
