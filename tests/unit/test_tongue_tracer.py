@@ -142,6 +142,15 @@ def test_a_top_level_where_g_jumps_across_zero_is_noted_and_the_rest_flagged():
     assert top == pytest.approx(0.7 * TOP)  # traced from the next level down
     # the region above the level it was traced from is not resolved: its corners say so
     assert np.array_equal(t.uncertain, t.boundary[:, 1] >= top) and t.uncertain.sum() == 2
+    assert t.unresolved == pytest.approx((0.7 * TOP, TOP))
+    # and so does the tongue: a level in that band has no width to trust
+    from demembrane.analyses.tongue import trace_tongue
+
+    tongue = trace_tongue(g, TIP, 1.0, 3.0, TOP, width=0.3, min_width=0.0)
+    assert not tongue.resolved_at(0.9 * TOP) and tongue.resolved_at(0.5 * TOP)
+    assert tongue.width_at(0.9 * TOP) is None
+    assert tongue.uncertain_ranges()[-1] == pytest.approx((0.7 * TOP, TOP))
+    assert tongue.to_dict()["unresolved_ac"] == pytest.approx([0.7 * TOP, TOP])
 
 
 def test_polygon_geometry():

@@ -37,7 +37,9 @@ class Tongue:
     next to an uncertain point (the closing one from the last point to the first
     included) are not a computed boundary.
     kind : 'period doubling' (odd k) or 'fold' (+1, even k).  threshold : the lowest φac
-    on the boundary (0 without damping).  notes : how the traces ended.
+    on the boundary (0 without damping).  notes : how the traces ended.  unresolved :
+    (φac_lo, φac_hi), the band above the level the tongue was traced from where it could
+    not be traced from φac_max (`resolved_at`), or None.
     """
 
     mode: int
@@ -50,6 +52,7 @@ class Tongue:
     evaluations: int = 0
     elapsed_s: float = 0.0
     uncertain: np.ndarray | None = field(default=None, repr=False)
+    unresolved: tuple | None = None
 
     def __post_init__(self):
         u = self.uncertain
@@ -81,6 +84,11 @@ class Tongue:
             return []
         return polygon.cuts_at(self.boundary, self.uncertain, ac)
 
+    def resolved_at(self, ac: float) -> bool:
+        """False where φac lies in the band `unresolved` above the level the tongue was
+        traced from: there the polygon says nothing (it ends below)."""
+        return self.unresolved is None or not self.unresolved[0] < ac <= self.unresolved[1]
+
     def width_at(self, ac: float) -> tuple[float, float] | None:
         """(Ω_left, Ω_right) where the level φac cuts the boundary (None if it does not)."""
         cuts = [c for c, _ in self.cuts_at(ac)]
@@ -90,8 +98,9 @@ class Tongue:
 
     def uncertain_ranges(self) -> list:
         """[(φac_lo, φac_hi)]: the levels spanned by each run of segments that touch an
-        uncertain point (the boundary not resolved there)."""
-        return polygon.uncertain_ranges(self.boundary, self.uncertain)
+        uncertain point (the boundary not resolved there), and the band `unresolved`."""
+        runs = polygon.uncertain_ranges(self.boundary, self.uncertain)
+        return runs + ([] if self.unresolved is None else [tuple(self.unresolved)])
 
     def to_dict(self) -> dict:
         return {
@@ -103,6 +112,7 @@ class Tongue:
             "boundary": self.boundary.tolist(),
             "uncertain": self.uncertain.tolist(),
             "uncertain_ac_ranges": [list(r) for r in self.uncertain_ranges()],
+            "unresolved_ac": None if self.unresolved is None else list(self.unresolved),
             "notes": self.notes,
             "evaluations": self.evaluations,
             "elapsed_s": self.elapsed_s,
@@ -161,7 +171,7 @@ def trace_tongue(
             w = np.array(getattr(g, name))[:, 0]
             notes.append(
                 f"{what} at {len(w)} evaluations of g near Ω = {w.min():.5g}, {w.max():.5g}; "
-                "a boundary point found there is flagged"
+                "a boundary point whose last evaluation was one of them is flagged"
             )
     return Tongue(
         mode,
@@ -174,4 +184,5 @@ def trace_tongue(
         trace.evaluations,
         trace.elapsed_s,
         trace.uncertain,
+        trace.unresolved,
     )

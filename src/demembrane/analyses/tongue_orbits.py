@@ -85,10 +85,10 @@ RAMP_MIN_STEP = 1.0 / 64
 RAMP_JUMPS = 4
 #: The checks kept (`PredictedOrbits._verdict`), and how close in Ω and φac (relative) a
 #: kept check must be to speak for an orbit: the evaluations of one boundary point lie
-#: closer (its corrector's steps, ≤ 1e-5 of Ω), the minimiser's samples at the top and
-#: the boundary's points mostly farther (1e-4…1e-2).
+#: closer (its corrector's steps: ≤ 1e-5 of Ω, up to 3e-4 of φac), the boundary's points
+#: mostly farther (1e-3…1e-2); an orbit checked must also be near (`SMOOTH_SHARE`).
 VERDICTS = 8
-NEARBY = 1e-4
+NEARBY = 1e-3
 #: Two orbits are the same where ‖y1 − y2‖ ≤ SAME_ORBIT · (1 + ‖y1‖): far above the
 #: shooting tolerance (`ORBIT_TOL`), far below the distance between coexisting orbits.
 SAME_ORBIT = 1e-6
@@ -182,9 +182,9 @@ class PredictedOrbits:
             self.checked = getattr(self, "checked", 0) + 1
             ramp = self._ramp(omega, a)
             if ramp is not None:
-                known = bool(np.linalg.norm(ramp[0] - y) <= SAME_ORBIT * (1 + away))
+                known = bool(np.linalg.norm(ramp - y) <= SAME_ORBIT * (1 + away))
             kept = [(omega, a, y, known)] + (
-                [] if known or ramp is None else [(omega, a, ramp[0], True)]
+                [] if known or ramp is None else [(omega, a, ramp, True)]
             )
             self.verdicts = [*getattr(self, "verdicts", []), *kept][-VERDICTS:]
         if known:
@@ -192,7 +192,9 @@ class PredictedOrbits:
         self.unique = False
         where = "unfollowed" if known is None else "not_unique"
         setattr(self, where, [*getattr(self, where, []), (float(omega), float(a))])
-        return (y, mon) if ramp is None or known is None else ramp
+        if ramp is None or known is None:  # kept: no orbit from rest computed here
+            return y, mon
+        return ramp, self.pm(ramp, omega, a)[1]  # its monodromy, for the multipliers
 
     def _verdict(self, omega, a, y, away):
         """(what,) a recent check at (Ω', φac') within `NEARBY` of (Ω, φac) said of an
@@ -206,8 +208,8 @@ class PredictedOrbits:
         return ()
 
     def _ramp(self, omega, a):
-        """(y, monodromy) of the orbit reached from rest by raising φac to `a` at Ω, or
-        None where it cannot be followed.
+        """The orbit y reached from rest by raising φac to `a` at Ω, or None where it
+        cannot be followed.
 
         Steps of at most φac/`RAMP_STEPS` (`_step`); a step that fails is halved.  Below
         φac·`RAMP_MIN_STEP` the orbit has met a fold or a narrow resonance (an undamped
@@ -220,14 +222,16 @@ class PredictedOrbits:
 
         solve = functools.partial(LinearMap(self.pm, omega).solve, sigma=1.0)
         path, h, jumps = [(0.0, self.pm.static_state())], a / RAMP_STEPS, 0
+        last = h
         while path[-1][0] < a:
             b0, y0 = path[-1]
             b = a if b0 + h >= a * (1 - 1e-12) else b0 + h
-            found = self._step(omega, b, path, solve, monodromy=b == a)
+            found = self._step(omega, b, path, solve)
             if found is not None:
-                y, mon, solve = found
+                y, solve = found
                 path.append((b, y))
-                h = min(2 * (b - b0), a / RAMP_STEPS)
+                last = b - b0
+                h = min(2 * last, a / RAMP_STEPS)
                 continue
             h = 0.5 * (b - b0)
             if h >= RAMP_MIN_STEP * a:
@@ -237,18 +241,19 @@ class PredictedOrbits:
                 return None
             b = min(a, b0 + 2 * RAMP_MIN_STEP * a)
             try:  # chord steps from the last orbit, else Newton
-                y, mon, done, solve = self._chord(omega, b, y0, solve, monodromy=b == a)
+                y, _, done, solve = self._chord(omega, b, y0, solve, monodromy=False)
                 if not done:
                     y, mon = shoot(self.pm, omega, b, y0)[:2]
                     mon = dense_monodromy(mon) if isinstance(mon, Monodromy) else mon
                     solve = _factor(mon) or solve
             except NumericalError:
                 return None
-            path, h = [(b, y)], a / RAMP_STEPS  # extrapolate afresh past the jump
-        return y, mon
+            # extrapolate afresh past the jump, with the last step that was followed
+            path, h = [(b, y)], last
+        return y
 
-    def _step(self, omega, b, path, solve, monodromy):
-        """(y, monodromy or None, chord solve) of the ramp's orbit at φac = b by chord
+    def _step(self, omega, b, path, solve):
+        """(y, chord solve) of the ramp's orbit at φac = b by chord
         steps from a prediction: the parabola through the last three of `path` [(φac, y)]
         (exact where y grows as φac², as without Φdc), else the line through the last two;
         from rest, the linear response.  None where the chord steps do not converge, or
@@ -266,14 +271,14 @@ class PredictedOrbits:
         else:
             guess = linear_response(self.pm, omega, b) if b0 == 0.0 else y0
         try:
-            y, mon, done, solve = self._chord(omega, b, guess, solve, monodromy, refreshes=1)
+            y, _, done, solve = self._chord(omega, b, guess, solve, monodromy=False, refreshes=1)
         except NumericalError:
             return None
         if not done or (
             len(path) >= 3 and np.linalg.norm(y - guess) > 0.5 * np.linalg.norm(y - y0)
         ):
             return None
-        return y, mon, solve
+        return y, solve
 
     def _chord(self, omega, a, y, solve, monodromy=True, refreshes=REFRESHES):
         """(y, monodromy, converged, solve) by chord steps y ← y − solve(Φ(y) − y) from

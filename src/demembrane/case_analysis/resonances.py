@@ -101,7 +101,7 @@ def _tongue_row(t, ac, hz, kv) -> dict:
         "threshold_v": None if t.threshold is None else t.threshold * kv * 1e3,
         "unstable_hz_at_operating_ac": [w[0] * hz, w[1] * hz] if w else None,
         # a cut through a boundary segment the tracer could not resolve is not a number to trust
-        "uncertain_at_operating_ac": any(u for _, u in t.cuts_at(ac)),
+        "uncertain_at_operating_ac": any(u for _, u in t.cuts_at(ac)) or not t.resolved_at(ac),
     }
 
 
@@ -113,8 +113,9 @@ def _tongue_warnings(case, row, ac_v) -> list[str]:
     if row["uncertain_at_operating_ac"]:
         out.append(
             f"the boundary of mode {mode}'s principal tongue at the operating AC amplitude "
-            f"{ac_v:.4g} V is not resolved (another mode's multipliers cross it); "
-            "its width there is uncertain"
+            f"{ac_v:.4g} V is not resolved (another mode's multipliers cross it, or another "
+            "harmonic orbit than the one from rest may be followed: see the notes); its width "
+            "there is uncertain"
         )
     if span and case.band is not None and span[0] <= case.band[1] and span[1] >= case.band[0]:
         out.append(
@@ -135,7 +136,7 @@ def tongue_lines(tongues) -> list[str]:
             continue
         span = t["unstable_hz_at_operating_ac"]
         where = f"{span[0]:.4g}–{span[1]:.4g} Hz" if span else "none"
-        if span and t.get("uncertain_at_operating_ac"):
+        if t.get("uncertain_at_operating_ac"):
             where += " (boundary not resolved there: uncertain)"
         if t["threshold_v"] is None:
             thr = "no instability found up to 1.5× the operating amplitude"

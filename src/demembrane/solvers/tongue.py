@@ -21,6 +21,7 @@ with `Wording.level` and say what g is in the caller's words (`Wording`).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -72,7 +73,9 @@ class TongueTrace:
     when no region was found).  uncertain : (m,) bool, True where the boundary is not
     resolved (`solvers.polygon`).  threshold : the lowest v on the boundary (0 where it
     reaches the tip; None if unknown).  notes : how the traces ended.  evaluations : of g,
-    as g counts them (its attribute `evaluations`, else 0).
+    as g counts them (its attribute `evaluations`, else 0).  unresolved : (v_lo, v_hi),
+    the band of levels not traced where the trace started below the top asked for (g
+    could not be followed there), else None.
     """
 
     boundary: np.ndarray
@@ -81,6 +84,7 @@ class TongueTrace:
     notes: list
     evaluations: int
     elapsed_s: float
+    unresolved: tuple | None = None
 
 
 class Side(NamedTuple):
@@ -330,6 +334,8 @@ def trace_tongue_boundary(
     if top < asked:  # traced from a lower level: the region above it is not resolved
         flags = flags | (boundary[:, 1] >= top)
     trace = tr.result(boundary, lowest_level(boundary, tr.floor), t0, flags)
+    if top < asked:
+        trace = dataclasses.replace(trace, unresolved=(float(top), float(asked)))
     runs = uncertain_ranges(boundary, flags)
     if runs:
         tr.notes.append(
