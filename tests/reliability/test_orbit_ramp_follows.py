@@ -37,4 +37,4 @@ def test_the_ramp_follows_the_orbit_a_plain_continuation_follows():
     ramp = t._ramp(OMEGA, AC)
     assert ramp is not None
     # the same orbit to far below the distance between coexisting ones (`SAME_ORBIT`)
-    assert np.linalg.norm(ramp[0] - y) <= 1e-6 * (1 + np.linalg.norm(y))
+    assert np.linalg.norm(ramp - y) <= 1e-6 * (1 + np.linalg.norm(y))
