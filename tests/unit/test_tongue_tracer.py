@@ -112,7 +112,17 @@ def test_no_region_and_a_failing_test_function_are_noted():
         raise NumericalError("nothing here")
 
     t = trace_tongue_boundary(fails, TIP, 1.0, 3.0, TOP, wording=Wording(failed="no orbit"))
-    assert len(t.notes) == 3 and t.notes[0] == f"no orbit at v = {TOP:g}: nothing here"
+    assert len(t.notes) == 4 and t.notes[0] == f"no orbit at v = {TOP:g}: nothing here"
+    # nothing is known at any level: not "no instability" but a band not resolved
+    assert t.unresolved == (0.0, TOP) and t.notes[-1].startswith("not traced from v = 0 up")
+
+    def fails_at_the_top(u, v):  # g cannot be followed above 0.8·TOP, and is stable below
+        if v > 0.8 * TOP:
+            raise NumericalError("nothing here")
+        return 1.0 + u * u
+
+    t = trace_tongue_boundary(fails_at_the_top, TIP, 1.0, 3.0, TOP)
+    assert t.boundary.shape == (0, 2) and t.unresolved == pytest.approx((0.7 * TOP, TOP))
 
 
 def test_a_wedge_from_unclear_top_points_is_uncertain():
@@ -125,6 +135,17 @@ def test_a_wedge_from_unclear_top_points_is_uncertain():
 
     t = trace_tongue_boundary(Narrow(), TIP, 1.0, 3.0, TOP, width_exponent=3)
     assert "not traced" in t.notes[-1] and t.uncertain.all()
+
+
+def test_a_wedge_drawn_from_below_the_top_is_flagged_with_its_band():
+    def g(u, v):  # the narrow tongue above, g failing above 0.8·TOP
+        if v > 0.8 * TOP:
+            raise NumericalError("no orbit")
+        return (u - TIP) ** 2 - (1e-4 * v) ** 2
+
+    t = trace_tongue_boundary(g, TIP, 1.0, 3.0, TOP, width_exponent=3)
+    assert t.uncertain.all() and t.unresolved == pytest.approx((0.7 * TOP, TOP))
+    assert any(n.startswith("not traced from v = 0.14 up to 0.2") for n in t.notes)
 
 
 def test_a_top_level_where_g_jumps_across_zero_is_noted_and_the_rest_flagged():
@@ -249,3 +270,17 @@ def test_floquet_test_and_reduction_take_a_spec(spec):
     assert red == single_mode_reduction(spec.build(), 0.1, 0.01, mode=1)
     g = MembraneFloquetTest(spec, 0.1, 0.01, mode=1, k=1, omega_min=1.6 * red.omega_n)
     assert g(2 * red.omega_n, 0.01) < 0 and g.clear  # inside the principal tongue
+
+
+def test_analyze_rows_say_where_a_tongue_was_not_traced():
+    from demembrane.analyses.tongue import Tongue
+    from demembrane.case_analysis.resonances import _tongue_row, tongue_lines
+
+    # nothing traced, and g failed from φac = 0.14 up: not "no instability" (kv = 1e-3
+    # here, so the row's volts are the normalised amplitudes)
+    t = Tongue(2, 1, 2.0, "period doubling", np.zeros((0, 2)), None, unresolved=(0.14, 0.2))
+    row = _tongue_row(t, 0.15, 1.0, 1e-3)
+    assert row["uncertain_at_operating_ac"] and row["unresolved_v"] == pytest.approx([0.14, 0.2])
+    (line,) = tongue_lines([row])
+    assert "not known" in line and "no instability" not in line and "uncertain" in line
+    assert not _tongue_row(t, 0.1, 1.0, 1e-3)["uncertain_at_operating_ac"]  # below the band

@@ -83,12 +83,14 @@ RAMP_STEPS = 8
 RAMP_MIN_STEP = 1.0 / 64
 #: The most jumps the ramp makes past folds or narrow resonances (`PredictedOrbits._ramp`).
 RAMP_JUMPS = 4
-#: The checks kept (`PredictedOrbits._verdict`), and how close in Ω and φac (relative) a
-#: kept check must be to speak for an orbit: the evaluations of one boundary point lie
-#: closer (its corrector's steps: ≤ 1e-5 of Ω, up to 3e-4 of φac), the boundary's points
-#: mostly farther (1e-3…1e-2); an orbit checked must also be near (`SMOOTH_SHARE`).
+#: The checks kept (`PredictedOrbits._verdict`), and how close in Ω and in φac (relative)
+#: a kept check must be to speak for an orbit: the evaluations of one boundary point lie
+#: closer (its corrector's steps: ≤ 1e-5 of Ω, up to 3e-4 of φac); 1e-3 in Ω let a check
+#: speak across the line where the orbit from rest jumps (a review: the Gent case, Ω
+#: 9.048 → 9.053–9.056 at φac = 0.05).  An orbit checked must also be near
+#: (`SMOOTH_SHARE`).
 VERDICTS = 8
-NEARBY = 1e-3
+NEARBY = (1e-5, 1e-3)
 #: Two orbits are the same where ‖y1 − y2‖ ≤ SAME_ORBIT · (1 + ‖y1‖): far above the
 #: shooting tolerance (`ORBIT_TOL`), far below the distance between coexisting orbits.
 SAME_ORBIT = 1e-6
@@ -163,7 +165,8 @@ class PredictedOrbits:
         and `unique` set: whether y is known to be the orbit from rest.
 
         It is where it lies near its linear response (`LINEAR_SHARE`).  Else a recent
-        check at the same point decides (`_verdict`), or the continuation in φac from rest
+        check at the same point decides (`_verdict`; where it said "another orbit" the one
+        found is kept, flagged), or the continuation in φac from rest
         at Ω (`_ramp`; `checked` counts them): the same orbit (unique); another one, which
         replaces y (not unique: two orbits coexist, noted in `not_unique`); or none
         followed to φac (not unique: unknown, noted in `unfollowed`).  A smooth
@@ -202,7 +205,7 @@ class PredictedOrbits:
         False (another one) or None (not followed); () where there is no such check.  The
         tracer evaluates g several times per boundary point, at points closer than that."""
         for w, b, y1, ok in getattr(self, "verdicts", [])[::-1]:
-            near = abs(w - omega) <= NEARBY * omega and abs(b - a) <= NEARBY * max(a, b)
+            near = abs(w - omega) <= NEARBY[0] * omega and abs(b - a) <= NEARBY[1] * max(a, b)
             if near and np.linalg.norm(y - y1) <= SMOOTH_SHARE * away:
                 return (ok,)
         return ()

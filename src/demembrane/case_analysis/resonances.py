@@ -102,6 +102,8 @@ def _tongue_row(t, ac, hz, kv) -> dict:
         "unstable_hz_at_operating_ac": [w[0] * hz, w[1] * hz] if w else None,
         # a cut through a boundary segment the tracer could not resolve is not a number to trust
         "uncertain_at_operating_ac": any(u for _, u in t.cuts_at(ac)) or not t.resolved_at(ac),
+        # the AC amplitudes (V) where the tongue could not be traced (`Tongue.unresolved`)
+        "unresolved_v": None if t.unresolved is None else [v * kv * 1e3 for v in t.unresolved],
     }
 
 
@@ -113,9 +115,9 @@ def _tongue_warnings(case, row, ac_v) -> list[str]:
     if row["uncertain_at_operating_ac"]:
         out.append(
             f"the boundary of mode {mode}'s principal tongue at the operating AC amplitude "
-            f"{ac_v:.4g} V is not resolved (another mode's multipliers cross it, or another "
-            "harmonic orbit than the one from rest may be followed: see the notes); its width "
-            "there is uncertain"
+            f"{ac_v:.4g} V is not resolved (another mode's multipliers cross it, another "
+            "harmonic orbit than the one from rest may be followed, or the tongue could not "
+            "be traced there: see the notes); its width there is uncertain"
         )
     if span and case.band is not None and span[0] <= case.band[1] and span[1] >= case.band[0]:
         out.append(
@@ -138,7 +140,10 @@ def tongue_lines(tongues) -> list[str]:
         where = f"{span[0]:.4g}–{span[1]:.4g} Hz" if span else "none"
         if t.get("uncertain_at_operating_ac"):
             where += " (boundary not resolved there: uncertain)"
-        if t["threshold_v"] is None:
+        band = t.get("unresolved_v")
+        if t["threshold_v"] is None and band:
+            thr = f"not known (not traced at {band[0]:.4g}–{band[1]:.4g} V: uncertain)"
+        elif t["threshold_v"] is None:
             thr = "no instability found up to 1.5× the operating amplitude"
         elif t["threshold_v"] == 0:
             thr = "0 (no damping)"

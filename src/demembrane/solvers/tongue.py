@@ -114,6 +114,8 @@ class _Tracer:
     floor: float = 0.0
     scale: tuple = (1.0, 1.0)
     top_clear: bool = True  # g was clear at both boundary points found at the top
+    failed_top: bool = False  # g could not be followed at a level searched for the interior
+    below: float = 0.0  # the level the search ended at (the levels above not resolved)
 
     def evaluations(self) -> int:
         return getattr(self.g, "evaluations", 0)
@@ -231,6 +233,7 @@ class _Tracer:
         lvl = self.wording.level
         for level in (top, 0.7 * top, 0.5 * top):
             samples = []  # the minimiser's (u, g): they bracket the boundary points
+            self.below = level  # the levels above this one, if any, were not resolved
             try:
                 r = self.interior(level, samples)
                 if r.fun >= 0:
@@ -246,9 +249,12 @@ class _Tracer:
                 break
             except NumericalError as e:
                 self.notes.append(f"{self.wording.failed} at {lvl} = {level:g}: {e}")
+                self.failed_top = True
             except ArithmeticError as e:  # g jumps across zero (`curve.brent_between`)
                 self.notes.append(f"the boundary at {lvl} = {level:g} is not resolved: {e}")
+                self.failed_top = True
         else:
+            self.below = 0.0
             return None
         if left is None or right is None:
             self.notes.append("the tongue is wider than the search interval")
@@ -302,10 +308,11 @@ def trace_tongue_boundary(
     c0 = tip if center is None else center  # where the tongue is expected at the top
     bounds = (max(lo, c0 - width * tip), min(hi, c0 + width * tip))
     tr = _Tracer(g, tip, lo, hi, bounds, max_points, wording)
-    start = tr.find_interior(top, width)
-    if start is None:
-        return tr.result(np.zeros((0, 2)), None, t0)
-    asked, (top, center, left, right) = top, start
+    asked, start = top, tr.find_interior(top, width)
+    band = (float(tr.below), float(asked)) if tr.failed_top else None
+    if start is None:  # nothing found, but where g failed above, nothing is known there
+        return _unresolved(tr, tr.result(np.zeros((0, 2)), None, t0), band)
+    top, center, left, right = start
     tr.top = top
     if right - left < min_width * tip:
         wedge = _wedge(tip, left, right, top, width_exponent, lifted)
@@ -315,9 +322,10 @@ def trace_tongue_boundary(
             f"{width_exponent} and lean ∝ {wording.level}²"
             + (f" (top tenth only: {wording.lifted})" if lifted else "")
         )
-        # drawn from its top points alone: all uncertain where g was not clear at them
-        flags = None if tr.top_clear else np.ones(len(wedge), bool)
-        return tr.result(wedge, None if lifted else 0.0, t0, flags)
+        # drawn from its top points alone: all uncertain where g was not clear at them,
+        # or where it was drawn from below the top asked for
+        flags = None if tr.top_clear and band is None else np.ones(len(wedge), bool)
+        return _unresolved(tr, tr.result(wedge, None if lifted else 0.0, t0, flags), band)
     # u scaled by the larger of the width at the top and the lean of the tongue from its
     # tip, so that both directions count alike
     tr.scale = (max(right - left, abs(center - tip)), top)
@@ -334,15 +342,25 @@ def trace_tongue_boundary(
     if top < asked:  # traced from a lower level: the region above it is not resolved
         flags = flags | (boundary[:, 1] >= top)
     trace = tr.result(boundary, lowest_level(boundary, tr.floor), t0, flags)
-    if top < asked:
-        trace = dataclasses.replace(trace, unresolved=(float(top), float(asked)))
     runs = uncertain_ranges(boundary, flags)
     if runs:
         tr.notes.append(
             f"boundary not resolved ({wording.unresolved}) at {wording.level} "
             + ", ".join(f"{a:.4g}–{b:.4g}" for a, b in runs)
         )
-    return trace
+    return _unresolved(tr, trace, band)
+
+
+def _unresolved(tr, trace, band):
+    """`trace` with its band of levels `band` = (v_lo, v_hi) not resolved (None: all
+    were), and a note naming it."""
+    if band is None:
+        return trace
+    tr.notes.append(
+        f"not traced from {tr.wording.level} = {band[0]:.4g} up to {band[1]:.4g} "
+        f"({tr.wording.unresolved}): g could not be followed there"
+    )
+    return dataclasses.replace(trace, unresolved=band, notes=tr.notes)
 
 
 def _edge_guess(side, c, samples):
