@@ -172,6 +172,19 @@ def test_a_top_level_where_g_jumps_across_zero_is_noted_and_the_rest_flagged():
     assert tongue.width_at(0.9 * TOP) is None
     assert tongue.uncertain_ranges()[-1] == pytest.approx((0.7 * TOP, TOP))
     assert tongue.to_dict()["unresolved_ac"] == pytest.approx([0.7 * TOP, TOP])
+    # the chart's dataset, its query and its figure carry the band too
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from demembrane.analyses.stability_chart import StabilityChart
+
+    ch = StabilityChart([tongue], (1.0, 3.0), TOP, np.array([1.0]))
+    ds = ch.to_xarray()
+    assert float(ds["tongue_unresolved_low"][0]) == pytest.approx(0.7 * TOP)
+    assert float(ds["tongue_unresolved_high"][0]) == pytest.approx(TOP)
+    assert ch.unresolved_at(0.9 * TOP) == [(0, 1)] and ch.unresolved_at(0.5 * TOP) == []
+    ax = ch.plot()
+    assert any(c.get_hatch() == "//" for c in ax.collections)
 
 
 def test_polygon_geometry():

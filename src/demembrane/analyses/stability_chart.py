@@ -78,8 +78,14 @@ class StabilityChart(SummaryHTML):
         return np.array(rows) if rows else None
 
     def regions_at(self, omega: float, ac: float) -> list:
-        """The tongues (mode, k) that contain (Ω, φac)."""
+        """The tongues (mode, k) that contain (Ω, φac) (see `unresolved_at` for the
+        tongues that say nothing at φac)."""
         return [(t.mode, t.k) for t in self.tongues if t.contains(omega, ac)]
+
+    def unresolved_at(self, ac: float) -> list:
+        """The tongues (mode, k) not traced at φac (`Tongue.unresolved`): whether (Ω, φac)
+        lies in them is not known."""
+        return [(t.mode, t.k) for t in self.tongues if not t.resolved_at(ac)]
 
     def tongue(self, mode: int, k: int = 1) -> Tongue:
         for t in self.tongues:
@@ -133,6 +139,9 @@ class StabilityChart(SummaryHTML):
                 "tongue_k": ("tongue_index", [t.k for t in self.tongues]),
                 "tongue_tip": ("tongue_index", [t.tip for t in self.tongues]),
                 "tongue_notes": ("tongue_index", ["; ".join(t.notes) for t in self.tongues]),
+                # the band of φac above the level a tongue was traced from (NaN: none)
+                "tongue_unresolved_low": ("tongue_index", [_band(t, 0) for t in self.tongues]),
+                "tongue_unresolved_high": ("tongue_index", [_band(t, 1) for t in self.tongues]),
             },
             attrs={
                 "pressure": self.pressure,
@@ -143,7 +152,8 @@ class StabilityChart(SummaryHTML):
         )
         for name in ("omega", "tongue_tip"):
             ds[name].attrs["units"] = "sqrt(mu/rho)/A"
-        ds["ac"].attrs["units"] = "H*sqrt(mu/epsilon)"
+        for name in ("ac", "tongue_unresolved_low", "tongue_unresolved_high"):
+            ds[name].attrs["units"] = "H*sqrt(mu/epsilon)"
         ds["uncertain"].attrs["description"] = (
             "the boundary is not resolved at this point (see Tongue.uncertain and the notes)"
         )
@@ -351,3 +361,8 @@ def stability_chart(
         stats,
         reductions,
     )
+
+
+def _band(t: Tongue, i: int) -> float:
+    """End i (0: low, 1: high) of tongue t's band not traced, or NaN."""
+    return float("nan") if t.unresolved is None else float(t.unresolved[i])

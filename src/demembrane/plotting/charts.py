@@ -19,6 +19,7 @@ MODE_COLORS = (
 )
 #: The legend entry of the boundary segments the tongue tracer did not resolve.
 UNCERTAIN_LABEL = "boundary not resolved (uncertain)"
+UNTRACED_LABEL = "not traced: g could not be followed (uncertain)"
 
 
 def plot_stability_chart(chart, ax=None, marks=None, omega_scale=1.0, ac_scale=1.0, units=None):
@@ -75,8 +76,10 @@ def _boundary_runs(tongue) -> list[tuple[bool, list[int]]]:
 
 def _draw_tongue(ax, chart, t, scale) -> bool:
     """One tongue: filled, its boundary solid (dotted where uncertain, open markers at the
-    uncertain points) and labelled "n,k" above its top.  True if it drew a dotted run
-    (labelled once per axes: the legend entry is given to the first)."""
+    uncertain points), the band above the level it was traced from hatched
+    (`Tongue.unresolved`, over the width of its top), and labelled "n,k" above its top.
+    True if it drew a dotted run or a band (labelled once per axes: the legend entry is
+    given to the first)."""
     b, c = t.boundary, MODE_COLORS[(t.mode - 1) % len(MODE_COLORS)]
     x, y, u = b[:, 0] * scale[0], b[:, 1] * scale[1], t.uncertain
     ax.fill(x, y, color=c, alpha=0.35 if t.k == 1 else 0.6, lw=0)
@@ -94,6 +97,15 @@ def _draw_tongue(ax, chart, t, scale) -> bool:
         dotted_any |= dotted
     if u.any():
         ax.plot(x[u], y[u], "o", mfc="none", mec="k", ms=3, ls="none")
+    if t.unresolved is not None:  # not traced above the level it was traced from: hatched
+        lo, hi = t.unresolved
+        top = b[:, 1] >= lo * (1 - 1e-9)
+        w = (b[top, 0] if top.any() else b[:, 0]) * scale[0]
+        ax.fill_between(
+            [w.min(), w.max()], lo * scale[1], hi * scale[1], facecolor="none", edgecolor="k",
+            hatch="//", lw=0.5, label=None if _has_label(ax, UNTRACED_LABEL) else UNTRACED_LABEL,
+        )  # fmt: skip
+        dotted_any = True
     ax.annotate(
         f"{t.mode},{t.k}",
         (b[np.argmax(b[:, 1]), 0] * scale[0], chart.ac_max * scale[1]),
