@@ -15,6 +15,8 @@ from demembrane.analyses.tongue_orbits import linear_response
 from demembrane.materials import gent
 from demembrane.membrane import MembraneSpec
 
+from ._orbits import orbit_from_rest
+
 P = PHI = 0.1
 TOP = 0.05
 
@@ -22,10 +24,7 @@ TOP = 0.05
 def g_from_rest(m, omega, ac, steps=16):
     """g of the orbit raised from rest in φac at fixed Ω, by Newton in `steps` steps."""
     g = MembraneFloquetTest(m, P, PHI, mode=2, k=1, omega_min=0.9 * omega)
-    y = g.pm.static_state()
-    for b in np.linspace(0.0, ac, steps + 1)[1:]:
-        y = shoot(g.pm, omega, b, y)[0]
-    g.y = y
+    g.y = orbit_from_rest(g.pm, omega, ac, steps)
     return g(omega, ac)
 
 

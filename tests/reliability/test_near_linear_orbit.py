@@ -9,14 +9,14 @@ Newton in 48 or 192 equal steps of φac from rest (steps of even size: the large
 consecutive ones 1.26 in 96, no fold) and `_ramp` itself reach another orbit, 2.65 of it
 from the linear response, with g = +3.14e-4: the boundary point is wrong, unflagged."""
 
-import numpy as np
 import pytest
 
 from demembrane.analyses.floquet import MembraneFloquetTest
-from demembrane.analyses.shooting import shoot
 from demembrane.analyses.stability_chart import _Test
 from demembrane.materials import arruda_boyce
 from demembrane.membrane import MembraneSpec
+
+from ._orbits import orbit_from_rest
 
 OMEGA, AC = 9.91737313875254, 0.04175728341621076
 
@@ -28,10 +28,7 @@ def test_a_near_linear_orbit_is_checked_where_the_orbit_from_rest_is_another():
     t = _Test(m, 0.1, 0.1, mode=2, k=1, omega_min=8.0)
     g = t(OMEGA, AC)
     rest = MembraneFloquetTest(m, 0.1, 0.1, mode=2, k=1, omega_min=8.0)
-    y = rest.pm.static_state()
-    for b in np.linspace(0.0, AC, 49)[1:]:
-        y = shoot(rest.pm, OMEGA, b, y)[0]
-    rest.y = y
+    rest.y = orbit_from_rest(rest.pm, OMEGA, AC, 48)
     g_rest = rest(OMEGA, AC)
     # the same orbit gives the same g to ~1e-12 (orbits solved to 1e-10); the two
     # coexisting orbits' g differ by 3.1e-4 here: unflagged, the values must match

@@ -18,10 +18,11 @@ false."""
 import numpy as np
 import pytest
 
-from demembrane.analyses.shooting import shoot
 from demembrane.analyses.stability_chart import _Test
 from demembrane.materials import gent
 from demembrane.membrane import MembraneSpec
+
+from ._orbits import orbit_from_rest
 
 OMEGA, AC = 8.094375184856647, 0.06729727754869984
 
@@ -31,9 +32,7 @@ OMEGA, AC = 8.094375184856647, 0.06729727754869984
 def test_the_ramp_follows_the_orbit_a_plain_continuation_follows():
     m = MembraneSpec(2.0, gent(97.2), mesh="dynamics").build()
     t = _Test(m, 0.1, 0.1, mode=2, k=1, omega_min=7.0)
-    y = t.pm.static_state()
-    for b in np.linspace(0.0, AC, 49)[1:]:  # raises NumericalError where it is not followed
-        y = shoot(t.pm, OMEGA, b, y)[0]
+    y = orbit_from_rest(t.pm, OMEGA, AC, 48)  # NumericalError where it is not followed
     ramp = t._ramp(OMEGA, AC)
     assert ramp is not None
     # the same orbit to far below the distance between coexisting ones (`SAME_ORBIT`)

@@ -20,12 +20,12 @@ from demembrane.membrane import MembraneSpec
 def test_a_swept_orbit_is_checked_where_the_orbit_from_rest_switches():
     m = MembraneSpec(3.0, gent(97.2), mesh="dynamics").build()
 
-    def test():
+    def new_test_function():
         return _Test(m, 0.1, 0.1, mode=2, k=1, omega_min=8.5)
 
-    fresh = test()
+    fresh = new_test_function()
     g_rest = fresh(9.07, 0.05)  # the orbit from rest (checked by continuation from rest)
-    swept = test()
+    swept = new_test_function()
     for w in np.arange(9.03, 9.0651, 0.005):
         swept(w, 0.05)
     g = swept(9.07, 0.05)
